@@ -1,0 +1,2 @@
+add_executable(hdi main.cpp cmd_geometry.cpp)
+target_link_libraries(hdi PRIVATE hdi::simulation CLI11::CLI11 fmt::fmt hdi_warnings)

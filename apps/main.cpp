@@ -1,0 +1,33 @@
+// hdi: the hdisim command-line tool. Subcommands are thin layers over the hdi::simulation facade.
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "commands.hpp"
+#include "hdi/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hdi - head-disk interface simulation (hdisim 0.1.0)\n"
+      "Reads the CML tools' input files as they are (rail.dat in every layout) and writes their outputs.\n"
+      "Example:  hdi geometry examples/tfc3/rail.dat --out out/tfc3"};
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, hdi::app::Action>> actions;
+  auto geometry = hdi::app::add_geometry_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("geometry")) return geometry();
+  } catch (const hdi::Error& e) {
+    fmt::print(stderr, "hdi: error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "hdi: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,2 @@
+add_executable(example_geometry_summary geometry_summary.cpp)
+target_link_libraries(example_geometry_summary PRIVATE hdi::airbearing fmt::fmt hdi_warnings)

@@ -1,0 +1,4 @@
+hdi_add_library(airbearing
+  SOURCES src/geometry.cpp src/rail_file.cpp src/surface.cpp src/geometry_grid.cpp
+  PUBLIC_DEPS hdi::core
+  PRIVATE_DEPS fmt::fmt)

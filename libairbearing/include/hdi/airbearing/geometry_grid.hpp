@@ -1,0 +1,34 @@
+#pragma once
+/// \file Geometry data of a node-centred tensor grid: cell and face moments of every control volume, the
+/// recess sampled at nodes (the reference's geom.dat), and the rail picture.
+#include <string>
+#include <vector>
+
+#include "hdi/airbearing/surface.hpp"
+#include "hdi/core/field.hpp"
+#include "hdi/core/grid.hpp"
+
+namespace hdi::airbearing {
+
+/// Moments for every control volume of a node-centred grid. Control volume (i, j) spans the dual edges
+/// (midpoints between nodes, clipped to the slider). East face (i, j), i < nx - 1: x = (x_i + x_{i+1})/2,
+/// spanning control volume j in y. North face (i, j), j < ny - 1: y = (y_j + y_{j+1})/2, spanning i in x.
+struct GridGeometry {
+  core::Grid2D grid;
+  std::vector<CellMoments> cells;  ///< index i + nx j
+  std::vector<FaceMoments> east;   ///< index i + (nx - 1) j
+  std::vector<FaceMoments> north;  ///< index i + nx j
+  const CellMoments& cell(std::size_t i, std::size_t j) const { return cells[i + grid.nx() * j]; }
+};
+
+/// Computes every cell and face moment of the grid (the grid must cover the slider exactly).
+GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D& grid);
+
+/// The surface offset g at every node [m] (what geom.dat holds, see docs/formats.md).
+core::Field2D sample_offset(const SurfaceModel& surface, const core::Grid2D& grid);
+
+/// An SVG picture of the rails (later rails drawn over earlier ones, coloured by recess), walls, and the
+/// points of interest; leading edge on the left, inner edge at the bottom.
+std::string rails_svg(const SurfaceModel& surface, double pixels_per_metre = 0.0);
+
+}  // namespace hdi::airbearing

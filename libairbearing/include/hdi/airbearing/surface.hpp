@@ -1,0 +1,121 @@
+#pragma once
+/// \file Exact evaluation of the slider surface: point values, and integrals over rectangular cells and along
+/// cell faces computed from the rail polygons (not by sampling at nodes).
+///
+/// The surface offset g(x, y) [m] is the distance of the air bearing surface from the zero-recess plane of the
+/// un-tilted slider, positive away from the disk: base recess, rails (later rails win where they overlap), wall
+/// profiles, taper, and the crown / camber / twist offsets. The spacing at an attitude is
+///     h(x, y) = hm + pitch (L - x) + roll (W/2 - y) + g(x, y)
+/// (hm at the nominal trailing-edge centre, positive pitch raises the leading edge, positive roll raises the
+/// inner edge y = 0: the CML Air static convention, see docs/geometry.md).
+///
+/// Method: a vertical-slab trapezoidal decomposition of the rail arrangement (slab breaks at every vertex, edge
+/// intersection and the taper start) gives pieces on which the top surface is one plane. A cell is clipped
+/// against the pieces and each convex clip is integrated by a Gauss rule exact for polynomials of degree 6
+/// (so every moment below is exact for step and ramp rails, taper, crown, camber and twist). Pieces that a
+/// wall profile can reach are integrated by adaptive quadrature of the point evaluator instead.
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "hdi/airbearing/geometry.hpp"
+
+namespace hdi::airbearing {
+
+/// Slider attitude: nominal trailing-edge-centre spacing and two small angles.
+struct Attitude {
+  double hm = 0.0;     ///< spacing at the nominal trailing-edge centre (x = L, y = W/2, zero recess) [m]
+  double pitch = 0.0;  ///< [rad], positive: leading edge spacing larger
+  double roll = 0.0;   ///< [rad], positive: inner edge (y = 0) spacing larger
+};
+
+/// An axis-aligned rectangle [x0, x1] x [y0, y1] [m].
+struct Rect {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  double area() const { return (x1 - x0) * (y1 - y0); }
+};
+
+/// Normalized moments of g over a rectangle: m(i,j,k) = (1/A) integral xi^i eta^j g^k dA for i + j + k <= 3,
+/// with xi = (x - xc)/a, eta = (y - yc)/b the coordinates scaled to [-1, 1] on the rectangle.
+struct CellMoments {
+  Rect rect;
+  std::array<double, 20> m{};
+  static int index(int i, int j, int k);
+  double operator()(int i, int j, int k) const { return m[static_cast<std::size_t>(index(i, j, k))]; }
+  /// Mean of g^k over the cell [m^k].
+  double mean_g(int k) const { return (*this)(0, 0, k); }
+  /// Exact mean of h^n (n = 0..3) over the cell at an attitude, for a slider of the given length and width.
+  double mean_h(int n, const Attitude& att, double length, double width) const;
+};
+
+/// Normalized moments of g along a face segment: m(i,k) = (1/len) integral tau^i g^k ds for i + k <= 3,
+/// tau the coordinate along the face scaled to [-1, 1].
+struct FaceMoments {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< end points (the face is vertical or horizontal)
+  std::array<double, 10> m{};
+  static int index(int i, int k);
+  double operator()(int i, int k) const { return m[static_cast<std::size_t>(index(i, k))]; }
+  double mean_g(int k) const { return (*this)(0, k); }
+  /// Exact mean of h^n (n = 0..3) along the face at an attitude.
+  double mean_h(int n, const Attitude& att, double length, double width) const;
+};
+
+/// Numerical parameters of the surface evaluator.
+struct SurfaceParams {
+  /// Accuracy of the adaptive quadrature near walls, relative to the largest recess, per unit area. Kinks in wall
+  /// profiles converge slowly: 1e-4 gives slider integrals within ~1e-5 of converged (tfc3) at modest cost;
+  /// tighten it (and raise wall_max_depth) for reference computations.
+  double wall_tolerance = 1e-4;
+  int wall_max_depth = 4;  ///< maximum adaptive subdivision depth (4^depth triangles per starting triangle)
+  std::vector<std::string> validate() const;
+};
+
+/// Area of the slider at one top-surface level (a step recess, a ramp, or the base).
+struct LevelArea {
+  std::string label;  ///< "base", "rail 3 (ramp)", or "recess 1.000e-07 m"
+  double recess = 0;  ///< the level's recess (ramps: at their first vertex) [m]
+  double area = 0;    ///< visible area of that level (walls not counted) [m^2]
+};
+
+/// The evaluator. Construction validates the geometry (ConfigError listing every problem) and builds the
+/// decomposition; afterwards every query is const and thread-safe.
+class SurfaceModel {
+ public:
+  explicit SurfaceModel(SliderGeometry geometry, SurfaceParams params = {});
+  ~SurfaceModel();
+  SurfaceModel(SurfaceModel&&) noexcept;
+  SurfaceModel& operator=(SurfaceModel&&) noexcept;
+
+  const SliderGeometry& geometry() const;
+  /// Index of the rail whose top surface is visible at (x, y), or -1 for the base.
+  int owner(double x, double y) const;
+  /// Recess of rails, walls, base and taper at (x, y) [m] (no crown, camber or twist).
+  double recess(double x, double y) const;
+  /// The full surface offset g(x, y) [m].
+  double offset(double x, double y) const;
+  /// Spacing h(x, y) at an attitude [m].
+  double spacing(const Attitude& att, double x, double y) const;
+
+  /// Moments of g over a rectangle inside the slider (clamped to it).
+  CellMoments cell_moments(const Rect& rect) const;
+  /// Moments of g along the vertical face x = const, y in [y0, y1]. A face lying on a rail edge takes the
+  /// mean of the two sides.
+  FaceMoments face_moments_x(double x, double y0, double y1) const;
+  /// Moments of g along the horizontal face y = const, x in [x0, x1].
+  FaceMoments face_moments_y(double y, double x0, double x1) const;
+  /// Mean over a rectangle of any function f(x, y, g); exact for polynomials of degree <= 6 in (x, y) on
+  /// wall-free pieces.
+  double cell_average(const Rect& rect, const std::function<double(double, double, double)>& f) const;
+
+  /// Visible area per top-surface level.
+  std::vector<LevelArea> level_areas() const;
+  /// Number of trapezoids of the decomposition (a size figure for reports).
+  std::size_t piece_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,834 @@
+#include "hdi/airbearing/surface.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+
+#include "geometry_detail.hpp"
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+
+// ---------------------------------------------------------------------------------------------------------------
+// Moment bookkeeping
+namespace {
+struct MomentIndex {
+  int cell[4][4][4];
+  int face[4][4];
+  MomentIndex() {
+    int n = 0;
+    for (int d = 0; d <= 3; ++d)  // by total degree
+      for (int i = 0; i <= d; ++i)
+        for (int j = 0; i + j <= d; ++j) cell[i][j][d - i - j] = n++;
+    n = 0;
+    for (int d = 0; d <= 3; ++d)
+      for (int i = 0; i <= d; ++i) face[i][d - i] = n++;
+  }
+};
+const MomentIndex& moment_index() {
+  static const MomentIndex idx;
+  return idx;
+}
+double factorial(int n) { return n <= 1 ? 1.0 : n * factorial(n - 1); }
+}  // namespace
+
+int CellMoments::index(int i, int j, int k) { return moment_index().cell[i][j][k]; }
+int FaceMoments::index(int i, int k) { return moment_index().face[i][k]; }
+
+double CellMoments::mean_h(int n, const Attitude& att, double length, double width) const {
+  // h = A + B xi + C eta + g in the cell's scaled coordinates.
+  const double xc = 0.5 * (rect.x0 + rect.x1), yc = 0.5 * (rect.y0 + rect.y1);
+  const double a = 0.5 * (rect.x1 - rect.x0), b = 0.5 * (rect.y1 - rect.y0);
+  const double A = att.hm + att.pitch * (length - xc) + att.roll * (0.5 * width - yc);
+  const double B = -att.pitch * a, C = -att.roll * b;
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; i + j <= n; ++j)
+      for (int k = 0; i + j + k <= n; ++k) {
+        int l = n - i - j - k;
+        double coef = factorial(n) / (factorial(i) * factorial(j) * factorial(k) * factorial(l));
+        sum += coef * std::pow(A, l) * std::pow(B, i) * std::pow(C, j) * (*this)(i, j, k);
+      }
+  return sum;
+}
+
+double FaceMoments::mean_h(int n, const Attitude& att, double length, double width) const {
+  const double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1);
+  const double A = att.hm + att.pitch * (length - xc) + att.roll * (0.5 * width - yc);
+  // tau runs along the face: along x for horizontal faces, along y for vertical ones.
+  const double B = (y0 == y1) ? -att.pitch * 0.5 * (x1 - x0) : -att.roll * 0.5 * (y1 - y0);
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i)
+    for (int k = 0; i + k <= n; ++k) {
+      int l = n - i - k;
+      double coef = factorial(n) / (factorial(i) * factorial(k) * factorial(l));
+      sum += coef * std::pow(A, l) * std::pow(B, i) * (*this)(i, k);
+    }
+  return sum;
+}
+
+std::vector<std::string> SurfaceParams::validate() const {
+  std::vector<std::string> out;
+  if (!(wall_tolerance > 0) || !(wall_tolerance < 1))
+    out.push_back(fmt::format("wall_tolerance must lie in (0, 1), got {:g}", wall_tolerance));
+  if (wall_max_depth < 0 || wall_max_depth > 12)
+    out.push_back(fmt::format("wall_max_depth must lie in [0, 12], got {}", wall_max_depth));
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Quadrature rules
+namespace {
+// 4-point Gauss-Legendre on [0, 1]: exact for degree 7.
+constexpr double kGLx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263};
+constexpr double kGLw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269};
+
+// Radon's 7-point degree-5 rule on a triangle (barycentric coordinates, weights sum to 1).
+struct TriRule {
+  double l[7][3];
+  double w[7];
+  TriRule() {
+    const double s15 = std::sqrt(15.0);
+    const double a = (6.0 - s15) / 21.0, b = (6.0 + s15) / 21.0;
+    const double wa = (155.0 - s15) / 1200.0, wb = (155.0 + s15) / 1200.0;
+    double pts[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {a, a, 1 - 2 * a}, {a, 1 - 2 * a, a}, {1 - 2 * a, a, a},
+                        {b, b, 1 - 2 * b},           {b, 1 - 2 * b, b}, {1 - 2 * b, b, b}};
+    double ws[7] = {9.0 / 40, wa, wa, wa, wb, wb, wb};
+    for (int q = 0; q < 7; ++q) {
+      for (int c = 0; c < 3; ++c) l[q][c] = pts[q][c];
+      w[q] = ws[q];
+    }
+  }
+};
+const TriRule& tri_rule() {
+  static const TriRule r;
+  return r;
+}
+
+struct Poly {
+  std::array<Point2, 12> v;
+  int n = 0;
+};
+
+double poly_area(const Poly& p) {
+  double a = 0;
+  for (int i = 0; i < p.n; ++i) {
+    const Point2 &q = p.v[static_cast<std::size_t>(i)], &r = p.v[static_cast<std::size_t>((i + 1) % p.n)];
+    a += q.x * r.y - r.x * q.y;
+  }
+  return 0.5 * a;
+}
+
+// Keeps the part of a convex polygon where s(P) = c0 + cx x + cy y >= 0.
+Poly clip(const Poly& in, double c0, double cx, double cy) {
+  Poly out;
+  for (int i = 0; i < in.n; ++i) {
+    const Point2& p = in.v[static_cast<std::size_t>(i)];
+    const Point2& q = in.v[static_cast<std::size_t>((i + 1) % in.n)];
+    double sp = c0 + cx * p.x + cy * p.y, sq = c0 + cx * q.x + cy * q.y;
+    if (sp >= 0) out.v[static_cast<std::size_t>(out.n++)] = p;
+    if ((sp >= 0) != (sq >= 0)) {
+      double t = sp / (sp - sq);
+      out.v[static_cast<std::size_t>(out.n++)] = {p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
+    }
+    if (out.n >= 11) break;
+  }
+  return out;
+}
+
+struct Edge {
+  Point2 a, b;
+  int rail = 0;
+  int profile = -1;  // 0-based wall profile, -1 vertical
+  double reach_out = 0, reach_in = 0;
+  double feature = 0;  // smallest wall feature the quadrature must resolve (a quarter of the profile's extent)
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+};
+
+struct Trap {
+  double xa, xb;    // slab
+  double ba, bb;    // bottom y at xa, xb
+  double ta, tb;    // top y at xa, xb
+  int owner;        // rail index or -1
+  std::uint32_t wbeg = 0, wend = 0;  // wall edge references
+  double bottom(double x) const { return xb > xa ? ba + (x - xa) * (bb - ba) / (xb - xa) : ba; }
+  double top(double x) const { return xb > xa ? ta + (x - xa) * (tb - ta) / (xb - xa) : ta; }
+};
+
+// The walls that can reach one small region (a triangle or a segment being integrated).
+struct NearWalls {
+  static constexpr int kCapacity = 24;
+  std::uint32_t edge[kCapacity];
+  int n = 0;
+};
+
+double segment_distance(const Edge& e, double x, double y) {
+  const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((x - e.a.x) * dx + (y - e.a.y) * dy) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double px = e.a.x + t * dx - x, py = e.a.y + t * dy - y;
+  return std::sqrt(px * px + py * py);
+}
+
+// Accumulators receive quadrature points (x, y, g, weight).
+struct CellAcc {
+  double xc, yc, ia, ib;
+  std::array<double, 20> s{};
+  void operator()(double x, double y, double g, double w) {
+    double xi = (x - xc) * ia, eta = (y - yc) * ib;
+    double px[4] = {1, xi, xi * xi, xi * xi * xi}, py[4] = {1, eta, eta * eta, eta * eta * eta},
+           pg[4] = {1, g, g * g, g * g * g};
+    const auto& idx = moment_index().cell;
+    for (int i = 0; i <= 3; ++i)
+      for (int j = 0; i + j <= 3; ++j) {
+        double wij = w * px[i] * py[j];
+        for (int k = 0; i + j + k <= 3; ++k) s[static_cast<std::size_t>(idx[i][j][k])] += wij * pg[k];
+      }
+  }
+};
+struct FaceAcc {
+  double tc, ia;
+  bool along_x;
+  std::array<double, 10> s{};
+  void operator()(double x, double y, double g, double w) {
+    double tau = ((along_x ? x : y) - tc) * ia;
+    double pt[4] = {1, tau, tau * tau, tau * tau * tau}, pg[4] = {1, g, g * g, g * g * g};
+    const auto& idx = moment_index().face;
+    for (int i = 0; i <= 3; ++i)
+      for (int k = 0; i + k <= 3; ++k) s[static_cast<std::size_t>(idx[i][k])] += w * pt[i] * pg[k];
+  }
+};
+struct FuncAcc {
+  const std::function<double(double, double, double)>* f;
+  double sum = 0;
+  void operator()(double x, double y, double g, double w) { sum += w * (*f)(x, y, g); }
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+struct SurfaceModel::Impl {
+  SliderGeometry g;
+  SurfaceParams p;
+  std::vector<std::array<double, 3>> planes;
+  std::vector<Edge> edges;
+  std::vector<double> breaks;
+  std::vector<std::uint32_t> slab_begin;
+  std::vector<Trap> traps;
+  std::vector<std::uint32_t> wall_refs;
+  double gscale = 1e-9;
+  double tan_taper = 0.0;
+  double xt = 0.0;
+
+  void build();
+  std::size_t slab_count() const { return breaks.size() - 1; }
+  std::size_t slab_of(double x) const {
+    auto it = std::upper_bound(breaks.begin(), breaks.end(), x);
+    std::ptrdiff_t s = (it - breaks.begin()) - 1;
+    return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(s, 0, static_cast<std::ptrdiff_t>(slab_count()) - 1));
+  }
+  const Trap& trap_at(std::size_t s, double x, double y) const {
+    // first trap whose top at x lies above y (the last one if none does)
+    std::uint32_t a = slab_begin[s], b = slab_begin[s + 1] - 1;
+    while (a < b) {
+      std::uint32_t m = a + (b - a) / 2;
+      if (traps[m].top(x) > y) b = m;
+      else a = m + 1;
+    }
+    return traps[a];
+  }
+  std::array<double, 3> plane_of(int owner) const {
+    return owner < 0 ? std::array<double, 3>{g.base_recess, 0.0, 0.0} : planes[static_cast<std::size_t>(owner)];
+  }
+  // Recess at (x, y) in trap t, with the walls of the list (edge indices) applied.
+  template <class EdgeList>
+  double z_with(const Trap& t, const EdgeList& list, int count, double x, double y) const {
+    auto pl = plane_of(t.owner);
+    double z = pl[0] + pl[1] * x + pl[2] * y;
+    for (int r = 0; r < count; ++r) {  // walls cutting into the visible rail
+      const Edge& e = edges[list[r]];
+      if (e.rail != t.owner) continue;
+      const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
+      double d = -segment_distance(e, x, y);
+      if (d >= w.first_distance()) z = std::max(z, w.at(d));
+    }
+    for (int r = 0; r < count; ++r) {  // walls of later rails standing on this surface
+      const Edge& e = edges[list[r]];
+      if (e.rail == t.owner) continue;
+      const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
+      double d = segment_distance(e, x, y);
+      if (d <= w.last_distance()) z = std::min(z, w.at(d));
+    }
+    if (tan_taper > 0 && x < xt) z = std::max(z, (xt - x) * tan_taper);
+    return z;
+  }
+  double z_point(const Trap& t, double x, double y) const {
+    return z_with(t, wall_refs.data() + t.wbeg, static_cast<int>(t.wend - t.wbeg), x, y);
+  }
+  double z_near(const Trap& t, const NearWalls& nw, double x, double y) const { return z_with(t, nw.edge, nw.n, x, y); }
+
+  // Integrate over a convex polygon on which z is the plane zc0 + zcx x + zcy y.
+  template <class Acc>
+  void integrate_flat(const Poly& poly, double zc0, double zcx, double zcy, Acc& acc) const {
+    const Point2 A = poly.v[0];
+    for (int i = 1; i + 1 < poly.n; ++i) {
+      const Point2 B = poly.v[static_cast<std::size_t>(i)], C = poly.v[static_cast<std::size_t>(i + 1)];
+      const double twice = std::abs((B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y));
+      if (twice <= 0) continue;
+      for (int a = 0; a < 4; ++a) {
+        const double u = kGLx[a];
+        for (int b = 0; b < 4; ++b) {
+          const double v = kGLx[b];
+          const double x = A.x + u * (B.x - A.x) + u * v * (C.x - B.x);
+          const double y = A.y + u * (B.y - A.y) + u * v * (C.y - B.y);
+          const double gval = zc0 + zcx * x + zcy * y + g.profile_offset(x, y);
+          acc(x, y, gval, twice * u * kGLw[a] * kGLw[b]);
+        }
+      }
+    }
+  }
+
+  // Integrate over the rectangle [x0, x1] x [y0, y1] on which z is a plane: 4 x 4 Gauss-Legendre, exact for the
+  // moments (degree <= 7 in each variable).
+  template <class Acc>
+  void integrate_flat_rect(double x0, double x1, double y0, double y1, double zc0, double zcx, double zcy,
+                           Acc& acc) const {
+    const double area = (x1 - x0) * (y1 - y0);
+    for (int a = 0; a < 4; ++a) {
+      const double x = x0 + kGLx[a] * (x1 - x0);
+      for (int b = 0; b < 4; ++b) {
+        const double y = y0 + kGLx[b] * (y1 - y0);
+        acc(x, y, zc0 + zcx * x + zcy * y + g.profile_offset(x, y), area * kGLw[a] * kGLw[b]);
+      }
+    }
+  }
+
+  struct TriEst {
+    double x[7], y[7], gv[7];
+    double i1 = 0, i3 = 0, area = 0;
+  };
+  void estimate(const Trap& t, const NearWalls& nw, Point2 A, Point2 B, Point2 C, TriEst& e) const {
+    const auto& R = tri_rule();
+    e.area = 0.5 * std::abs((B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y));
+    e.i1 = e.i3 = 0;
+    for (int q = 0; q < 7; ++q) {
+      e.x[q] = R.l[q][0] * A.x + R.l[q][1] * B.x + R.l[q][2] * C.x;
+      e.y[q] = R.l[q][0] * A.y + R.l[q][1] * B.y + R.l[q][2] * C.y;
+      e.gv[q] = z_list(t, nw, e.x[q], e.y[q]) + g.profile_offset(e.x[q], e.y[q]);
+      e.i1 += R.w[q] * e.gv[q];
+      e.i3 += R.w[q] * e.gv[q] * e.gv[q] * e.gv[q];
+    }
+    e.i1 *= e.area, e.i3 *= e.area;
+  }
+  template <class Acc>
+  void adapt(const Trap& t, const NearWalls& nw, Point2 A, Point2 B, Point2 C, const TriEst& parent, int depth,
+             Acc& acc) const {
+    const Point2 ab{0.5 * (A.x + B.x), 0.5 * (A.y + B.y)}, bc{0.5 * (B.x + C.x), 0.5 * (B.y + C.y)},
+        ca{0.5 * (C.x + A.x), 0.5 * (C.y + A.y)};
+    const Point2 tri[4][3] = {{A, ab, ca}, {ab, B, bc}, {ca, bc, C}, {ab, bc, ca}};
+    TriEst kids[4];
+    double s1 = 0, s3 = 0;
+    for (int c = 0; c < 4; ++c) {
+      estimate(t, nw, tri[c][0], tri[c][1], tri[c][2], kids[c]);
+      s1 += kids[c].i1, s3 += kids[c].i3;
+    }
+    const double tol = p.wall_tolerance * parent.area;
+    const bool ok = std::abs(s1 - parent.i1) <= tol * gscale &&
+                    std::abs(s3 - parent.i3) <= tol * gscale * gscale * gscale;
+    if (ok || depth >= p.wall_max_depth) {
+      const auto& R = tri_rule();
+      for (const auto& k : kids)
+        for (int q = 0; q < 7; ++q) acc(k.x[q], k.y[q], k.gv[q], R.w[q] * k.area);
+      return;
+    }
+    for (int c = 0; c < 4; ++c) adapt(t, nw, tri[c][0], tri[c][1], tri[c][2], kids[c], depth + 1, acc);
+  }
+
+  // Collects the walls of trap t that reach the disc of radius rad around (cx, cy), and returns the smallest
+  // feature size among them (infinity if none reaches). If more walls reach than the list holds, the list is
+  // left empty with n = -1 and the caller falls back to all walls of the trap.
+  double walls_near(const Trap& t, double cx, double cy, double rad, NearWalls& nw) const {
+    double need = std::numeric_limits<double>::infinity();
+    nw.n = 0;
+    for (std::uint32_t r = t.wbeg; r < t.wend; ++r) {
+      const Edge& e = edges[wall_refs[r]];
+      const double reach = e.rail == t.owner ? e.reach_in : e.reach_out;
+      if (segment_distance(e, cx, cy) <= reach + rad) {
+        need = std::min(need, e.feature);
+        if (nw.n >= 0 && nw.n < NearWalls::kCapacity) nw.edge[nw.n++] = wall_refs[r];
+        else nw.n = -1;
+      }
+    }
+    return need;
+  }
+  double z_list(const Trap& t, const NearWalls& nw, double x, double y) const {
+    return nw.n >= 0 ? z_near(t, nw, x, y) : z_point(t, x, y);
+  }
+
+  template <class Acc>
+  void integrate_flat_piece(const Poly& poly, const Trap& t, Acc& acc) const {
+    auto pl = plane_of(t.owner);
+    if (tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) {
+      // z = max(plane, taper): split where the plane lies deeper than the taper plane.
+      const double tc0 = xt * tan_taper, tcx = -tan_taper;
+      Poly deep = clip(poly, pl[0] - tc0, pl[1] - tcx, pl[2]);
+      Poly cut = clip(poly, tc0 - pl[0], tcx - pl[1], -pl[2]);
+      if (deep.n >= 3) integrate_flat(deep, pl[0], pl[1], pl[2], acc);
+      if (cut.n >= 3) integrate_flat(cut, tc0, tcx, 0.0, acc);
+      return;
+    }
+    integrate_flat(poly, pl[0], pl[1], pl[2], acc);
+  }
+
+  // A triangle of a piece that walls may reach: exact rule where no wall reaches, forced subdivision down to
+  // the wall feature size (so that no band is stepped over), then adaptive quadrature.
+  template <class Acc>
+  void integrate_wall_triangle(const Trap& t, Point2 A, Point2 B, Point2 C, int depth, Acc& acc) const {
+    const double cx = (A.x + B.x + C.x) / 3, cy = (A.y + B.y + C.y) / 3;
+    const double rad = std::sqrt(std::max({(A.x - cx) * (A.x - cx) + (A.y - cy) * (A.y - cy),
+                                           (B.x - cx) * (B.x - cx) + (B.y - cy) * (B.y - cy),
+                                           (C.x - cx) * (C.x - cx) + (C.y - cy) * (C.y - cy)}));
+    NearWalls nw;
+    const double need = walls_near(t, cx, cy, rad, nw);
+    if (!std::isfinite(need)) {
+      Poly tri;
+      tri.n = 3, tri.v[0] = A, tri.v[1] = B, tri.v[2] = C;
+      integrate_flat_piece(tri, t, acc);
+      return;
+    }
+    if (rad > need && depth < 24) {
+      const Point2 ab{0.5 * (A.x + B.x), 0.5 * (A.y + B.y)}, bc{0.5 * (B.x + C.x), 0.5 * (B.y + C.y)},
+          ca{0.5 * (C.x + A.x), 0.5 * (C.y + A.y)};
+      integrate_wall_triangle(t, A, ab, ca, depth + 1, acc);
+      integrate_wall_triangle(t, ab, B, bc, depth + 1, acc);
+      integrate_wall_triangle(t, ca, bc, C, depth + 1, acc);
+      integrate_wall_triangle(t, ab, bc, ca, depth + 1, acc);
+      return;
+    }
+    TriEst e;
+    estimate(t, nw, A, B, C, e);
+    if (e.area > 0) adapt(t, nw, A, B, C, e, 1, acc);
+  }
+
+  template <class Acc>
+  void integrate_piece(const Poly& poly, const Trap& t, Acc& acc) const {
+    if (t.wend > t.wbeg) {  // a wall may reach this piece
+      const Point2 A = poly.v[0];
+      for (int i = 1; i + 1 < poly.n; ++i)
+        integrate_wall_triangle(t, A, poly.v[static_cast<std::size_t>(i)], poly.v[static_cast<std::size_t>(i + 1)], 0,
+                                acc);
+      return;
+    }
+    integrate_flat_piece(poly, t, acc);
+  }
+
+  template <class Acc>
+  void integrate_rect(const Rect& r, Acc& acc) const {
+    for (std::size_t s = slab_of(r.x0); s < slab_count() && breaks[s] < r.x1; ++s) {
+      const double xl = std::max(r.x0, breaks[s]), xr = std::min(r.x1, breaks[s + 1]);
+      if (!(xr > xl)) continue;
+      std::uint32_t lo = slab_begin[s], hi = slab_begin[s + 1];
+      // skip traps entirely below y0 (tops are monotone through the slab)
+      std::uint32_t a = lo, b = hi;
+      while (a < b) {
+        std::uint32_t m = a + (b - a) / 2;
+        if (std::max(traps[m].ta, traps[m].tb) <= r.y0) a = m + 1;
+        else b = m;
+      }
+      for (std::uint32_t k = a; k < hi; ++k) {
+        const Trap& t = traps[k];
+        if (std::min(t.ba, t.bb) >= r.y1) break;
+        const double bl = t.bottom(xl), br = t.bottom(xr), tl = t.top(xl), tr = t.top(xr);
+        if (t.wend == t.wbeg && !(tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) && bl <= r.y0 && br <= r.y0 &&
+            tl >= r.y1 && tr >= r.y1) {  // the piece is the whole rectangle strip: tensor rule
+          auto pl = plane_of(t.owner);
+          integrate_flat_rect(xl, xr, r.y0, r.y1, pl[0], pl[1], pl[2], acc);
+          continue;
+        }
+        Poly q;
+        q.n = 4;
+        q.v[0] = {xl, bl}, q.v[1] = {xr, br}, q.v[2] = {xr, tr}, q.v[3] = {xl, tl};
+        Poly c = clip(clip(q, -r.y0, 0.0, 1.0), r.y1, 0.0, -1.0);
+        if (c.n < 3 || poly_area(c) <= 0) continue;
+        integrate_piece(c, t, acc);
+      }
+    }
+  }
+
+  // Integral along the segment from P0 to P1 lying inside one trap: z is the trap's surface there.
+  template <class Acc>
+  void integrate_segment(const Trap& t, Point2 P0, Point2 P1, Acc& acc) const {
+    const double len = std::hypot(P1.x - P0.x, P1.y - P0.y);
+    if (!(len > 0)) return;
+    if (t.wend > t.wbeg) {
+      integrate_wall_segment(t, P0, P1, len, 0, acc);
+      return;
+    }
+    integrate_flat_segment(t, P0, P1, acc);
+  }
+  template <class Acc>
+  void integrate_wall_segment(const Trap& t, Point2 a, Point2 b, double len, int depth, Acc& acc) const {
+    const Point2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    NearWalls nw;
+    const double need = walls_near(t, m.x, m.y, 0.5 * len, nw);
+    if (!std::isfinite(need)) return integrate_flat_segment(t, a, b, acc);
+    if (0.5 * len > need && depth < 48) {
+      integrate_wall_segment(t, a, m, 0.5 * len, depth + 1, acc);
+      integrate_wall_segment(t, m, b, 0.5 * len, depth + 1, acc);
+      return;
+    }
+    adapt_segment(t, nw, a, b, len, 0, acc);
+  }
+  template <class Acc>
+  void integrate_flat_segment(const Trap& t, Point2 P0, Point2 P1, Acc& acc) const {
+    auto pl = plane_of(t.owner);
+    auto flat = [&](Point2 a, Point2 b, double c0, double cx, double cy) {
+      const double l = std::hypot(b.x - a.x, b.y - a.y);
+      for (int q = 0; q < 4; ++q) {
+        double x = a.x + kGLx[q] * (b.x - a.x), y = a.y + kGLx[q] * (b.y - a.y);
+        acc(x, y, c0 + cx * x + cy * y + g.profile_offset(x, y), kGLw[q] * l);
+      }
+    };
+    if (tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) {
+      const double tc0 = xt * tan_taper, tcx = -tan_taper;
+      auto s = [&](Point2 q) { return (pl[0] + pl[1] * q.x + pl[2] * q.y) - (tc0 + tcx * q.x); };
+      double s0 = s(P0), s1 = s(P1);
+      auto piece = [&](Point2 a, Point2 b, double sm) {
+        if (sm >= 0) flat(a, b, pl[0], pl[1], pl[2]);
+        else flat(a, b, tc0, tcx, 0.0);
+      };
+      if ((s0 >= 0) == (s1 >= 0)) {
+        piece(P0, P1, 0.5 * (s0 + s1));
+      } else {
+        double u = s0 / (s0 - s1);
+        Point2 M{P0.x + u * (P1.x - P0.x), P0.y + u * (P1.y - P0.y)};
+        piece(P0, M, s0), piece(M, P1, s1);
+      }
+      return;
+    }
+    flat(P0, P1, pl[0], pl[1], pl[2]);
+  }
+  template <class Acc>
+  void adapt_segment(const Trap& t, const NearWalls& nw, Point2 a, Point2 b, double len, int depth, Acc& acc) const {
+    auto est = [&](Point2 u, Point2 v, double l, double* xs, double* ys, double* gs, double& i1, double& i3) {
+      i1 = i3 = 0;
+      for (int q = 0; q < 4; ++q) {
+        xs[q] = u.x + kGLx[q] * (v.x - u.x), ys[q] = u.y + kGLx[q] * (v.y - u.y);
+        gs[q] = z_list(t, nw, xs[q], ys[q]) + g.profile_offset(xs[q], ys[q]);
+        i1 += kGLw[q] * l * gs[q], i3 += kGLw[q] * l * gs[q] * gs[q] * gs[q];
+      }
+    };
+    double X[3][4], Y[3][4], G[3][4], I1[3], I3[3];
+    Point2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    est(a, b, len, X[0], Y[0], G[0], I1[0], I3[0]);
+    est(a, m, 0.5 * len, X[1], Y[1], G[1], I1[1], I3[1]);
+    est(m, b, 0.5 * len, X[2], Y[2], G[2], I1[2], I3[2]);
+    const double tol = p.wall_tolerance * len * 1e-2;
+    bool ok = std::abs(I1[1] + I1[2] - I1[0]) <= tol * gscale &&
+              std::abs(I3[1] + I3[2] - I3[0]) <= tol * gscale * gscale * gscale;
+    if (ok || depth >= 3 * p.wall_max_depth) {
+      for (int h = 1; h <= 2; ++h)
+        for (int q = 0; q < 4; ++q) acc(X[h][q], Y[h][q], G[h][q], kGLw[q] * 0.5 * len);
+      return;
+    }
+    adapt_segment(t, nw, a, m, 0.5 * len, depth + 1, acc);
+    adapt_segment(t, nw, m, b, 0.5 * len, depth + 1, acc);
+  }
+
+  // True if a slab break lies within tol of x (a vertical face on a rail edge).
+  bool on_break(double x, double tol) const {
+    auto it = std::lower_bound(breaks.begin(), breaks.end(), x - tol);
+    return it != breaks.end() && *it <= x + tol;
+  }
+  // True if a trap boundary passes within tol of the line y = const somewhere in [x0, x1] without crossing it
+  // cleanly (a horizontal face lying on a rail edge).
+  bool on_boundary(double y, double x0, double x1, double tol) const {
+    for (std::size_t s = slab_of(x0); s < slab_count() && breaks[s] < x1; ++s) {
+      const double xl = std::max(x0, breaks[s]), xr = std::min(x1, breaks[s + 1]);
+      for (std::uint32_t k = slab_begin[s] + 1; k < slab_begin[s + 1]; ++k) {
+        const double ya = traps[k].bottom(xl) - y, yb = traps[k].bottom(xr) - y;
+        if (std::abs(ya) <= tol || std::abs(yb) <= tol) return true;
+      }
+    }
+    return false;
+  }
+
+  template <class Acc>
+  void integrate_vertical(double x, double y0, double y1, Acc& acc) const {
+    const std::size_t s = slab_of(x);
+    for (std::uint32_t k = slab_begin[s]; k < slab_begin[s + 1]; ++k) {
+      const Trap& t = traps[k];
+      double lo = std::max(y0, t.bottom(x)), hi = std::min(y1, t.top(x));
+      if (hi > lo) integrate_segment(t, {x, lo}, {x, hi}, acc);
+    }
+  }
+  template <class Acc>
+  void integrate_horizontal(double y, double x0, double x1, Acc& acc) const {
+    thread_local std::vector<double> cuts;
+    for (std::size_t s = slab_of(x0); s < slab_count() && breaks[s] < x1; ++s) {
+      const double xl = std::max(x0, breaks[s]), xr = std::min(x1, breaks[s + 1]);
+      if (!(xr > xl)) continue;
+      cuts.assign({xl, xr});
+      for (std::uint32_t k = slab_begin[s] + 1; k < slab_begin[s + 1]; ++k) {
+        const Trap& t = traps[k];  // its bottom line is the boundary with the trap below
+        double ya = t.bottom(xl) - y, yb = t.bottom(xr) - y;
+        if ((ya < 0) != (yb < 0)) cuts.push_back(xl + ya / (ya - yb) * (xr - xl));
+      }
+      std::sort(cuts.begin(), cuts.end());
+      for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+        if (!(cuts[c + 1] > cuts[c])) continue;
+        const Trap& t = trap_at(s, 0.5 * (cuts[c] + cuts[c + 1]), y);
+        integrate_segment(t, {cuts[c], y}, {cuts[c + 1], y}, acc);
+      }
+    }
+  }
+};
+
+void SurfaceModel::Impl::build() {
+  const double L = g.length, W = g.width;
+  const double xtol = 1e-12 * L;
+  planes.clear();
+  for (const auto& r : g.rails) planes.push_back(r.plane());
+  gscale = std::max(std::abs(g.base_recess), 1e-9);
+  for (const auto& r : g.rails)
+    for (double z : r.recess) gscale = std::max(gscale, std::abs(z));
+  for (const auto& w : g.wall_profiles)
+    for (double z : w.recess) gscale = std::max(gscale, std::abs(z));
+  xt = g.taper_length;
+  tan_taper = (g.taper_length > 0 && g.taper_angle > 0) ? std::tan(g.taper_angle) : 0.0;
+  if (tan_taper > 0) gscale = std::max(gscale, xt * tan_taper);
+
+  edges.clear();
+  for (std::size_t r = 0; r < g.rails.size(); ++r) {
+    const auto& rail = g.rails[r];
+    const std::size_t n = rail.vertices.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      Edge e;
+      e.a = rail.vertices[i], e.b = rail.vertices[(i + 1) % n];
+      e.rail = static_cast<int>(r);
+      e.profile = rail.wall[i] - 1;
+      if (e.profile >= 0) {
+        const auto& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
+        e.reach_out = std::max(0.0, w.last_distance());
+        e.reach_in = std::max(0.0, -w.first_distance());
+        e.feature = 0.25 * std::max({w.last_distance() - w.first_distance(), e.reach_in, e.reach_out});
+      }
+      e.xmin = std::min(e.a.x, e.b.x), e.xmax = std::max(e.a.x, e.b.x);
+      e.ymin = std::min(e.a.y, e.b.y), e.ymax = std::max(e.a.y, e.b.y);
+      edges.push_back(e);
+    }
+  }
+  // Slab breaks: vertices, proper intersections between edges of different rails, taper start.
+  std::vector<double> xs{0.0, L};
+  for (const auto& e : edges) xs.push_back(std::clamp(e.a.x, 0.0, L));
+  if (tan_taper > 0 && xt > 0 && xt < L) xs.push_back(xt);
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    for (std::size_t j = i + 1; j < edges.size(); ++j) {
+      const Edge &e = edges[i], &f = edges[j];
+      if (e.rail == f.rail) continue;
+      if (e.xmax < f.xmin || f.xmax < e.xmin || e.ymax < f.ymin || f.ymax < e.ymin) continue;
+      const double rx = e.b.x - e.a.x, ry = e.b.y - e.a.y, sx = f.b.x - f.a.x, sy = f.b.y - f.a.y;
+      const double den = rx * sy - ry * sx;
+      if (std::abs(den) <= 1e-14 * (rx * rx + ry * ry + sx * sx + sy * sy)) continue;  // parallel
+      const double qx = f.a.x - e.a.x, qy = f.a.y - e.a.y;
+      const double t = (qx * sy - qy * sx) / den, u = (qx * ry - qy * rx) / den;
+      if (t > 0 && t < 1 && u > 0 && u < 1) xs.push_back(std::clamp(e.a.x + t * rx, 0.0, L));
+    }
+  std::sort(xs.begin(), xs.end());
+  breaks.clear();
+  for (double x : xs)
+    if (breaks.empty() || x - breaks.back() > xtol) breaks.push_back(x);
+  if (breaks.back() < L) breaks.back() = L;
+  if (breaks.size() < 2) breaks = {0.0, L};
+
+  // Candidate wall edges per slab (those whose reach overlaps the slab).
+  const std::size_t S = breaks.size() - 1;
+  std::vector<std::vector<std::uint32_t>> slab_walls(S);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const Edge& e = edges[i];
+    if (e.profile < 0) continue;
+    const double reach = std::max(e.reach_in, e.reach_out);
+    std::size_t s0 = slab_of(e.xmin - reach), s1 = slab_of(e.xmax + reach);
+    for (std::size_t s = s0; s <= s1; ++s) slab_walls[s].push_back(static_cast<std::uint32_t>(i));
+  }
+
+  traps.clear();
+  wall_refs.clear();
+  slab_begin.assign(1, 0);
+  struct Active {
+    double ya, yb, ym;
+    int rail;
+  };
+  std::vector<Active> act;
+  std::vector<int> inside(g.rails.size());
+  for (std::size_t s = 0; s < S; ++s) {
+    const double xa = breaks[s], xb = breaks[s + 1], xm = 0.5 * (xa + xb);
+    act.clear();
+    for (const auto& e : edges) {
+      if (!(e.xmin < xm && xm < e.xmax)) continue;
+      auto yat = [&](double x) { return std::clamp(e.a.y + (x - e.a.x) * (e.b.y - e.a.y) / (e.b.x - e.a.x), 0.0, W); };
+      act.push_back({yat(xa), yat(xb), yat(xm), e.rail});
+    }
+    std::sort(act.begin(), act.end(), [](const Active& u, const Active& v) { return u.ym < v.ym; });
+    std::fill(inside.begin(), inside.end(), 0);
+    double pa = 0.0, pb = 0.0;  // current bottom boundary
+    for (std::size_t k = 0; k <= act.size(); ++k) {
+      const double na = k < act.size() ? act[k].ya : W, nb = k < act.size() ? act[k].yb : W;
+      int owner = -1;
+      for (int r = static_cast<int>(inside.size()) - 1; r >= 0; --r)
+        if (inside[static_cast<std::size_t>(r)] & 1) {
+          owner = r;
+          break;
+        }
+      if ((na - pa) > 1e-14 * W || (nb - pb) > 1e-14 * W) {
+        Trap t{xa, xb, pa, pb, std::max(na, pa), std::max(nb, pb), owner};
+        t.wbeg = static_cast<std::uint32_t>(wall_refs.size());
+        const double tymin = std::min(t.ba, t.bb), tymax = std::max(t.ta, t.tb);
+        for (std::uint32_t ei : slab_walls[s]) {
+          const Edge& e = edges[ei];
+          double reach;
+          if (e.rail == owner) reach = e.reach_in;
+          else if (e.rail > owner) reach = e.reach_out;
+          else continue;
+          if (!(reach > 0)) continue;
+          if (e.xmax + reach < xa || e.xmin - reach > xb || e.ymax + reach < tymin || e.ymin - reach > tymax) continue;
+          wall_refs.push_back(ei);
+        }
+        t.wend = static_cast<std::uint32_t>(wall_refs.size());
+        traps.push_back(t);
+        pa = t.ta, pb = t.tb;
+      } else {
+        pa = std::max(pa, na), pb = std::max(pb, nb);
+      }
+      if (k < act.size()) inside[static_cast<std::size_t>(act[k].rail)] ^= 1;
+    }
+    slab_begin.push_back(static_cast<std::uint32_t>(traps.size()));
+  }
+}
+
+SurfaceModel::SurfaceModel(SliderGeometry geometry, SurfaceParams params) : impl_(std::make_unique<Impl>()) {
+  auto problems = geometry.validate();
+  auto pp = params.validate();
+  problems.insert(problems.end(), pp.begin(), pp.end());
+  if (!problems.empty()) {
+    std::string msg = "invalid slider geometry:";
+    for (auto& p : problems) msg += "\n  - " + p;
+    throw ConfigError(msg);
+  }
+  impl_->g = std::move(geometry);
+  impl_->p = params;
+  impl_->build();
+}
+SurfaceModel::~SurfaceModel() = default;
+SurfaceModel::SurfaceModel(SurfaceModel&&) noexcept = default;
+SurfaceModel& SurfaceModel::operator=(SurfaceModel&&) noexcept = default;
+
+const SliderGeometry& SurfaceModel::geometry() const { return impl_->g; }
+
+int SurfaceModel::owner(double x, double y) const {
+  return impl_->trap_at(impl_->slab_of(x), x, y).owner;
+}
+double SurfaceModel::recess(double x, double y) const {
+  return impl_->z_point(impl_->trap_at(impl_->slab_of(x), x, y), x, y);
+}
+double SurfaceModel::offset(double x, double y) const { return recess(x, y) + impl_->g.profile_offset(x, y); }
+double SurfaceModel::spacing(const Attitude& att, double x, double y) const {
+  const auto& g = impl_->g;
+  return att.hm + att.pitch * (g.length - x) + att.roll * (0.5 * g.width - y) + offset(x, y);
+}
+
+namespace {
+Rect clamp_rect(const Rect& r, const SliderGeometry& g) {
+  Rect c{std::max(r.x0, 0.0), std::min(r.x1, g.length), std::max(r.y0, 0.0), std::min(r.y1, g.width)};
+  if (!(c.x1 > c.x0) || !(c.y1 > c.y0))
+    throw ConfigError(fmt::format("cell [{:g}, {:g}] x [{:g}, {:g}] m has no area inside the slider", r.x0, r.x1, r.y0,
+                                  r.y1));
+  return c;
+}
+}  // namespace
+
+CellMoments SurfaceModel::cell_moments(const Rect& rect) const {
+  Rect r = clamp_rect(rect, impl_->g);
+  CellAcc acc{0.5 * (r.x0 + r.x1), 0.5 * (r.y0 + r.y1), 2.0 / (r.x1 - r.x0), 2.0 / (r.y1 - r.y0)};
+  impl_->integrate_rect(r, acc);
+  CellMoments m;
+  m.rect = r;
+  const double inv = 1.0 / r.area();
+  for (std::size_t i = 0; i < 20; ++i) m.m[i] = acc.s[i] * inv;
+  return m;
+}
+
+FaceMoments SurfaceModel::face_moments_x(double x, double y0, double y1) const {
+  const auto& g = impl_->g;
+  y0 = std::max(y0, 0.0), y1 = std::min(y1, g.width);
+  if (!(y1 > y0) || x < 0 || x > g.length)
+    throw ConfigError(fmt::format("face x = {:g} m, y in [{:g}, {:g}] m is not inside the slider", x, y0, y1));
+  const double d = 1e-10 * g.length;
+  FaceAcc acc{0.5 * (y0 + y1), 2.0 / (y1 - y0), false};
+  int sides = 0;
+  if (!impl_->on_break(x, 2 * d)) {
+    impl_->integrate_vertical(x, y0, y1, acc), ++sides;
+  } else {  // on a rail edge: the mean of the two one-sided limits
+    if (x - d >= 0) impl_->integrate_vertical(x - d, y0, y1, acc), ++sides;
+    if (x + d <= g.length) impl_->integrate_vertical(x + d, y0, y1, acc), ++sides;
+  }
+  FaceMoments m;
+  m.x0 = m.x1 = x, m.y0 = y0, m.y1 = y1;
+  for (std::size_t i = 0; i < 10; ++i) m.m[i] = acc.s[i] / (sides * (y1 - y0));
+  return m;
+}
+
+FaceMoments SurfaceModel::face_moments_y(double y, double x0, double x1) const {
+  const auto& g = impl_->g;
+  x0 = std::max(x0, 0.0), x1 = std::min(x1, g.length);
+  if (!(x1 > x0) || y < 0 || y > g.width)
+    throw ConfigError(fmt::format("face y = {:g} m, x in [{:g}, {:g}] m is not inside the slider", y, x0, x1));
+  const double d = 1e-10 * g.width;
+  FaceAcc acc{0.5 * (x0 + x1), 2.0 / (x1 - x0), true};
+  int sides = 0;
+  if (!impl_->on_boundary(y, x0, x1, 2 * d)) {
+    impl_->integrate_horizontal(y, x0, x1, acc), ++sides;
+  } else {  // on a rail edge: the mean of the two one-sided limits
+    if (y - d >= 0) impl_->integrate_horizontal(y - d, x0, x1, acc), ++sides;
+    if (y + d <= g.width) impl_->integrate_horizontal(y + d, x0, x1, acc), ++sides;
+  }
+  FaceMoments m;
+  m.y0 = m.y1 = y, m.x0 = x0, m.x1 = x1;
+  for (std::size_t i = 0; i < 10; ++i) m.m[i] = acc.s[i] / (sides * (x1 - x0));
+  return m;
+}
+
+double SurfaceModel::cell_average(const Rect& rect, const std::function<double(double, double, double)>& f) const {
+  Rect r = clamp_rect(rect, impl_->g);
+  FuncAcc acc{&f};
+  impl_->integrate_rect(r, acc);
+  return acc.sum / r.area();
+}
+
+std::vector<LevelArea> SurfaceModel::level_areas() const {
+  std::map<int, double> by_owner;
+  for (const auto& t : impl_->traps) by_owner[t.owner] += (t.xb - t.xa) * 0.5 * ((t.ta - t.ba) + (t.tb - t.bb));
+  std::vector<LevelArea> out;
+  std::map<double, double> steps;
+  for (auto [owner, area] : by_owner) {
+    if (owner < 0) {
+      out.push_back({"base", impl_->g.base_recess, area});
+    } else {
+      const auto& r = impl_->g.rails[static_cast<std::size_t>(owner)];
+      if (r.kind == RailKind::Step) steps[r.recess[0]] += area;
+      else out.push_back({fmt::format("rail {} (ramp)", owner + 1), r.recess[0], area});
+    }
+  }
+  for (auto [z, area] : steps) out.push_back({fmt::format("recess {:.4e} m", z), z, area});
+  std::sort(out.begin(), out.end(), [](const LevelArea& a, const LevelArea& b) { return a.recess < b.recess; });
+  return out;
+}
+
+std::size_t SurfaceModel::piece_count() const { return impl_->traps.size(); }
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,291 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+
+#include "hdi/airbearing/geometry_grid.hpp"
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/airbearing/surface.hpp"
+#include "hdi/core/error.hpp"
+#include "test_util.hpp"
+
+using namespace hdi::airbearing;
+using hdi::test::bare_slider;
+using hdi::test::rect_rail;
+constexpr double mm = 1e-3;
+
+namespace {
+// Integral of g over the whole slider as the sum over the dual cells of a grid.
+double grid_integral(const SurfaceModel& s, const hdi::core::Grid2D& grid) {
+  auto gg = build_grid_geometry(s, grid);
+  double sum = 0;
+  for (const auto& c : gg.cells) sum += c.rect.area() * c.mean_g(1);
+  return sum;
+}
+hdi::core::Grid2D uniform(const SliderGeometry& g, std::size_t nx, std::size_t ny) {
+  return {hdi::core::make_uniform_grid(0, g.length, nx), hdi::core::make_uniform_grid(0, g.width, ny)};
+}
+}  // namespace
+
+TEST_CASE("cell moments of a rectangular step rail are the exact covered fraction", "[airbearing][surface]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 1e-6);
+  g.rails.push_back(rect_rail(0.2 * mm, 0.3 * mm, 0.6 * mm, 0.7 * mm, 0.0));
+  SurfaceModel s(g);
+  // The cell [0.1, 0.3] x [0.2, 0.4] mm has its upper-right quarter on the rail.
+  auto m = s.cell_moments({0.1 * mm, 0.3 * mm, 0.2 * mm, 0.4 * mm});
+  CHECK(m.mean_g(0) == Approx(1.0).epsilon(1e-14));
+  CHECK(m.mean_g(1) == Approx(0.75e-6).epsilon(1e-13));
+  CHECK(m.mean_g(2) == Approx(0.75e-12).epsilon(1e-13));
+  CHECK(m.mean_g(3) == Approx(0.75e-18).epsilon(1e-13));
+  // first moments over the three uncovered quadrants: means -1/2, -1/2, +1/2 of xi, each on a quarter
+  CHECK(m(1, 0, 1) == Approx(-0.125e-6).epsilon(1e-12));
+  CHECK(m(0, 1, 1) == Approx(-0.125e-6).epsilon(1e-12));
+  // xi eta has quadrant means +1/4, -1/4, -1/4 on the uncovered quadrants
+  CHECK(m(1, 1, 1) == Approx(0.25 * (0.25 - 0.25 - 0.25) * 1e-6).epsilon(1e-12));
+  CHECK(s.owner(0.25 * mm, 0.35 * mm) == 0);
+  CHECK(s.owner(0.15 * mm, 0.35 * mm) == -1);
+}
+
+TEST_CASE("cell moments of a triangular rail are the exact covered fraction", "[airbearing][surface]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 2e-6);
+  Rail t;
+  t.vertices = {{0.2 * mm, 0.2 * mm}, {0.8 * mm, 0.2 * mm}, {0.2 * mm, 0.8 * mm}};
+  t.wall = {0, 0, 0};
+  t.recess = {0.5e-6, 0, 0};
+  g.rails.push_back(t);
+  SurfaceModel s(g);
+  // The cell [0.5, 0.7] x [0.3, 0.5] mm is cut by the hypotenuse x + y = 1 mm along its diagonal: half covered.
+  auto m = s.cell_moments({0.5 * mm, 0.7 * mm, 0.3 * mm, 0.5 * mm});
+  CHECK(m.mean_g(1) == Approx(0.5 * 2e-6 + 0.5 * 0.5e-6).epsilon(1e-13));
+  CHECK(m.mean_g(2) == Approx(0.5 * 4e-12 + 0.5 * 0.25e-12).epsilon(1e-13));
+  // a cell cut by the hypotenuse at an arbitrary offset: covered area by hand
+  // [0.55, 0.65] x [0.25, 0.45]: below x + y = 1: x in [0.55, 0.65] -> y < 1 - x in [0.35, 0.45]
+  // covered = integral over x of (1 - x - 0.25) = 0.1 * (0.75 - 0.6) = 0.015 mm^2 of 0.02 mm^2
+  auto n = s.cell_moments({0.55 * mm, 0.65 * mm, 0.25 * mm, 0.45 * mm});
+  CHECK(n.mean_g(1) == Approx(0.75 * 0.5e-6 + 0.25 * 2e-6).epsilon(1e-12));
+}
+
+TEST_CASE("where rails overlap the later rail's surface is the one seen", "[airbearing][surface]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 1e-6);
+  g.rails.push_back(rect_rail(0.1 * mm, 0.1 * mm, 0.6 * mm, 0.6 * mm, 0.2e-6));
+  g.rails.push_back(rect_rail(0.4 * mm, 0.4 * mm, 0.9 * mm, 0.9 * mm, 0.0));
+  SurfaceModel s(g);
+  CHECK(s.owner(0.5 * mm, 0.5 * mm) == 1);
+  CHECK(s.recess(0.5 * mm, 0.5 * mm) == 0.0);
+  CHECK(s.recess(0.2 * mm, 0.2 * mm) == Approx(0.2e-6));
+  auto m = s.cell_moments({0.3 * mm, 0.5 * mm, 0.3 * mm, 0.5 * mm});  // 3/4 rail 1, 1/4 rail 2
+  CHECK(m.mean_g(1) == Approx(0.75 * 0.2e-6).epsilon(1e-13));
+  // visible areas: rail 2 0.25 mm^2, rail 1 0.25 - 0.04, base the rest
+  double a_base = 0, a0 = 0, a02 = 0;
+  for (const auto& l : s.level_areas()) {
+    if (l.label == "base") a_base = l.area;
+    else if (l.recess == 0.0) a0 = l.area;
+    else a02 = l.area;
+  }
+  CHECK(a0 == Approx(0.25e-6).epsilon(1e-13));
+  CHECK(a02 == Approx(0.21e-6).epsilon(1e-13));
+  CHECK(a_base == Approx(1e-6 - 0.46e-6).epsilon(1e-13));
+}
+
+TEST_CASE("a ramp rail is the plane through its three anchors, integrated exactly", "[airbearing][surface]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 3e-6);
+  Rail r;
+  r.kind = RailKind::Ramp;
+  r.vertices = {{0.0, 0.0}, {0.4 * mm, 0.0}, {0.4 * mm, 1.0 * mm}, {0.0, 1.0 * mm}};
+  r.wall.assign(4, 0);
+  r.recess = {2e-6, 0.0, 0.0};  // recess 2 um at the leading edge falling to 0 at x = 0.4 mm
+  g.rails.push_back(r);
+  SurfaceModel s(g);
+  CHECK(s.recess(0.1 * mm, 0.7 * mm) == Approx(1.5e-6).epsilon(1e-12));
+  // mean of z = 2e-6 (1 - x / 0.4 mm) over [0, 0.2] x [0, 1] mm is z at x = 0.1 mm; mean of z^2 and z^3 by hand
+  auto m = s.cell_moments({0.0, 0.2 * mm, 0.0, 1.0 * mm});
+  CHECK(m.mean_g(1) == Approx(1.5e-6).epsilon(1e-12));
+  // z = 2e-6 (1 - u/2), u in [0, 1]: mean z^2 = 4e-12 * (1 - 1/2 + 1/12) = 4e-12 * 7/12
+  CHECK(m.mean_g(2) == Approx(4e-12 * 7.0 / 12.0).epsilon(1e-12));
+  // mean z^3 = 8e-18 * integral (1 - u/2)^3 du = 8e-18 * (1 - 1/16) / 2 = 8e-18 * 15 / 32
+  CHECK(m.mean_g(3) == Approx(8e-18 * 15.0 / 32.0).epsilon(1e-12));
+}
+
+TEST_CASE("crown camber and twist moments match their closed forms", "[airbearing][surface]") {
+  auto g = bare_slider(0.85 * mm, 0.7 * mm, 0.0);
+  SECTION("crown") {
+    g.crown = 15e-9;
+    SurfaceModel s(g);
+    auto m = s.cell_moments({0, g.length, 0, g.width});
+    // g = -4 C u (1 - u): means -2C/3, 16 C^2 B(3,3) = 16 C^2 / 30, -64 C^3 B(4,4) = -64 C^3 / 140
+    CHECK(m.mean_g(1) == Approx(-2.0 * 15e-9 / 3).epsilon(1e-13));
+    CHECK(m.mean_g(2) == Approx(16.0 * 225e-18 / 30).epsilon(1e-13));
+    CHECK(m.mean_g(3) == Approx(-64.0 * 3375e-27 / 140).epsilon(1e-13));
+  }
+  SECTION("camber") {
+    g.camber = 5e-9;
+    SurfaceModel s(g);
+    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) == Approx(-2.0 * 5e-9 / 3).epsilon(1e-13));
+    CHECK(s.offset(0.3 * mm, 0.35 * mm) == Approx(-5e-9).epsilon(1e-13));
+  }
+  SECTION("twist") {
+    g.twist = 4e-9;
+    SurfaceModel s(g);
+    auto m = s.cell_moments({0, g.length, 0, g.width});
+    CHECK(m.mean_g(1) == Approx(0.0).margin(1e-24));
+    CHECK(m.mean_g(2) == Approx(16 * 16e-18 / 144).epsilon(1e-13));  // 16 T^2 (1/12)^2
+    CHECK(s.offset(0, 0) == Approx(4e-9));                       // inner leading edge recessed by T
+    CHECK(s.offset(g.length, 0) == Approx(-4e-9));               // inner trailing edge raised
+  }
+}
+
+TEST_CASE("the taper integral matches its closed form", "[airbearing][surface]") {
+  auto g = bare_slider(1 * mm, 0.8 * mm, 0.5e-6);
+  g.taper_length = 0.2 * mm;
+  g.taper_angle = 0.01;
+  SurfaceModel s(g);
+  const double t = std::tan(0.01), xs = g.taper_length - g.base_recess / t;  // taper deeper than base for x < xs
+  const double expected = g.width * (g.base_recess * g.length + t * (g.taper_length * xs - xs * xs / 2) -
+                                     g.base_recess * xs);
+  CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-12));
+  CHECK(grid_integral(s, uniform(g, 17, 9)) == Approx(expected).epsilon(1e-12));
+  CHECK(s.recess(0.0, 0.1 * mm) == Approx(0.2 * mm * t));
+}
+
+TEST_CASE("the recess integral of step rails is grid independent and equals the polygon areas",
+          "[airbearing][surface]") {
+  auto g = bare_slider(1.2 * mm, 1 * mm, 1.5e-6);
+  g.rails.push_back(rect_rail(0.1 * mm, 0.1 * mm, 0.5 * mm, 0.3 * mm, 0.0));
+  Rail tri, pent;
+  tri.vertices = {{0.6 * mm, 0.1 * mm}, {1.1 * mm, 0.2 * mm}, {0.7 * mm, 0.45 * mm}};
+  tri.wall = {0, 0, 0};
+  tri.recess = {0.1e-6, 0, 0};
+  pent.vertices = {{0.2 * mm, 0.5 * mm}, {0.9 * mm, 0.55 * mm}, {1.0 * mm, 0.8 * mm}, {0.6 * mm, 0.95 * mm},
+                   {0.15 * mm, 0.8 * mm}};
+  pent.wall.assign(5, 0);
+  pent.recess = {0.02e-6, 0, 0};
+  g.rails.push_back(tri);
+  g.rails.push_back(pent);
+  SurfaceModel s(g);
+  double expected = g.base_recess * g.length * g.width;
+  for (const auto& r : g.rails) expected += (r.recess[0] - g.base_recess) * std::abs(signed_area(r.vertices));
+  CHECK(grid_integral(s, uniform(g, 9, 7)) == Approx(expected).epsilon(1e-13));
+  CHECK(grid_integral(s, uniform(g, 65, 33)) == Approx(expected).epsilon(1e-13));
+  hdi::core::Grid2D stretched{hdi::core::make_geometric_series_grid(0, g.length, {40, {0.9 * mm}, {30}, {1.05, 0.9}}),
+                              hdi::core::make_geometric_series_grid(0, g.width, {23, {}, {}, {1.1}})};
+  CHECK(grid_integral(s, stretched) == Approx(expected).epsilon(1e-13));
+}
+
+TEST_CASE("tfc3's overlapping rails integrate the same on every grid and agree with brute-force sampling",
+          "[airbearing][surface][tfc3]") {
+  auto g = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  for (auto& r : g.rails) std::fill(r.wall.begin(), r.wall.end(), 0);  // step rails only
+  g.crown = g.camber = g.twist = 0;
+  SurfaceModel s(g);
+  const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
+  CHECK(grid_integral(s, uniform(g, 33, 29)) == Approx(whole).epsilon(1e-12));
+  CHECK(grid_integral(s, uniform(g, 193, 193)) == Approx(whole).epsilon(1e-12));
+  // Independent estimate: midpoint sampling with the painter's rule applied through plain point-in-polygon tests.
+  const int n = 1200;
+  double sum = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      Point2 p{(i + 0.5) * g.length / n, (j + 0.5) * g.width / n};
+      double z = g.base_recess;
+      for (const auto& r : g.rails)
+        if (contains(r.vertices, p)) z = r.recess[0];
+      sum += z;
+    }
+  const double sampled = sum / (double(n) * n) * g.length * g.width;
+  CHECK(sampled == Approx(whole).epsilon(2e-3));  // midpoint sampling of steps errs by O(h) ~ 1e-3
+}
+
+TEST_CASE("straight and cornered wall profiles integrate to their closed form", "[airbearing][surface][walls]") {
+  const double R = 1e-6, w = 20e-6, side = 0.4 * mm;
+  auto g = bare_slider(1 * mm, 1 * mm, R);
+  SurfaceParams tight;  // reference accuracy: the closed form is checked to 1e-7
+  tight.wall_tolerance = 1e-9;
+  tight.wall_max_depth = 8;
+  SECTION("a wall outside the edge: linear from the rail top to the base over w") {
+    g.wall_profiles.push_back({{0.0, w}, {0.0, R}});
+    g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
+    SurfaceModel s(g, tight);
+    INFO(std::setprecision(17) << s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width);
+    // deficit against the base: R w / 2 per unit edge length, pi R w^2 / 12 per (rounded) convex corner
+    const double expected = R * (1 * mm * 1 * mm - side * side) - 4 * side * R * w / 2 - 4 * std::numbers::pi * R * w * w / 12;
+    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-7));
+    CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(expected).epsilon(1e-7));
+    CHECK(s.recess(0.7 * mm + w / 2, 0.5 * mm) == Approx(R / 2).epsilon(1e-12));
+  }
+  SECTION("a wall straddling the edge: half inside the rail, half outside") {
+    g.wall_profiles.push_back({{-w / 2, w / 2}, {0.0, R}});
+    g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
+    SurfaceModel s(g, tight);
+    INFO(std::setprecision(17) << grid_integral(s, uniform(g, 29, 31)));
+    // straight parts cancel (+R w/8 inside, -R w/8 outside); corners: -R w^2/24 inside, -pi R w^2/96 outside
+    const double expected = R * (1 * mm * 1 * mm - side * side) - 4 * R * w * w / 24 - 4 * std::numbers::pi * R * w * w / 96;
+    CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(expected).epsilon(1e-7));
+    CHECK(s.recess(0.7 * mm - w / 4, 0.5 * mm) == Approx(R / 4).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("wall quadrature converges as its tolerance tightens", "[airbearing][surface][walls]") {
+  auto g = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  Rect cell{0.70 * mm, 0.705 * mm, 0.40 * mm, 0.405 * mm};  // near the wall-profiled centre pad edges
+  std::vector<double> values;
+  for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    SurfaceParams p;
+    p.wall_tolerance = tol;
+    p.wall_max_depth = 10;
+    values.push_back(SurfaceModel(g, p).cell_moments(cell).mean_g(1));
+  }
+  const double ref = values.back();
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) {
+    double err = std::abs(values[i] - ref), next = std::abs(values[i + 1] - ref);
+    CHECK(err <= 1e-4 * 1.6e-6 * std::pow(1e-2, double(i)) + 1e-22);
+    CHECK(next <= err + 1e-22);
+  }
+}
+
+TEST_CASE("face moments are exact along steps and average the two sides on an edge", "[airbearing][surface][faces]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 1e-6);
+  g.rails.push_back(rect_rail(0.2 * mm, 0.3 * mm, 0.6 * mm, 0.7 * mm, 0.0));
+  SurfaceModel s(g);
+  CHECK(s.face_moments_x(0.4 * mm, 0.2 * mm, 0.5 * mm).mean_g(1) == Approx(1e-6 / 3).epsilon(1e-12));
+  CHECK(s.face_moments_x(0.2 * mm, 0.2 * mm, 0.5 * mm).mean_g(1) == Approx(2e-6 / 3).epsilon(1e-9));
+  CHECK(s.face_moments_y(0.35 * mm, 0.1 * mm, 0.3 * mm).mean_g(1) == Approx(0.5e-6).epsilon(1e-12));
+  CHECK(s.face_moments_y(0.3 * mm, 0.1 * mm, 0.3 * mm).mean_g(1) == Approx(0.75e-6).epsilon(1e-9));
+  // first moment along the face: uncovered half at tau < 0 -> mean tau g = -1/4 base
+  CHECK(s.face_moments_y(0.35 * mm, 0.1 * mm, 0.3 * mm)(1, 1) == Approx(-0.25e-6).epsilon(1e-12));
+}
+
+TEST_CASE("mean powers of the spacing from moments equal direct quadrature and the flat closed form",
+          "[airbearing][surface]") {
+  auto g = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  SurfaceModel s(g);
+  Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  Rect cell{0.82 * mm, 0.83 * mm, 0.30 * mm, 0.31 * mm};
+  auto m = s.cell_moments(cell);
+  for (int n = 1; n <= 3; ++n) {
+    double direct = s.cell_average(cell, [&](double x, double y, double gv) {
+      return std::pow(att.hm + att.pitch * (g.length - x) + att.roll * (g.width / 2 - y) + gv, n);
+    });
+    CHECK(m.mean_h(n, att, g.length, g.width) == Approx(direct).epsilon(1e-10));
+  }
+  // A flat slider: mean h^2 = h_c^2 + (pitch a)^2 / 3 + (roll b)^2 / 3 on a cell of half sizes a, b.
+  auto flat = bare_slider(1 * mm, 1 * mm, 0.0);
+  SurfaceModel f(flat);
+  Rect c{0.2 * mm, 0.4 * mm, 0.1 * mm, 0.2 * mm};
+  Attitude a2{10e-9, 100e-6, 20e-6};
+  const double hc = 10e-9 + 100e-6 * (1 * mm - 0.3 * mm) + 20e-6 * (0.5 * mm - 0.15 * mm);
+  const double expected = hc * hc + std::pow(100e-6 * 0.1 * mm, 2) / 3 + std::pow(20e-6 * 0.05 * mm, 2) / 3;
+  CHECK(f.cell_moments(c).mean_h(2, a2, 1 * mm, 1 * mm) == Approx(expected).epsilon(1e-13));
+  CHECK(f.spacing(a2, 1 * mm, 0.5 * mm) == Approx(10e-9).epsilon(1e-14));  // hm at the trailing-edge centre
+}
+
+TEST_CASE("invalid geometry is refused with every problem listed", "[airbearing][surface][errors]") {
+  auto g = bare_slider(1 * mm, 1 * mm, 1e-6);
+  g.rails.push_back(rect_rail(0.2 * mm, 0.3 * mm, 1.6 * mm, 0.7 * mm, 0.0, 3));
+  Rail bow;
+  bow.vertices = {{0.1 * mm, 0.1 * mm}, {0.3 * mm, 0.3 * mm}, {0.3 * mm, 0.1 * mm}, {0.1 * mm, 0.3 * mm}};
+  bow.wall.assign(4, 0);
+  g.rails.push_back(bow);
+  auto problems = g.validate();
+  CHECK(problems.size() >= 3);  // outside, wall index, self-intersection
+  CHECK_THROWS_AS(SurfaceModel(g), hdi::ConfigError);
+}

@@ -1,0 +1,67 @@
+#include <catch2/catch.hpp>
+
+#include "hdi/core/error.hpp"
+#include "hdi/core/text_reader.hpp"
+
+using hdi::InputError;
+using hdi::core::TextReader;
+
+TEST_CASE("a record continues onto the next lines and discards the rest of its last line", "[core][reader]") {
+  TextReader r("t.dat", "1 2\n\n3 4 5\n6\n");
+  auto v = r.read_reals({"a", "b", "c"});
+  REQUIRE(v == std::vector<double>{1, 2, 3});
+  CHECK(r.line_number() == 3);
+  CHECK(r.read_real("d") == 6);  // 4 and 5 were discarded with the rest of line 3
+  CHECK(r.at_end());
+}
+
+TEST_CASE("Fortran real forms are accepted", "[core][reader]") {
+  double v = 0;
+  CHECK((TextReader::parse_real("1.5D-3", v) && v == 1.5e-3));
+  CHECK((TextReader::parse_real("1.", v) && v == 1.0));
+  CHECK((TextReader::parse_real(".5", v) && v == 0.5));
+  CHECK((TextReader::parse_real("+2.0E+000", v) && v == 2.0));
+  CHECK((TextReader::parse_real("-3.2900E-005", v) && v == -3.29e-5));
+  CHECK_FALSE(TextReader::parse_real("nan", v));
+  CHECK_FALSE(TextReader::parse_real("1e999", v));
+  CHECK_FALSE(TextReader::parse_real("3.29OOE-005", v));
+  CHECK_FALSE(TextReader::parse_real("", v));
+  long i = 0;
+  CHECK((TextReader::parse_int("+12", i) && i == 12));
+  CHECK_FALSE(TextReader::parse_int("1.0", i));
+}
+
+TEST_CASE("errors name the file the line and the field", "[core][reader]") {
+  TextReader r("run.dat", "header \xB5NM\n1.0 x2\n");
+  r.read_line("header");  // Latin-1 bytes in a text line are fine
+  try {
+    r.read_reals({"p0", "al"});
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(e.file() == "run.dat");
+    CHECK(e.line() == 2);
+    CHECK(e.field() == "al");
+    CHECK(std::string(e.what()) == "run.dat:2: field 'al': expected a finite real number, found 'x2'");
+  }
+}
+
+TEST_CASE("end of file in a record is an error naming the missing field", "[core][reader]") {
+  TextReader r("rail.dat", "1 2\n");
+  try {
+    r.read_ints({"n", "m", "k"});
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "k");
+    CHECK(std::string(e.what()).find("unexpected end of file") != std::string::npos);
+  }
+}
+
+TEST_CASE("a missing file is an InputError naming it", "[core][reader]") {
+  CHECK_THROWS_AS(TextReader::from_file("/nonexistent/rail.dat"), InputError);
+}
+
+TEST_CASE("CRLF line ends and commas separate values", "[core][reader]") {
+  TextReader r("w.dat", "1,2\r\n3\r\n");
+  CHECK(r.read_reals({"a", "b"}) == std::vector<double>{1, 2});
+  CHECK(r.read_real("c") == 3);
+}

@@ -1,0 +1,4 @@
+hdi_add_library(simulation
+  SOURCES src/geometry_job.cpp
+  PUBLIC_DEPS hdi::core hdi::airbearing hdi::disk hdi::contact hdi::suspension
+  PRIVATE_DEPS fmt::fmt)

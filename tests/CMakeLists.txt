@@ -1,0 +1,55 @@
+add_library(hdi_catch_main STATIC catch_main.cpp)
+target_link_libraries(hdi_catch_main PUBLIC Catch2::Catch2)
+
+hdi_add_catch_test(test_core PREFIX "core: "
+  SOURCES ${PROJECT_SOURCE_DIR}/libcore/tests/test_text_reader.cpp ${PROJECT_SOURCE_DIR}/libcore/tests/test_grid.cpp
+  LIBS hdi::core fmt::fmt)
+hdi_add_catch_test(test_airbearing_geometry PREFIX "geometry: "
+  SOURCES ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_rail_file.cpp
+          ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_surface.cpp
+          ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_mutation.cpp
+  LIBS hdi::airbearing fmt::fmt)
+
+# The command-line tool on the bundled example.
+if(TARGET hdi)
+  add_test(NAME "app: hdi geometry on the tfc3 example"
+           COMMAND hdi geometry ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat --out ${CMAKE_CURRENT_BINARY_DIR}/app_tfc3)
+  set_tests_properties("app: hdi geometry on the tfc3 example" PROPERTIES
+    PASS_REGULAR_EXPRESSION "rails             8 \\(8 step, 0 ramp\\).*wall profiles     4.*points of interest 4")
+  add_test(NAME "app: hdi geometry names file and line of a bad rail.dat"
+           COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_rail.cmake)
+endif()
+if(TARGET example_geometry_summary)
+  add_test(NAME "example: geometry_summary on tfc3"
+           COMMAND example_geometry_summary ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
+endif()
+
+# Packaging: install, then build consumers with find_package and with add_subdirectory.
+add_test(NAME "packaging: install"
+         COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${CMAKE_CURRENT_BINARY_DIR}/pkg_prefix)
+set_tests_properties("packaging: install" PROPERTIES FIXTURES_SETUP hdi_installed)
+add_test(NAME "packaging: find_package consumer builds and runs"
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/packaging/find_package
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/pkg_prefix
+                 -DCMAKE_BUILD_TYPE=Release
+                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
+set_tests_properties("packaging: find_package consumer builds and runs" PROPERTIES FIXTURES_REQUIRED hdi_installed)
+add_test(NAME "packaging: add_subdirectory consumer builds and runs"
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/packaging/add_subdirectory
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DHDISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release
+                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
+set_tests_properties("packaging: add_subdirectory consumer builds and runs" PROPERTIES TIMEOUT 900)
+
+# Layering: with only hdi::airbearing's include path, its own header compiles and a sibling's does not.
+set(hdi_ab_inc "-I$<JOIN:$<TARGET_PROPERTY:hdi_airbearing,INTERFACE_INCLUDE_DIRECTORIES>,$<SEMICOLON>-I>")
+add_test(NAME "layering: a library's own header compiles with its include path"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only ${hdi_ab_inc}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/own_include.cpp COMMAND_EXPAND_LISTS)
+add_test(NAME "layering: a sibling library's header does not compile without the dependency"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only ${hdi_ab_inc}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/sibling_include.cpp COMMAND_EXPAND_LISTS)
+set_tests_properties("layering: a sibling library's header does not compile without the dependency" PROPERTIES
+  PASS_REGULAR_EXPRESSION "hdi/disk/version.hpp: No such file or directory")

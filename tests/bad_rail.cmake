@@ -1,0 +1,11 @@
+# Runs hdi geometry on a corrupted rail.dat and checks for a clean error naming the file and the line.
+file(READ ${SRC} text)
+string(REPLACE "8.3790E-004      3.2900E-005      3" "8.3790E-004      3.29OOE-005      3" text "${text}")
+file(WRITE ${WORK}/bad_rail.dat "${text}")
+execute_process(COMMAND ${HDI} geometry ${WORK}/bad_rail.dat --no-files RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 1)
+  message(FATAL_ERROR "expected exit code 1, got ${rc}: ${err}")
+endif()
+if(NOT err MATCHES "bad_rail.dat:12: field 'rail 1 point 7 y': expected a finite real number, found '3.29OOE-005'")
+  message(FATAL_ERROR "unexpected message: ${err}")
+endif()

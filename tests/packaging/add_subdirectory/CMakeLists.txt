@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(hdisim_add_subdirectory_consumer LANGUAGES CXX)
+add_subdirectory(${HDISIM_SOURCE_DIR} hdisim)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE hdi::airbearing)

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Builds hdisim (Release) and runs the main job on the bundled tfc3 example; outputs go to out/tfc3.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)"
+./build/release/apps/hdi geometry examples/tfc3/rail.dat --out out/tfc3
