@@ -1,14 +1,12 @@
 add_library(hdi_catch_main STATIC catch_main.cpp)
 target_link_libraries(hdi_catch_main PUBLIC Catch2::Catch2)
 
-hdi_add_catch_test(test_core PREFIX "core: "
-  SOURCES ${PROJECT_SOURCE_DIR}/libcore/tests/test_text_reader.cpp ${PROJECT_SOURCE_DIR}/libcore/tests/test_grid.cpp
-  LIBS hdi::core fmt::fmt)
-hdi_add_catch_test(test_airbearing_geometry PREFIX "geometry: "
-  SOURCES ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_rail_file.cpp
-          ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_surface.cpp
-          ${PROJECT_SOURCE_DIR}/libairbearing/tests/test_mutation.cpp
-  LIBS hdi::airbearing fmt::fmt)
+# Unit tests live beside each library: lib<name>/tests/CMakeLists.txt registers them.
+foreach(lib core airbearing disk contact suspension simulation)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/lib${lib}/tests/CMakeLists.txt)
+    add_subdirectory(${PROJECT_SOURCE_DIR}/lib${lib}/tests ${CMAKE_CURRENT_BINARY_DIR}/lib${lib})
+  endif()
+endforeach()
 
 # The command-line tool on the bundled example.
 if(TARGET hdi)

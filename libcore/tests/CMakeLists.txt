@@ -1,0 +1,3 @@
+hdi_add_catch_test(test_core PREFIX "core: "
+  SOURCES test_text_reader.cpp test_grid.cpp
+  LIBS hdi::core fmt::fmt)
