@@ -20,4 +20,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hdisimConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/hdisimConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/hdisimConfig.cmake ${PROJECT_BINARY_DIR}/hdisimConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparseUmfpack.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hdisim)

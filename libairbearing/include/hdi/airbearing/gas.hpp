@@ -1,0 +1,59 @@
+#pragma once
+/// \file Gas properties and Poiseuille flow factors of the generalized Reynolds equation (physics.md).
+///
+/// Q(D) multiplies the continuum Poiseuille flow P H^3; D is the local inverse Knudsen number
+/// D = (sqrt(pi)/2) p h / (pa lambda_a) = D0 P H with D0 = (sqrt(pi)/2) hm / lambda_a.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hdi::airbearing {
+
+/// Ambient gas: pressure, mean free path and viscosity.
+struct GasParams {
+  double pressure = 1.0135e5;          ///< ambient pressure pa [Pa] (CML default)
+  double mean_free_path = 63.5e-9;     ///< mean free path at ambient pressure [m] (CML default)
+  double viscosity = 1.806e-5;         ///< dynamic viscosity [Pa s] (CML default)
+  std::vector<std::string> validate() const;
+};
+
+/// Standard air at 25 C as the CML codes use it with use_standard_air: 101325 Pa, 68.63 nm, 1.8372e-5 Pa s.
+GasParams standard_air_25c();
+/// 1976 standard atmosphere (troposphere, altitude <= 11 km): p, lambda proportional to T/p, Sutherland viscosity.
+/// The mean free path scales from `sea_level` (lambda at 288.15 K and 101325 Pa).
+GasParams standard_atmosphere(double altitude, double sea_level_mean_free_path = 65.0e-9);
+
+/// Slip / rarefaction models for Q.
+enum class FlowModel {
+  Continuum,         ///< Q = 1
+  FirstOrderSlip,    ///< Q = 1 + 6 a Kn (a: accommodation-corrected coefficient, 1 for full accommodation)
+  SecondOrderSlip,   ///< Q = 1 + 6 Kn + 6 Kn^2 (Hsia-Domoto)
+  FukuiKaneko,       ///< linearized Boltzmann, closed form evaluated accurately (default for rarefied runs)
+  FukuiKanekoTable,  ///< the reference's tabulation of the closed form with linear interpolation
+  Polynomial         ///< Q = sum c_k Kn^k from user coefficients
+};
+const char* to_string(FlowModel m);
+FlowModel flow_model_from_string(const std::string& name);
+
+/// Fukui-Kaneko Poiseuille flow rate Qp(D) from the closed form with the Abramowitz functions (physics.md).
+double fukui_kaneko_qp_exact(double D);
+
+/// Evaluates Q(D) and dQ/dD for one model. Construction is cheap except for the FK models, which build their
+/// tables once per process.
+class FlowFactor {
+ public:
+  explicit FlowFactor(FlowModel model = FlowModel::Continuum, std::vector<double> polynomial = {},
+                      double slip_coefficient = 1.0);
+  FlowModel model() const { return model_; }
+  /// Q at inverse Knudsen number D > 0.
+  double q(double D) const;
+  /// Q and its derivative dQ/dD.
+  void q_and_derivative(double D, double& q, double& dq) const;
+
+ private:
+  FlowModel model_;
+  std::vector<double> poly_;
+  double slip_ = 1.0;
+};
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,151 @@
+#pragma once
+/// \file The generalized compressible Reynolds equation (physics.md), finite volumes on a node-centred tensor grid:
+///     div(Q P H^3 grad P) = div(Lambda P H) + sigma d(PH)/dT
+/// in normalized form: P = p/pa, H = h/hm, X = x/L, Y = y/L, Lambda = 6 mu U L / (pa hm^2) (a vector field, the
+/// disk velocity varies over the slider), sigma = 12 mu omega L^2 / (pa hm^2), T = omega t.
+/// The Poiseuille term is the diffusion, the Couette term the convection of a convection-diffusion problem in P;
+/// faces use Patankar's A(|Pe|) weighting (power law by default). The time term is backward Euler or BDF2 on PH.
+/// Two solvers work on the same discrete equations: FAS multigrid with alternating Newton line relaxation, and
+/// Newton with a sparse direct factorization (UMFPACK), the robust fallback and the cross-check.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hdi/airbearing/gas.hpp"
+#include "hdi/core/field.hpp"
+#include "hdi/core/grid.hpp"
+
+namespace hdi::airbearing {
+
+/// Weighting of the Couette (convection) term at a face: A(|Pe|) of Patankar (1980), table 5.2.
+enum class ConvectionScheme { PowerLaw, Upwind, Hybrid, Central, Exponential };
+const char* to_string(ConvectionScheme s);
+ConvectionScheme convection_scheme_from_string(const std::string& name);
+
+/// Time discretization of sigma d(PH)/dT.
+enum class TimeScheme { BackwardEuler, Bdf2 };
+
+/// Condition on one side of the bearing: ambient pressure (P = 1) or symmetry (no flow through the side).
+enum class BoundaryKind { Ambient, Symmetry };
+
+/// Normalized film data on a node-centred grid. Control volume of node (i, j) spans the dual edges; the east face
+/// of node (i, j) (i < nx-1) lies between nodes (i, j) and (i+1, j); the north face (j < ny-1) between (i, j) and
+/// (i, j+1).
+struct FilmField {
+  std::vector<double> cell;     ///< control-volume mean of H, index i + nx j
+  std::vector<double> east_h;   ///< face mean of H on east faces, index i + (nx-1) j (Couette flux)
+  std::vector<double> east_h3;  ///< face conductance H^3 on east faces (Poiseuille flux)
+  std::vector<double> north_h;  ///< face mean of H on north faces, index i + nx j
+  std::vector<double> north_h3; ///< face conductance H^3 on north faces
+};
+
+/// Film data from a nodal H field supplied by the caller: cell values are the nodal ones, face H the mean of the
+/// two nodes, face H^3 the harmonic mean of the nodal H^3 (flux continuity across a coefficient jump).
+FilmField film_from_nodes(const core::Grid2D& grid, const core::Field2D& H);
+
+/// One steady or transient Reynolds problem on one grid, all in normalized units.
+struct ReynoldsProblem {
+  core::Grid2D grid;                  ///< node coordinates X = x/L, Y = y/L
+  FilmField film;                     ///< H = h/hm at the new time level
+  std::vector<double> lambda_x;       ///< Lambda_x on east faces (index as FilmField::east_h)
+  std::vector<double> lambda_y;       ///< Lambda_y on north faces (index as FilmField::north_h)
+  FlowFactor flow;                    ///< Q(D)
+  double D0 = 1.0;                    ///< inverse Knudsen number at P = H = 1: (sqrt(pi)/2) hm / lambda
+  ConvectionScheme scheme = ConvectionScheme::PowerLaw;
+  BoundaryKind west = BoundaryKind::Ambient, east = BoundaryKind::Ambient;    ///< X = X0 and X = X1 sides
+  BoundaryKind south = BoundaryKind::Ambient, north = BoundaryKind::Ambient;  ///< Y = Y0 and Y = Y1 sides
+  // Transient terms (sigma = 0: steady).
+  double sigma = 0.0;                 ///< squeeze number
+  double dt = 0.0;                    ///< time step in T
+  TimeScheme time_scheme = TimeScheme::BackwardEuler;
+  std::vector<double> mass_old;       ///< P H (control-volume mean) at the previous step, per node
+  std::vector<double> mass_older;     ///< P H two steps back (BDF2 only)
+  std::vector<double> source;         ///< optional mass source per control volume (integrated), e.g. manufactured
+
+  /// Uniform Lambda (e.g. a slider aligned with the flow): fills lambda_x, lambda_y.
+  void set_uniform_bearing_number(double lx, double ly);
+  /// Lists every problem (sizes, signs, non-finite data).
+  std::vector<std::string> validate() const;
+};
+
+/// Outcome of a solve; non-convergence is a status, never an exception.
+struct SolveReport {
+  enum class Status { Converged, MaxIterations, Diverged, Invalid };
+  Status status = Status::Invalid;
+  int iterations = 0;               ///< V-cycles (multigrid) or Newton steps (direct)
+  double residual = 0.0;            ///< final relative residual ||R(P)|| / ||R(1)||
+  std::vector<double> history;      ///< relative residual after each iteration
+  double seconds = 0.0;             ///< wall time
+  std::string message;
+  bool converged() const { return status == Status::Converged; }
+};
+const char* to_string(SolveReport::Status s);
+
+/// Solver selection and controls.
+struct SolverOptions {
+  enum class Method { Multigrid, Direct };
+  Method method = Method::Multigrid;
+  double tolerance = 1e-8;      ///< relative residual to reach
+  int max_iterations = 60;      ///< V-cycles or Newton steps
+  int pre_smooth = 1;           ///< alternating line sweeps before the coarse correction
+  int post_smooth = 1;          ///< ... and after
+  int max_levels = 12;          ///< multigrid levels at most (including the finest)
+  int coarsest_nodes = 9;       ///< stop coarsening when a direction has no more nodes than this
+  bool full_multigrid = true;   ///< start from the coarsest level when the initial guess is cold (P = 1)
+};
+
+/// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
+class ReynoldsOperator {
+ public:
+  explicit ReynoldsOperator(const ReynoldsProblem& problem);  ///< throws ConfigError on an invalid problem
+  const ReynoldsProblem& problem() const { return p_; }
+  std::size_t nx() const { return p_.grid.nx(); }
+  std::size_t ny() const { return p_.grid.ny(); }
+  /// True for nodes whose pressure is fixed (ambient sides).
+  bool fixed(std::size_t i, std::size_t j) const;
+  /// Control-volume area of node n (normalized).
+  double area(std::size_t n) const { return area_[n]; }
+  /// Residual of every node (fixed nodes: P - 1); `source` (may be empty) is subtracted (FAS).
+  void residual(const std::vector<double>& P, std::vector<double>& R, const std::vector<double>& source = {}) const;
+  /// Euclidean norm of the residual over the unknown nodes.
+  double residual_norm(const std::vector<double>& P, const std::vector<double>& source = {}) const;
+  /// One Gauss-Seidel sweep of Newton line relaxation along x lines (dir 0) or y lines (dir 1).
+  void relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source) const;
+  /// Jacobian in triplet form (row, col, value), fixed rows are identity.
+  void jacobian(const std::vector<double>& P, std::vector<int>& rows, std::vector<int>& cols,
+                std::vector<double>& vals) const;
+  /// Net outflow of P H-mass through the bearing sides (normalized), for conservation checks.
+  double boundary_outflow(const std::vector<double>& P) const;
+
+  struct Flux {
+    double J, dJa, dJb;
+  };
+  Flux east_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const;
+  Flux north_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const;
+
+ private:
+  Flux face(double Pa, double Pb, double F, double h, double h3, double ds, double dn) const;
+  double time_coefficient() const;
+  ReynoldsProblem p_;
+  std::vector<double> area_, dx_, dy_, sx_, sy_;  // CV areas, node spacings, CV side lengths
+};
+
+/// Solves a problem; P holds the initial guess (size nx*ny, or empty for P = 1) and receives the solution.
+SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& P, const SolverOptions& options = {});
+
+/// Pressure forces of a solution, normalized: integral of (P - 1) over the bearing and its centre.
+struct PressureForces {
+  double total = 0, positive = 0, negative = 0;  ///< integrals of (P-1), max(P-1, 0), min(P-1, 0) [L^2 pa units]
+  double x_center = 0, y_center = 0;             ///< centre of the total force (normalized coordinates)
+  double x_center_pos = 0, y_center_pos = 0, x_center_neg = 0, y_center_neg = 0;
+  double first_x = 0, first_y = 0;               ///< integrals of (P-1) X and (P-1) Y
+  /// Integral of (P-1)(X - x0) (axis 0, the pitch moment arm) or (P-1)(Y - y0) (axis 1, roll).
+  double moment_about(double x0, double y0, int axis) const {
+    return axis == 0 ? first_x - total * x0 : first_y - total * y0;
+  }
+  double p_max = 1;                              ///< largest P
+};
+PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P);
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,64 @@
+#include "hdi/airbearing/bearing.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+
+Point2 DiskMotion::velocity(double x, double y) const {
+  const double cx = x_ref - radius * std::sin(skew), cy = y_ref - radius * std::cos(skew);
+  return {omega * (y - cy), -omega * (x - cx)};
+}
+
+FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double length, double width, double hm) {
+  if (!(hm > 0)) throw ConfigError(fmt::format("film scale hm must be > 0, got {:g} m", hm));
+  FilmField f;
+  const double i1 = 1.0 / hm, i3 = i1 * i1 * i1;
+  f.cell.resize(g.cells.size());
+  for (std::size_t k = 0; k < g.cells.size(); ++k) f.cell[k] = g.cells[k].mean_h(1, att, length, width) * i1;
+  auto faces = [&](const std::vector<FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
+    h.resize(src.size()), h3.resize(src.size());
+    for (std::size_t k = 0; k < src.size(); ++k) {
+      h[k] = src[k].mean_h(1, att, length, width) * i1;
+      h3[k] = src[k].mean_h(3, att, length, width) * i3;
+    }
+  };
+  faces(g.east, f.east_h, f.east_h3);
+  faces(g.north, f.north_h, f.north_h3);
+  return f;
+}
+
+void set_bearing_numbers(ReynoldsProblem& p, const core::Grid2D& grid, const DiskMotion& m, const GasParams& gas,
+                         double hm, double length) {
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  const double scale = 6.0 * gas.viscosity * length / (gas.pressure * hm * hm);
+  const auto ex = grid.x.dual_edges(), ey = grid.y.dual_edges();
+  p.lambda_x.resize((nx - 1) * ny);
+  p.lambda_y.resize(nx * (ny - 1));
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i)
+      p.lambda_x[i + (nx - 1) * j] = scale * m.velocity(ex[i + 1], 0.5 * (ey[j] + ey[j + 1])).x;
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      p.lambda_y[i + nx * j] = scale * m.velocity(0.5 * (ex[i] + ex[i + 1]), ey[j + 1]).y;
+}
+
+ReynoldsProblem make_bearing_problem(const GridGeometry& geometry, const SliderGeometry& slider,
+                                     const Attitude& attitude, const DiskMotion& motion, const GasParams& gas,
+                                     FlowModel flow, double hm) {
+  ReynoldsProblem p;
+  std::vector<double> xs(geometry.grid.x.nodes()), ys(geometry.grid.y.nodes());
+  for (auto& v : xs) v /= slider.length;
+  for (auto& v : ys) v /= slider.length;
+  p.grid = {core::Grid1D(xs), core::Grid1D(ys)};
+  p.film = film_from_geometry(geometry, attitude, slider.length, slider.width, hm);
+  set_bearing_numbers(p, geometry.grid, motion, gas, hm, slider.length);
+  p.flow = FlowFactor(flow);
+  p.D0 = 0.5 * std::sqrt(3.14159265358979323846) * hm / gas.mean_free_path;
+  return p;
+}
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,378 @@
+#include "hdi/airbearing/reynolds.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+
+const char* to_string(ConvectionScheme s) {
+  switch (s) {
+    case ConvectionScheme::PowerLaw: return "power-law";
+    case ConvectionScheme::Upwind: return "upwind";
+    case ConvectionScheme::Hybrid: return "hybrid";
+    case ConvectionScheme::Central: return "central";
+    case ConvectionScheme::Exponential: return "exponential";
+  }
+  return "?";
+}
+ConvectionScheme convection_scheme_from_string(const std::string& name) {
+  for (auto s : {ConvectionScheme::PowerLaw, ConvectionScheme::Upwind, ConvectionScheme::Hybrid, ConvectionScheme::Central,
+                 ConvectionScheme::Exponential})
+    if (name == to_string(s)) return s;
+  throw ConfigError(fmt::format("unknown convection scheme '{}' (power-law, upwind, hybrid, central, exponential)", name));
+}
+const char* to_string(SolveReport::Status s) {
+  switch (s) {
+    case SolveReport::Status::Converged: return "converged";
+    case SolveReport::Status::MaxIterations: return "max-iterations";
+    case SolveReport::Status::Diverged: return "diverged";
+    case SolveReport::Status::Invalid: return "invalid";
+  }
+  return "?";
+}
+
+FilmField film_from_nodes(const core::Grid2D& grid, const core::Field2D& H) {
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  if (H.nx() != nx || H.ny() != ny)
+    throw ConfigError(fmt::format("film field is {} x {} but the grid is {} x {}", H.nx(), H.ny(), nx, ny));
+  FilmField f;
+  f.cell = H.values();
+  f.east_h.resize((nx - 1) * ny), f.east_h3.resize((nx - 1) * ny);
+  f.north_h.resize(nx * (ny - 1)), f.north_h3.resize(nx * (ny - 1));
+  auto harm3 = [](double a, double b) {
+    const double a3 = a * a * a, b3 = b * b * b;
+    return 2 * a3 * b3 / (a3 + b3);
+  };
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      f.east_h[i + (nx - 1) * j] = 0.5 * (H(i, j) + H(i + 1, j));
+      f.east_h3[i + (nx - 1) * j] = harm3(H(i, j), H(i + 1, j));
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      f.north_h[i + nx * j] = 0.5 * (H(i, j) + H(i, j + 1));
+      f.north_h3[i + nx * j] = harm3(H(i, j), H(i, j + 1));
+    }
+  return f;
+}
+
+void ReynoldsProblem::set_uniform_bearing_number(double lx, double ly) {
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  lambda_x.assign((nx - 1) * ny, lx);
+  lambda_y.assign(nx * (ny - 1), ly);
+}
+
+std::vector<std::string> ReynoldsProblem::validate() const {
+  std::vector<std::string> out;
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  if (nx < 3 || ny < 3) out.push_back(fmt::format("grid must have at least 3 x 3 nodes, got {} x {}", nx, ny));
+  if (!out.empty()) return out;
+  auto check = [&](const std::vector<double>& v, std::size_t n, const char* name, bool positive) {
+    if (v.size() != n) {
+      out.push_back(fmt::format("{} has {} values, expected {}", name, v.size(), n));
+      return;
+    }
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]) || (positive && !(v[k] > 0))) {
+        out.push_back(fmt::format("{}[{}] = {:g} must be {}", name, k, v[k], positive ? "finite and > 0" : "finite"));
+        return;
+      }
+  };
+  check(film.cell, nx * ny, "film.cell", true);
+  check(film.east_h, (nx - 1) * ny, "film.east_h", true);
+  check(film.east_h3, (nx - 1) * ny, "film.east_h3", true);
+  check(film.north_h, nx * (ny - 1), "film.north_h", true);
+  check(film.north_h3, nx * (ny - 1), "film.north_h3", true);
+  check(lambda_x, (nx - 1) * ny, "lambda_x", false);
+  check(lambda_y, nx * (ny - 1), "lambda_y", false);
+  if (!(D0 > 0) || !std::isfinite(D0)) out.push_back(fmt::format("D0 must be > 0, got {:g}", D0));
+  if (!(sigma >= 0)) out.push_back(fmt::format("sigma must be >= 0, got {:g}", sigma));
+  if (sigma > 0) {
+    if (!(dt > 0)) out.push_back(fmt::format("a transient problem (sigma > 0) needs dt > 0, got {:g}", dt));
+    check(mass_old, nx * ny, "mass_old", true);
+    if (time_scheme == TimeScheme::Bdf2) check(mass_older, nx * ny, "mass_older", true);
+  }
+  if (!source.empty()) check(source, nx * ny, "source", false);
+  return out;
+}
+
+ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem) {
+  auto problems = p_.validate();
+  if (!problems.empty()) {
+    std::string msg = "invalid Reynolds problem:";
+    for (auto& s : problems) msg += "\n  - " + s;
+    throw ConfigError(msg);
+  }
+  const std::size_t nx = p_.grid.nx(), ny = p_.grid.ny();
+  const auto ex = p_.grid.x.dual_edges(), ey = p_.grid.y.dual_edges();
+  sx_.resize(nx), sy_.resize(ny), dx_.resize(nx - 1), dy_.resize(ny - 1);
+  for (std::size_t i = 0; i < nx; ++i) sx_[i] = ex[i + 1] - ex[i];
+  for (std::size_t j = 0; j < ny; ++j) sy_[j] = ey[j + 1] - ey[j];
+  for (std::size_t i = 0; i + 1 < nx; ++i) dx_[i] = p_.grid.x.spacing(i);
+  for (std::size_t j = 0; j + 1 < ny; ++j) dy_[j] = p_.grid.y.spacing(j);
+  area_.resize(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) area_[i + nx * j] = sx_[i] * sy_[j];
+}
+
+bool ReynoldsOperator::fixed(std::size_t i, std::size_t j) const {
+  return (i == 0 && p_.west == BoundaryKind::Ambient) || (i + 1 == nx() && p_.east == BoundaryKind::Ambient) ||
+         (j == 0 && p_.south == BoundaryKind::Ambient) || (j + 1 == ny() && p_.north == BoundaryKind::Ambient);
+}
+
+namespace {
+// Patankar's A(|Pe|) and its derivative.
+inline void weight(ConvectionScheme s, double pe, double& A, double& dA) {
+  switch (s) {
+    case ConvectionScheme::Upwind: A = 1, dA = 0; return;
+    case ConvectionScheme::Central: A = 1 - 0.5 * pe, dA = -0.5; return;
+    case ConvectionScheme::Hybrid:
+      if (pe < 2) A = 1 - 0.5 * pe, dA = -0.5;
+      else A = 0, dA = 0;
+      return;
+    case ConvectionScheme::PowerLaw:
+      if (pe < 10) {
+        const double t = 1 - 0.1 * pe, t2 = t * t, t4 = t2 * t2;
+        A = t4 * t, dA = -0.5 * t4;
+      } else {
+        A = 0, dA = 0;
+      }
+      return;
+    case ConvectionScheme::Exponential:
+      if (pe < 1e-6) {
+        A = 1 - 0.5 * pe, dA = -0.5;
+      } else if (pe > 700) {
+        A = 0, dA = 0;
+      } else {
+        const double em1 = std::expm1(pe);
+        A = pe / em1;
+        dA = (em1 - pe * (em1 + 1)) / (em1 * em1);
+      }
+      return;
+  }
+}
+}  // namespace
+
+ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, double h, double h3, double ds,
+                                              double dn) const {
+  const double Pm = 0.5 * (Pa + Pb);
+  double Q, dQ;
+  p_.flow.q_and_derivative(p_.D0 * std::max(Pm, 1e-12) * h, Q, dQ);
+  const double G = Q * Pm * h3, dG = h3 * (Q + Pm * dQ * p_.D0 * h);  // diffusion coefficient and d/dPm
+  const double D = G / dn, dD = dG / dn;
+  const double pe = D > 0 ? std::abs(F) / D : 1e300;
+  double A = 1.0, dA = 0.0;
+  weight(p_.scheme, pe, A, dA);
+  const double coef = D * A + std::max(-F, 0.0);
+  const double dcoef = dD * (A - pe * dA);  // d(D A(|F|/D))/dPm
+  const double diff = Pa - Pb;
+  return {ds * (F * Pa + coef * diff), ds * (F + coef + 0.5 * diff * dcoef), ds * (-coef + 0.5 * diff * dcoef)};
+}
+
+ReynoldsOperator::Flux ReynoldsOperator::east_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
+  const std::size_t nx = this->nx(), f = i + (nx - 1) * j;
+  const double h = p_.film.east_h[f];
+  return face(P[i + nx * j], P[i + 1 + nx * j], p_.lambda_x[f] * h, h, p_.film.east_h3[f], sy_[j], dx_[i]);
+}
+ReynoldsOperator::Flux ReynoldsOperator::north_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
+  const std::size_t nx = this->nx(), f = i + nx * j;
+  const double h = p_.film.north_h[f];
+  return face(P[i + nx * j], P[i + nx * (j + 1)], p_.lambda_y[f] * h, h, p_.film.north_h3[f], sx_[i], dy_[j]);
+}
+
+double ReynoldsOperator::time_coefficient() const {
+  if (!(p_.sigma > 0)) return 0.0;
+  return p_.sigma / p_.dt * (p_.time_scheme == TimeScheme::Bdf2 ? 1.5 : 1.0);
+}
+
+void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double>& R,
+                                const std::vector<double>& source) const {
+  const std::size_t nx = this->nx(), ny = this->ny();
+  R.assign(nx * ny, 0.0);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const double J = east_flux(P, i, j).J;
+      R[i + nx * j] += J, R[i + 1 + nx * j] -= J;
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double J = north_flux(P, i, j).J;
+      R[i + nx * j] += J, R[i + nx * (j + 1)] -= J;
+    }
+  const double c = time_coefficient();
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t n = i + nx * j;
+      if (fixed(i, j)) {
+        R[n] = P[n] - 1.0;
+        continue;
+      }
+      if (c > 0) {
+        const double m = p_.film.cell[n] * P[n];
+        const double rate = p_.time_scheme == TimeScheme::Bdf2
+                                ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
+                                : (m - p_.mass_old[n]) / p_.dt;
+        R[n] += p_.sigma * area_[n] * rate;
+      }
+      if (!source.empty()) R[n] -= source[n];
+      else if (!p_.source.empty()) R[n] -= p_.source[n];
+    }
+}
+
+double ReynoldsOperator::residual_norm(const std::vector<double>& P, const std::vector<double>& source) const {
+  std::vector<double> R;
+  residual(P, R, source);
+  double s = 0;
+  for (std::size_t j = 0; j < ny(); ++j)
+    for (std::size_t i = 0; i < nx(); ++i)
+      if (!fixed(i, j)) s += R[i + nx() * j] * R[i + nx() * j];
+  return std::sqrt(s);
+}
+
+void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source) const {
+  const std::size_t nx = this->nx(), ny = this->ny();
+  const std::size_t nl = dir == 0 ? ny : nx, len = dir == 0 ? nx : ny;
+  const double c = time_coefficient();
+  thread_local std::vector<double> lo, di, up, rhs, fa, fb, fj;
+  lo.resize(len), di.resize(len), up.resize(len), rhs.resize(len);
+  fa.resize(len), fb.resize(len), fj.resize(len);
+  for (std::size_t l = 0; l < nl; ++l) {
+    auto node = [&](std::size_t k) { return dir == 0 ? k + nx * l : l + nx * k; };
+    auto is_fixed = [&](std::size_t k) { return dir == 0 ? fixed(k, l) : fixed(l, k); };
+    // Line faces (along the line): flux between k and k+1.
+    for (std::size_t k = 0; k + 1 < len; ++k) {
+      Flux f = dir == 0 ? east_flux(P, k, l) : north_flux(P, l, k);
+      fj[k] = f.J, fa[k] = f.dJa, fb[k] = f.dJb;
+    }
+    bool any = false;
+    for (std::size_t k = 0; k < len; ++k) {
+      const std::size_t n = node(k);
+      if (is_fixed(k)) {
+        lo[k] = up[k] = 0, di[k] = 1, rhs[k] = 0;
+        continue;
+      }
+      any = true;
+      double r = 0, d = 0;
+      if (k + 1 < len) r += fj[k], d += fa[k];
+      if (k > 0) r -= fj[k - 1], d -= fb[k - 1];
+      lo[k] = k > 0 ? -fa[k - 1] : 0.0;
+      up[k] = k + 1 < len ? fb[k] : 0.0;
+      // Cross faces: neighbours on adjacent lines are frozen.
+      if (l + 1 < nl) {
+        Flux f = dir == 0 ? north_flux(P, k, l) : east_flux(P, l, k);
+        r += f.J, d += f.dJa;
+      }
+      if (l > 0) {
+        Flux f = dir == 0 ? north_flux(P, k, l - 1) : east_flux(P, l - 1, k);
+        r -= f.J, d -= f.dJb;
+      }
+      if (c > 0) {
+        const double m = p_.film.cell[n] * P[n];
+        const double rate = p_.time_scheme == TimeScheme::Bdf2
+                                ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
+                                : (m - p_.mass_old[n]) / p_.dt;
+        r += p_.sigma * area_[n] * rate;
+        d += c * area_[n] * p_.film.cell[n];
+      }
+      if (!source.empty()) r -= source[n];
+      else if (!p_.source.empty()) r -= p_.source[n];
+      di[k] = d, rhs[k] = -r;
+    }
+    if (!any) continue;
+    // Thomas algorithm (the line matrix is an M-matrix for monotone schemes; guard tiny pivots anyway).
+    for (std::size_t k = 1; k < len; ++k) {
+      const double m = lo[k] / di[k - 1];
+      di[k] -= m * up[k - 1];
+      rhs[k] -= m * rhs[k - 1];
+    }
+    rhs[len - 1] /= di[len - 1];
+    for (std::size_t k = len - 1; k-- > 0;) rhs[k] = (rhs[k] - up[k] * rhs[k + 1]) / di[k];
+    for (std::size_t k = 0; k < len; ++k) {
+      const std::size_t n = node(k);
+      double dp = rhs[k];
+      if (!std::isfinite(dp)) continue;
+      // keep the pressure positive: never remove more than 90 % of it in one update
+      if (P[n] + dp < 0.1 * P[n]) dp = -0.9 * P[n];
+      P[n] += dp;
+    }
+  }
+}
+
+void ReynoldsOperator::jacobian(const std::vector<double>& P, std::vector<int>& rows, std::vector<int>& cols,
+                                std::vector<double>& vals) const {
+  const std::size_t nx = this->nx(), ny = this->ny();
+  rows.clear(), cols.clear(), vals.clear();
+  auto add = [&](std::size_t r, std::size_t c, double v) {
+    if (fixed(r % nx, r / nx)) return;
+    rows.push_back(static_cast<int>(r)), cols.push_back(static_cast<int>(c)), vals.push_back(v);
+  };
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const std::size_t a = i + nx * j, b = a + 1;
+      Flux f = east_flux(P, i, j);
+      add(a, a, f.dJa), add(a, b, f.dJb), add(b, a, -f.dJa), add(b, b, -f.dJb);
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t a = i + nx * j, b = a + nx;
+      Flux f = north_flux(P, i, j);
+      add(a, a, f.dJa), add(a, b, f.dJb), add(b, a, -f.dJa), add(b, b, -f.dJb);
+    }
+  const double c = time_coefficient();
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t n = i + nx * j;
+      if (fixed(i, j)) {
+        rows.push_back(static_cast<int>(n)), cols.push_back(static_cast<int>(n)), vals.push_back(1.0);
+      } else if (c > 0) {
+        add(n, n, c * area_[n] * p_.film.cell[n]);
+      }
+    }
+}
+
+double ReynoldsOperator::boundary_outflow(const std::vector<double>& P) const {
+  const std::size_t nx = this->nx(), ny = this->ny();
+  // Flux leaving the unknown region through the faces into fixed nodes, plus nothing through symmetry sides.
+  double out = 0;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const bool fa = fixed(i, j), fb = fixed(i + 1, j);
+      if (fa == fb) continue;
+      const double J = east_flux(P, i, j).J;
+      out += fb ? J : -J;
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const bool fa = fixed(i, j), fb = fixed(i, j + 1);
+      if (fa == fb) continue;
+      const double J = north_flux(P, i, j).J;
+      out += fb ? J : -J;
+    }
+  return out;
+}
+
+PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P) {
+  const auto& grid = op.problem().grid;
+  PressureForces f;
+  double px = 0, py = 0, nxm = 0, nym = 0;
+  f.p_max = 0;
+  for (std::size_t j = 0; j < grid.ny(); ++j)
+    for (std::size_t i = 0; i < grid.nx(); ++i) {
+      const std::size_t n = i + grid.nx() * j;
+      const double a = op.area(n), d = P[n] - 1.0, x = grid.x[i], y = grid.y[j];
+      f.total += d * a, f.first_x += d * a * x, f.first_y += d * a * y;
+      if (d > 0) f.positive += d * a, px += d * a * x, py += d * a * y;
+      else f.negative += d * a, nxm += d * a * x, nym += d * a * y;
+      f.p_max = std::max(f.p_max, P[n]);
+    }
+  if (f.total != 0) f.x_center = f.first_x / f.total, f.y_center = f.first_y / f.total;
+  if (f.positive != 0) f.x_center_pos = px / f.positive, f.y_center_pos = py / f.positive;
+  if (f.negative != 0) f.x_center_neg = nxm / f.negative, f.y_center_neg = nym / f.negative;
+  return f;
+}
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,423 @@
+// Solvers of the discrete Reynolds equations: Newton + UMFPACK, and FAS multigrid with Newton line relaxation.
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "hdi/airbearing/reynolds.hpp"
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+namespace {
+using Clock = std::chrono::steady_clock;
+
+// Newton with line search on N(P) = source; returns iterations used. `scale` normalizes the residual.
+SolveReport newton_direct(const ReynoldsOperator& op, std::vector<double>& P, const std::vector<double>& source,
+                          double scale, double tolerance, int max_iterations) {
+  SolveReport rep;
+  const std::size_t n = op.nx() * op.ny();
+  std::vector<double> R, Pn(n);
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  Eigen::SparseMatrix<double> J(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  bool analyzed = false;
+  double rnorm = op.residual_norm(P, source);
+  for (int it = 0;; ++it) {
+    const double rel = rnorm / scale;
+    rep.history.push_back(rel);
+    rep.iterations = it;
+    rep.residual = rel;
+    if (rel <= tolerance) {
+      rep.status = SolveReport::Status::Converged;
+      return rep;
+    }
+    if (it >= max_iterations) {
+      rep.status = SolveReport::Status::MaxIterations;
+      return rep;
+    }
+    op.residual(P, R, source);
+    op.jacobian(P, rows, cols, vals);
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(vals.size());
+    for (std::size_t k = 0; k < vals.size(); ++k) trip.emplace_back(rows[k], cols[k], vals[k]);
+    J.setFromTriplets(trip.begin(), trip.end());
+    J.makeCompressed();
+    if (!analyzed) lu.analyzePattern(J), analyzed = true;
+    lu.factorize(J);
+    if (lu.info() != Eigen::Success) {
+      rep.status = SolveReport::Status::Diverged;
+      rep.message = "the Jacobian is singular (UMFPACK factorization failed)";
+      return rep;
+    }
+    Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(R.data(), static_cast<Eigen::Index>(n));
+    Eigen::VectorXd d = lu.solve(rhs);
+    // A step at round-off level: the residual cannot drop further, the solution is as exact as doubles allow.
+    const double dmax = d.lpNorm<Eigen::Infinity>();
+    double pmax = 0;
+    for (double v : P) pmax = std::max(pmax, std::abs(v));
+    if (dmax <= 1e-12 * pmax) {
+      for (std::size_t k = 0; k < n; ++k) P[k] += d[static_cast<Eigen::Index>(k)];
+      rep.status = SolveReport::Status::Converged;
+      rep.iterations = it + 1;
+      rep.residual = op.residual_norm(P, source) / scale;
+      rep.history.push_back(rep.residual);
+      rep.message = "stopped at round-off (Newton step below 1e-12 of the pressure)";
+      return rep;
+    }
+    // Damped step: keep P positive and require the residual to decrease.
+    double lambda = 1.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
+      bool positive = true;
+      for (std::size_t k = 0; k < n; ++k) {
+        Pn[k] = P[k] + lambda * d[static_cast<Eigen::Index>(k)];
+        if (!(Pn[k] > 0) || !std::isfinite(Pn[k])) positive = false;
+      }
+      if (!positive) continue;
+      const double rn = op.residual_norm(Pn, source);
+      if (rn < (1 - 1e-4 * lambda) * rnorm || (rn < rnorm && ls > 8)) {
+        P.swap(Pn);
+        rnorm = rn;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      if (dmax <= 1e-8 * pmax) {  // quadratic convergence has hit the round-off floor of the residual
+        for (std::size_t k = 0; k < n; ++k) P[k] += d[static_cast<Eigen::Index>(k)];
+        rep.status = SolveReport::Status::Converged;
+        rep.message = "stopped at round-off (the residual cannot decrease further)";
+        rep.iterations = it + 1;
+        rep.residual = op.residual_norm(P, source) / scale;
+        rep.history.push_back(rep.residual);
+        return rep;
+      }
+      rep.status = SolveReport::Status::Diverged;
+      rep.message = "Newton line search could not reduce the residual";
+      rep.iterations = it + 1;
+      return rep;
+    }
+  }
+}
+
+// ----------------------------------------------------------------------------------------------------------------
+// Multigrid hierarchy
+struct Transfer {  // between a fine level and the next coarser one
+  std::vector<std::size_t> keep_x, keep_y;  // fine indices of the coarse nodes
+  // restriction (integrated residuals): each fine index overlaps at most 2 coarse CVs
+  std::vector<std::array<std::pair<std::size_t, double>, 2>> rx, ry;
+  // prolongation: fine index -> coarse interval and weight of its left node
+  std::vector<std::pair<std::size_t, double>> px, py;
+};
+
+std::vector<std::size_t> coarse_indices(std::size_t n) {
+  std::vector<std::size_t> k;
+  for (std::size_t i = 0; i < n; i += 2) k.push_back(i);
+  if (k.back() != n - 1) k.push_back(n - 1);
+  return k;
+}
+
+// Overlap of fine CVs with coarse CVs along one direction.
+void restriction_weights(const core::Grid1D& fine, const core::Grid1D& coarse,
+                         std::vector<std::array<std::pair<std::size_t, double>, 2>>& w) {
+  const auto ef = fine.dual_edges(), ec = coarse.dual_edges();
+  w.assign(fine.size(), {std::pair<std::size_t, double>{0, 0.0}, {0, 0.0}});
+  std::size_t I = 0;
+  for (std::size_t i = 0; i < fine.size(); ++i) {
+    const double a = ef[i], b = ef[i + 1], len = b - a;
+    while (I + 1 < coarse.size() && ec[I + 1] <= a) ++I;
+    int slot = 0;
+    for (std::size_t K = I; K < coarse.size() && ec[K] < b && slot < 2; ++K) {
+      const double ov = std::min(b, ec[K + 1]) - std::max(a, ec[K]);
+      if (ov > 0) w[i][static_cast<std::size_t>(slot++)] = {K, ov / len};
+    }
+  }
+}
+
+void prolongation_weights(const core::Grid1D& fine, const core::Grid1D& coarse,
+                          std::vector<std::pair<std::size_t, double>>& w) {
+  w.resize(fine.size());
+  for (std::size_t i = 0; i < fine.size(); ++i) {
+    const std::size_t I = coarse.locate(fine[i]);
+    const double t = (fine[i] - coarse[I]) / coarse.spacing(I);
+    w[i] = {I, 1.0 - std::clamp(t, 0.0, 1.0)};
+  }
+}
+
+ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
+  const std::size_t nx = f.grid.nx(), ny = f.grid.ny();
+  tr.keep_x = coarse_indices(nx), tr.keep_y = coarse_indices(ny);
+  std::vector<double> cx, cy;
+  for (auto i : tr.keep_x) cx.push_back(f.grid.x[i]);
+  for (auto j : tr.keep_y) cy.push_back(f.grid.y[j]);
+  ReynoldsProblem c;
+  c.grid = {core::Grid1D(cx), core::Grid1D(cy)};
+  c.flow = f.flow, c.D0 = f.D0, c.scheme = f.scheme;
+  c.west = f.west, c.east = f.east, c.south = f.south, c.north = f.north;
+  c.sigma = f.sigma, c.dt = f.dt, c.time_scheme = f.time_scheme;
+  const std::size_t Nx = cx.size(), Ny = cy.size();
+  restriction_weights(f.grid.x, c.grid.x, tr.rx);
+  restriction_weights(f.grid.y, c.grid.y, tr.ry);
+  prolongation_weights(f.grid.x, c.grid.x, tr.px);
+  prolongation_weights(f.grid.y, c.grid.y, tr.py);
+  // Cell values: area-weighted mean of the fine CVs in the coarse CV.
+  std::vector<double> wsum(Nx * Ny, 0.0);
+  c.film.cell.assign(Nx * Ny, 0.0);
+  std::vector<double> mo(Nx * Ny, 0.0), moo(Nx * Ny, 0.0);
+  const auto efx = f.grid.x.dual_edges(), efy = f.grid.y.dual_edges();
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      for (auto [I, wx] : tr.rx[i])
+        for (auto [J, wy] : tr.ry[j]) {
+          const double w = wx * wy * (efx[i + 1] - efx[i]) * (efy[j + 1] - efy[j]);
+          if (!(w > 0)) continue;
+          const std::size_t C = I + Nx * J, F = i + nx * j;
+          wsum[C] += w;
+          c.film.cell[C] += w * f.film.cell[F];
+          if (!f.mass_old.empty()) mo[C] += w * f.mass_old[F];
+          if (!f.mass_older.empty()) moo[C] += w * f.mass_older[F];
+        }
+  for (std::size_t C = 0; C < Nx * Ny; ++C) {
+    c.film.cell[C] /= wsum[C];
+    mo[C] /= wsum[C], moo[C] /= wsum[C];
+  }
+  if (!f.mass_old.empty()) c.mass_old = mo;
+  if (!f.mass_older.empty()) c.mass_older = moo;
+  // Faces: series conductance along the path between coarse nodes, averaged over the fine lines crossing the
+  // coarse face (weighted by their overlap with it).
+  auto east_faces = [&](bool x_dir) {
+    const std::size_t NA = x_dir ? Nx : Ny, NB = x_dir ? Ny : Nx;  // along, across
+    const auto& keepA = x_dir ? tr.keep_x : tr.keep_y;
+    const auto& rB = x_dir ? tr.ry : tr.rx;
+    const std::size_t nb = x_dir ? ny : nx;
+    std::vector<double> h((NA - 1) * NB, 0.0), h3((NA - 1) * NB, 0.0), lam((NA - 1) * NB, 0.0), ws((NA - 1) * NB, 0.0);
+    const auto& ef_across = x_dir ? efy : efx;
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t A = 0; A + 1 < NA; ++A) {
+        double len = 0, res = 0, hs = 0, ls = 0;
+        for (std::size_t a = keepA[A]; a < keepA[A + 1]; ++a) {
+          const std::size_t F = x_dir ? a + (nx - 1) * b : b + nx * a;
+          const double d = x_dir ? f.grid.x.spacing(a) : f.grid.y.spacing(a);
+          const double fh3 = x_dir ? f.film.east_h3[F] : f.film.north_h3[F];
+          const double fh = x_dir ? f.film.east_h[F] : f.film.north_h[F];
+          const double fl = x_dir ? f.lambda_x[F] : f.lambda_y[F];
+          len += d, res += d / fh3, hs += d * fh, ls += d * fl;
+        }
+        for (auto [B, wb] : rB[b]) {
+          const double w = wb * (ef_across[b + 1] - ef_across[b]);
+          if (!(w > 0)) continue;
+          const std::size_t C = x_dir ? A + (NA - 1) * B : B + NB * A;
+          ws[C] += w, h3[C] += w * len / res, h[C] += w * hs / len, lam[C] += w * ls / len;
+        }
+      }
+    for (std::size_t C = 0; C < ws.size(); ++C) h3[C] /= ws[C], h[C] /= ws[C], lam[C] /= ws[C];
+    if (x_dir) c.film.east_h = h, c.film.east_h3 = h3, c.lambda_x = lam;
+    else c.film.north_h = h, c.film.north_h3 = h3, c.lambda_y = lam;
+  };
+  east_faces(true);
+  east_faces(false);
+  return c;
+}
+
+struct Level {
+  ReynoldsProblem problem;
+  std::unique_ptr<ReynoldsOperator> op;
+  Transfer to_coarse;  // valid for all but the coarsest
+  std::vector<double> P, f;
+};
+
+class Multigrid {
+ public:
+  Multigrid(const ReynoldsProblem& fine, const SolverOptions& opt) : opt_(opt) {
+    levels_.emplace_back();
+    levels_[0].problem = fine;
+    levels_[0].op = std::make_unique<ReynoldsOperator>(fine);
+    while (static_cast<int>(levels_.size()) < opt.max_levels) {
+      const auto& g = levels_.back().problem.grid;
+      if (g.nx() <= static_cast<std::size_t>(opt.coarsest_nodes) || g.ny() <= static_cast<std::size_t>(opt.coarsest_nodes))
+        break;
+      Level next;
+      next.problem = coarsen(levels_.back().problem, levels_.back().to_coarse);
+      next.op = std::make_unique<ReynoldsOperator>(next.problem);
+      levels_.push_back(std::move(next));
+    }
+  }
+  std::size_t count() const { return levels_.size(); }
+  const ReynoldsOperator& fine_op() const { return *levels_[0].op; }
+
+  void inject(std::size_t l) {  // P of level l+1 from level l
+    auto& f = levels_[l];
+    auto& c = levels_[l + 1];
+    const std::size_t nx = f.problem.grid.nx(), Nx = c.problem.grid.nx(), Ny = c.problem.grid.ny();
+    c.P.resize(Nx * Ny);
+    for (std::size_t J = 0; J < Ny; ++J)
+      for (std::size_t I = 0; I < Nx; ++I) c.P[I + Nx * J] = f.P[f.to_coarse.keep_x[I] + nx * f.to_coarse.keep_y[J]];
+  }
+  // Adds the bilinear interpolation of the coarse field e (size of level l+1) to level l's P.
+  void prolong_add(std::size_t l, const std::vector<double>& e, bool whole_solution) {
+    auto& f = levels_[l];
+    const auto& tr = f.to_coarse;
+    const std::size_t nx = f.problem.grid.nx(), ny = f.problem.grid.ny(), Nx = levels_[l + 1].problem.grid.nx();
+    for (std::size_t j = 0; j < ny; ++j) {
+      const auto [J, wy] = tr.py[j];
+      const std::size_t J1 = std::min(J + 1, levels_[l + 1].problem.grid.ny() - 1);
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t n = i + nx * j;
+        if (f.op->fixed(i, j)) {
+          if (whole_solution) f.P[n] = 1.0;
+          continue;
+        }
+        const auto [I, wx] = tr.px[i];
+        const std::size_t I1 = std::min(I + 1, Nx - 1);
+        const double v = wy * (wx * e[I + Nx * J] + (1 - wx) * e[I1 + Nx * J]) +
+                         (1 - wy) * (wx * e[I + Nx * J1] + (1 - wx) * e[I1 + Nx * J1]);
+        if (whole_solution) {
+          f.P[n] = std::max(v, 1e-3);
+        } else {
+          double dp = v;
+          if (f.P[n] + dp < 0.1 * f.P[n]) dp = -0.9 * f.P[n];  // positivity
+          f.P[n] += dp;
+        }
+      }
+    }
+  }
+
+  void smooth(std::size_t l, int sweeps, bool forward) {
+    auto& L = levels_[l];
+    for (int s = 0; s < sweeps; ++s) {
+      L.op->relax_lines(L.P, forward ? 0 : 1, L.f);
+      L.op->relax_lines(L.P, forward ? 1 : 0, L.f);
+    }
+  }
+
+  void cycle(std::size_t l) {
+    auto& L = levels_[l];
+    if (l + 1 == levels_.size()) {  // coarsest: Newton with the direct solver
+      const double r0 = std::max(L.op->residual_norm(L.P, L.f), 1e-300);
+      newton_direct(*L.op, L.P, L.f, r0, 1e-10, 12);
+      return;
+    }
+    smooth(l, opt_.pre_smooth, true);
+    std::vector<double> R;
+    L.op->residual(L.P, R, L.f);  // R = N(P) - f
+    inject(l);
+    auto& C = levels_[l + 1];
+    const std::vector<double> Pc0 = C.P;
+    std::vector<double> Nc;
+    C.op->residual(Pc0, Nc);  // N_c(P_c0) (fixed rows: P - 1 = 0)
+    const std::size_t nx = L.problem.grid.nx(), ny = L.problem.grid.ny(), Nx = C.problem.grid.nx();
+    C.f.assign(Nc.size(), 0.0);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        if (L.op->fixed(i, j)) continue;
+        const double r = -R[i + nx * j];
+        for (auto [I, wx] : L.to_coarse.rx[i])
+          for (auto [J, wy] : L.to_coarse.ry[j])
+            if (wx > 0 && wy > 0) C.f[I + Nx * J] += wx * wy * r;
+      }
+    for (std::size_t J = 0; J < C.problem.grid.ny(); ++J)
+      for (std::size_t I = 0; I < Nx; ++I) {
+        const std::size_t k = I + Nx * J;
+        C.f[k] = C.op->fixed(I, J) ? 0.0 : C.f[k] + Nc[k];
+      }
+    cycle(l + 1);
+    std::vector<double> e(Pc0.size());
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] = C.P[k] - Pc0[k];
+    prolong_add(l, e, false);
+    smooth(l, opt_.post_smooth, false);
+  }
+
+  SolveReport run(std::vector<double>& P, bool cold, double scale) {
+    SolveReport rep;
+    auto& F = levels_[0];
+    F.f.clear();
+    if (cold && opt_.full_multigrid && levels_.size() > 1) {
+      // Full multigrid: solve the coarsest discretization, then interpolate and cycle level by level.
+      for (auto& L : levels_) L.P.assign(L.problem.grid.nx() * L.problem.grid.ny(), 1.0), L.f.clear();
+      auto& Cst = levels_.back();
+      newton_direct(*Cst.op, Cst.P, {}, std::max(Cst.op->residual_norm(Cst.P), 1e-300), 1e-8, 30);
+      for (std::size_t l = levels_.size() - 1; l-- > 0;) {
+        prolong_add(l, levels_[l + 1].P, true);
+        levels_[l].f.clear();
+        cycle(l);
+      }
+      P = F.P;
+      rep.history.push_back(F.op->residual_norm(P) / scale);  // after the FMG pass (counts as one cycle)
+      rep.iterations = 1;
+    } else {
+      F.P = P;
+    }
+    for (;;) {
+      const double rel = F.op->residual_norm(F.P) / scale;
+      if (rep.history.empty() || rep.history.back() != rel) rep.history.push_back(rel);
+      rep.residual = rel;
+      if (!std::isfinite(rel)) {
+        rep.status = SolveReport::Status::Diverged;
+        rep.message = "the residual is not finite";
+        break;
+      }
+      if (rel <= opt_.tolerance) {
+        rep.status = SolveReport::Status::Converged;
+        break;
+      }
+      if (rep.iterations >= opt_.max_iterations) {
+        rep.status = SolveReport::Status::MaxIterations;
+        break;
+      }
+      cycle(0);
+      ++rep.iterations;
+    }
+    P = F.P;
+    return rep;
+  }
+
+ private:
+  SolverOptions opt_;
+  std::vector<Level> levels_;
+};
+}  // namespace
+
+SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& P, const SolverOptions& options) {
+  const auto t0 = Clock::now();
+  SolveReport rep;
+  const std::size_t n = problem.grid.nx() * problem.grid.ny();
+  bool cold = P.empty();
+  if (cold) P.assign(n, 1.0);
+  if (P.size() != n) {
+    rep.status = SolveReport::Status::Invalid;
+    rep.message = fmt::format("initial pressure has {} values, the grid {}", P.size(), n);
+    return rep;
+  }
+  if (!cold) {
+    cold = true;
+    for (double v : P)
+      if (v != 1.0) cold = false;
+  }
+  try {
+    std::vector<double> ones(n, 1.0);
+    if (options.method == SolverOptions::Method::Direct) {
+      ReynoldsOperator op(problem);
+      double scale = op.residual_norm(ones);
+      if (!(scale > 0)) scale = 1.0;
+      for (std::size_t j = 0; j < op.ny(); ++j)
+        for (std::size_t i = 0; i < op.nx(); ++i)
+          if (op.fixed(i, j)) P[i + op.nx() * j] = 1.0;
+      rep = newton_direct(op, P, {}, scale, options.tolerance, options.max_iterations);
+    } else {
+      Multigrid mg(problem, options);
+      double scale = mg.fine_op().residual_norm(ones);
+      if (!(scale > 0)) scale = 1.0;
+      rep = mg.run(P, cold, scale);
+    }
+  } catch (const ConfigError& e) {
+    rep.status = SolveReport::Status::Invalid;
+    rep.message = e.what();
+  }
+  rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace hdi::airbearing
