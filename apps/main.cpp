@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
       "Reads the CML tools' input files as they are (rail.dat in every layout) and writes their outputs.\n"
       "Example:  hdi geometry examples/tfc3/rail.dat --out out/tfc3"};
   app.require_subcommand(1);
-  std::vector<std::pair<CLI::App*, hdi::app::Action>> actions;
   auto geometry = hdi::app::add_geometry_command(app);
+  auto fly = hdi::app::add_fly_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("geometry")) return geometry();
+    if (app.got_subcommand("fly")) return fly();
   } catch (const hdi::Error& e) {
     fmt::print(stderr, "hdi: error: {}\n", e.what());
     return 1;

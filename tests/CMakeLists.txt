@@ -14,6 +14,15 @@ if(TARGET hdi)
            COMMAND hdi geometry ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat --out ${CMAKE_CURRENT_BINARY_DIR}/app_tfc3)
   set_tests_properties("app: hdi geometry on the tfc3 example" PROPERTIES
     PASS_REGULAR_EXPRESSION "rails             8 \\(8 step, 0 ramp\\).*wall profiles     4.*points of interest 4")
+  add_test(NAME "app: hdi fly at the reference attitude gives the reference fly heights on tfc3"
+           COMMAND hdi fly ${PROJECT_SOURCE_DIR}/examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/app_fly)
+  set_tests_properties("app: hdi fly at the reference attitude gives the reference fly heights on tfc3" PROPERTIES
+    PASS_REGULAR_EXPRESSION "converged.*fly height at the points of interest: 2.839 3.347 3.872 33.99[23] nm")
+  add_test(NAME "app: hdi fly refuses a fly-height run.dat with a clear message"
+           COMMAND hdi fly ${PROJECT_SOURCE_DIR}/examples/tfc3 --out ${CMAKE_CURRENT_BINARY_DIR}/app_fly_isolv)
+  set_tests_properties("app: hdi fly refuses a fly-height run.dat with a clear message" PROPERTIES
+    PASS_REGULAR_EXPRESSION "run.dat: field 'isolv': isolv = 1 \\(fly height\\) is not available yet")
   add_test(NAME "app: hdi geometry names file and line of a bad rail.dat"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_rail.cmake)

@@ -445,3 +445,32 @@ TEST_CASE("the disk velocity field is a rigid rotation with the stated skew", "[
   auto v = m.velocity(0.4e-3 + 1e-3 * rx, 0.35e-3 + 1e-3 * ry);
   CHECK(std::hypot(v.x, v.y) == Approx(1000 * 0.028));
 }
+
+TEST_CASE("a symmetric slider at zero skew with uniform disk speed carries no roll moment",
+          "[airbearing][reynolds][symmetry]") {
+  const double L = 1e-3, W = 0.8e-3;
+  auto g = hdi::test::bare_slider(L, W, 2e-6);
+  g.rails.push_back(hdi::test::rect_rail(0.05e-3, 0.05e-3, 0.9e-3, 0.2e-3, 0.0));
+  g.rails.push_back(hdi::test::rect_rail(0.05e-3, 0.6e-3, 0.9e-3, 0.75e-3, 0.0));
+  g.rails.push_back(hdi::test::rect_rail(0.8e-3, 0.33e-3, 0.98e-3, 0.47e-3, 0.0));
+  g.crown = 10e-9;
+  SurfaceModel surface(g);
+  Grid2D grid{hdi::core::make_uniform_grid(0, L, 81), hdi::core::make_uniform_grid(0, W, 65)};
+  auto gg = build_grid_geometry(surface, grid);
+  DiskMotion m{10.0 / 1000.0, 1000.0, 0.0, L / 2, W / 2};  // 10 m/s at a 1 km radius: uniform to 1e-6
+  Attitude att{20e-9, 100e-6, 0.0};
+  auto p = make_bearing_problem(gg, g, att, m, GasParams{}, FlowModel::FukuiKaneko, att.hm);
+  std::vector<double> P;
+  SolverOptions opt;
+  opt.tolerance = 1e-10;
+  REQUIRE(solve_reynolds(p, P, opt).converged());
+  ReynoldsOperator op(p);
+  auto f = pressure_forces(op, P);
+  CHECK(f.total > 0);
+  const double roll = f.moment_about(0, W / 2 / L, 1);
+  CHECK(std::abs(roll) < 1e-6 * f.positive * (W / L));  // mirror symmetry, broken only by the 1e-6 speed gradient
+  double asym = 0;
+  for (std::size_t j = 0; j < 65; ++j)
+    for (std::size_t i = 0; i < 81; ++i) asym = std::max(asym, std::abs(P[i + 81 * j] - P[i + 81 * (64 - j)]));
+  CHECK(asym < 1e-5);
+}

@@ -1,0 +1,41 @@
+// hdi fly: solve a CML case folder (rail.dat + run.dat) at a fixed attitude and write result.dat there.
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "hdi/simulation/fly_job.hpp"
+
+namespace hdi::app {
+
+Action add_fly_command(CLI::App& app) {
+  auto opt = std::make_shared<simulation::FlyJobOptions>();
+  auto att = std::make_shared<std::vector<double>>();
+  auto direct = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand(
+      "fly",
+      "Solve the air bearing of a CML case folder (rail.dat + run.dat) at a fixed attitude (run.dat isolv = 0) and\n"
+      "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat (and pressNN.dat with isave = 1) there.\n"
+      "Run in the folder (like the reference solver) or give it. The steady fly-height solution (isolv = 1) comes "
+      "later.\nExample: hdi fly examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175 --out out/fly");
+  cmd->add_option("folder", opt->folder, "case folder holding rail.dat and run.dat")->capture_default_str();
+  cmd->add_option("-o,--out", opt->output_dir, "folder for the outputs (default: the case folder)");
+  cmd->add_option("--rail", opt->rail_path, "rail.dat to use instead of <folder>/rail.dat");
+  cmd->add_option("--run", opt->run_path, "run.dat to use instead of <folder>/run.dat");
+  cmd->add_flag("--fixed-attitude", opt->force_fixed_attitude, "solve at the attitude even if run.dat says isolv != 0");
+  cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);
+  cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
+  cmd->add_option("--tolerance", opt->solver.tolerance, "relative residual of the Reynolds solve")->capture_default_str();
+  return [opt, att, direct]() {
+    if (att->size() == 3) {
+      opt->override_attitude = true;
+      opt->attitude = {(*att)[0] * 1e-9, (*att)[1] * 1e-6, (*att)[2] * 1e-6};
+    }
+    if (*direct) opt->solver.method = airbearing::SolverOptions::Method::Direct;
+    auto result = simulation::run_fly_job(*opt);
+    fmt::print("{}", result.report());
+    for (const auto& c : result.cases)
+      if (!c.ok) return 4;  // a failed run: the rows say why
+    return 0;
+  };
+}
+
+}  // namespace hdi::app

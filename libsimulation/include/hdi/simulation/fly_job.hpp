@@ -1,0 +1,54 @@
+#pragma once
+/// \file The fly job of the facade: a CML case folder (rail.dat + run.dat) solved at a fixed attitude (isolv = 0),
+/// with result.dat, result.csv, result.json and the field files written in the folder.
+#include <string>
+#include <vector>
+
+#include "hdi/airbearing/reynolds.hpp"
+#include "hdi/airbearing/surface.hpp"
+#include "hdi/simulation/run_file.hpp"
+
+namespace hdi::simulation {
+
+/// What to run.
+struct FlyJobOptions {
+  std::string folder = ".";        ///< case folder: reads rail.dat and run.dat there
+  std::string rail_path;           ///< overrides folder/rail.dat
+  std::string run_path;            ///< overrides folder/run.dat
+  std::string output_dir;          ///< where outputs go (default: the folder, as the reference does)
+  bool force_fixed_attitude = false;  ///< treat isolv as 0 (fixed attitude) whatever the file says
+  bool override_attitude = false;  ///< use `attitude` instead of run.dat's initial attitude
+  airbearing::Attitude attitude;   ///< [m, rad, rad], CML Air static convention
+  airbearing::SolverOptions solver;
+};
+
+/// One run (a radius/skew pair at one rpm and altitude).
+struct FlyCaseResult {
+  int index = 0;
+  double radius = 0, skew_deg = 0, rpm = 0, altitude = 0;
+  airbearing::Attitude attitude;
+  bool ok = false;
+  std::string status;            ///< "converged", or why the run failed
+  int iterations = 0;
+  double residual = 0, seconds = 0;
+  double force = 0, force_pos = 0, force_neg = 0;  ///< air bearing force [N]: total, positive, suction
+  double xc = 0, yc = 0;         ///< centre of the total force [m]
+  double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
+  double p_max = 0;              ///< peak pressure [Pa]
+  std::vector<double> poi_fh;    ///< spacing at the points of interest [m]
+  double min_fh = 0, min_x = 0, min_y = 0;  ///< smallest spacing over the grid nodes and points [m] and where
+};
+
+/// Everything the job did.
+struct FlyJobResult {
+  RunFile run;
+  std::vector<FlyCaseResult> cases;
+  std::vector<std::string> written, warnings;
+  std::string report() const;
+};
+
+/// Runs the job; a run that fails is a row marked failed, the job goes on. Throws InputError / ConfigError for
+/// unreadable or invalid input files.
+FlyJobResult run_fly_job(const FlyJobOptions& options);
+
+}  // namespace hdi::simulation

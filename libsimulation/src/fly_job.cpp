@@ -1,0 +1,265 @@
+#include "hdi/simulation/fly_job.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "hdi/airbearing/bearing.hpp"
+#include "hdi/airbearing/geometry_grid.hpp"
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/error.hpp"
+#include "hdi/core/grid_io.hpp"
+#include "hdi/core/units.hpp"
+
+namespace hdi::simulation {
+namespace fs = std::filesystem;
+using namespace airbearing;
+
+namespace {
+core::Grid1D initial_grid(const std::string& what, std::size_t n, double length, const std::vector<double>& cp,
+                          const std::vector<long>& ci, const std::vector<double>& ratios) {
+  core::GeometricSeriesSpec spec;
+  spec.total_points = n;
+  spec.control_points = cp;
+  for (long v : ci) spec.control_index.push_back(static_cast<std::size_t>(std::max(0L, v)));
+  spec.ratios = ratios;
+  auto problems = spec.validate(0.0, length);
+  if (!problems.empty()) throw InputError("run.dat", 0, what, problems.front());
+  return core::make_geometric_series_grid(0.0, length, spec);
+}
+
+GasParams gas_for(const RunFile& run, double altitude, std::vector<std::string>& warnings) {
+  GasParams gas{run.p0, run.mean_free_path, run.viscosity};
+  if (run.has_use_standard_air && run.use_standard_air) gas = standard_air_25c();
+  if (altitude != 0.0) {
+    // 1976 standard atmosphere; the mean free path scales as T / p from the chosen sea-level air.
+    auto atm = standard_atmosphere(altitude, 1.0);
+    auto sea = standard_atmosphere(0.0, 1.0);
+    gas.mean_free_path *= atm.mean_free_path / sea.mean_free_path;
+    gas.viscosity *= atm.viscosity / sea.viscosity;
+    gas.pressure *= atm.pressure / sea.pressure;
+    warnings.push_back(fmt::format("altitude {:g} m: air from the 1976 standard atmosphere ratios", altitude));
+  }
+  return gas;
+}
+
+FlowFactor flow_for(const RunFile& run) {
+  switch (run.imodel) {
+    case 0: return FlowFactor(FlowModel::Continuum);
+    case 1: return FlowFactor(FlowModel::FirstOrderSlip, {}, (2.0 - run.accommodation) / run.accommodation);
+    case 2: return FlowFactor(FlowModel::SecondOrderSlip);
+    default: return FlowFactor(FlowModel::FukuiKaneko);
+  }
+}
+
+std::string row_label(const FlyCaseResult& c) {
+  return fmt::format("{:>4} {:>12.5E} {:>10.4f} {:>9.1f} {:>10.1f}", c.index, c.radius, c.skew_deg, c.rpm, c.altitude);
+}
+}  // namespace
+
+FlyJobResult run_fly_job(const FlyJobOptions& opt) {
+  FlyJobResult res;
+  const fs::path folder(opt.folder);
+  const std::string rail_path = opt.rail_path.empty() ? (folder / "rail.dat").string() : opt.rail_path;
+  const std::string run_path = opt.run_path.empty() ? (folder / "run.dat").string() : opt.run_path;
+  const fs::path out = opt.output_dir.empty() ? folder : fs::path(opt.output_dir);
+  res.run = read_run_file(run_path);
+  const auto& run = res.run;
+  res.warnings = run.warnings;
+  auto rail = read_rail_file(rail_path, {});
+  for (auto& w : rail.warnings) res.warnings.push_back(w);
+  const auto& g = rail.geometry;
+  if (run.isolv != 0 && !opt.force_fixed_attitude)
+    throw InputError(run_path, 0, "isolv",
+                     fmt::format("isolv = {} ({}) is not available yet: this version solves at a fixed attitude "
+                                 "(isolv = 0). Set isolv to 0, or pass --fixed-attitude to use the file's attitude.",
+                                 run.isolv, run.isolv == 1 ? "fly height" : "geometry only"));
+  if (run.iadpt) res.warnings.push_back("iadpt = 1: the adaptive grid is not available yet; the initial grid is used");
+  if (run.icmodel) res.warnings.push_back("icmodel > 0: contact forces are not included yet");
+  if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
+  core::Grid2D grid;
+  if (run.ioldg) {
+    grid.x = core::read_grid_file((folder / "x.dat").string(), g.length);
+    grid.y = core::read_grid_file((folder / "y.dat").string(), g.length);
+  } else {
+    grid.x = initial_grid("xnt/nxt/dxr", static_cast<std::size_t>(run.nx), g.length, run.xnt, run.nxt, run.dxr);
+    grid.y = initial_grid("ynt/nyt/dyr", static_cast<std::size_t>(run.ny), g.width, run.ynt, run.nyt, run.dyr);
+  }
+  SurfaceModel surface(g);
+  const auto gg = build_grid_geometry(surface, grid);
+  const Attitude att = opt.override_attitude ? opt.attitude : Attitude{run.hm, run.pitch, run.roll};
+  std::error_code ec;
+  fs::create_directories(out, ec);
+
+  // Lowest spacing over nodes and points of interest.
+  auto spacing_min = [&](FlyCaseResult& c) {
+    c.min_fh = 1e300;
+    for (std::size_t j = 0; j < grid.ny(); ++j)
+      for (std::size_t i = 0; i < grid.nx(); ++i) {
+        const double h = surface.spacing(att, grid.x[i], grid.y[j]);
+        if (h < c.min_fh) c.min_fh = h, c.min_x = grid.x[i], c.min_y = grid.y[j];
+      }
+    for (const auto& p : g.points_of_interest) {
+      const double h = surface.spacing(att, p.x, p.y);
+      c.poi_fh.push_back(h);
+      if (h < c.min_fh) c.min_fh = h, c.min_x = p.x, c.min_y = p.y;
+    }
+  };
+
+  // result.dat and result.csv are written row by row and flushed, so an interrupted job keeps its finished runs.
+  auto dat = fmt::output_file((out / "result.dat").string());
+  dat.print("hdisim 0.1.0 fixed-attitude solution (run.dat isolv = 0); grid {} x {}; units as labelled\n", grid.nx(),
+            grid.ny());
+  dat.print("{:>4} {:>12} {:>10} {:>9} {:>10} {:>13} {:>13} {:>13} {:>11} {:>11} {:>11} {:>12} {:>12} {:>13} {:>13} "
+            "{:>11} {:>11}  {}\n",
+            "run", "radius(m)", "skew(deg)", "rpm", "alt(m)", "hm(m)", "pitch(rad)", "roll(rad)", "force(g)", "pos(g)",
+            "neg(g)", "xc(m)", "yc(m)", "ptorque(uNm)", "rtorque(uNm)", "minFH(nm)", "pmax(atm)", "status");
+  dat.flush();
+  auto csv = fmt::output_file((out / "result.csv").string());
+  csv.print("run,radius_m,skew_deg,rpm,altitude_m,hm_m,pitch_rad,roll_rad,force_N,force_pos_N,force_neg_N,xc_m,yc_m,"
+            "pitch_torque_Nm,roll_torque_Nm,min_fh_m,min_x_m,min_y_m,p_max_Pa,iterations,residual,seconds,status\n");
+  csv.flush();
+  auto emit = [&](const FlyCaseResult& c) {
+    dat.print("{} {:>13.5E} {:>13.5E} {:>13.5E} {:>11.5f} {:>11.5f} {:>11.5f} {:>12.5E} {:>12.5E} {:>13.5f} {:>13.5f} "
+              "{:>11.4f} {:>11.5f}  {}\n",
+              row_label(c), c.attitude.hm, c.attitude.pitch, c.attitude.roll, c.force / units::gram_force,
+              c.force_pos / units::gram_force, c.force_neg / units::gram_force, c.xc, c.yc, c.pitch_torque / units::uNm,
+              c.roll_torque / units::uNm, c.min_fh * 1e9, c.p_max / 101325.0, c.status);
+    dat.flush();
+    csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+              "{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{:.4g},\"{}\"\n",
+              c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
+              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
+              c.p_max, c.iterations, c.residual, c.seconds, c.status);
+    csv.flush();
+  };
+  std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
+  int index = 0;
+  std::vector<double> P;  // warm start across runs
+  for (std::size_t a = 0; a < alts.size(); ++a)
+    for (std::size_t q = 0; q < run.rpms.size(); ++q)
+      for (std::size_t r = 0; r < run.radii.size(); ++r) {
+        FlyCaseResult c;
+        c.index = ++index;
+        c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = alts[a];
+        c.attitude = att;
+        spacing_min(c);
+        const auto gas = gas_for(run, c.altitude, res.warnings);
+        if (!(c.min_fh > 0)) {
+          c.status = fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at "
+                                 "x {:.4f} mm, y {:.4f} mm) and no contact model is active",
+                                 c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
+          res.cases.push_back(c);
+          emit(c);
+          continue;
+        }
+        DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
+        const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh;
+        ReynoldsProblem problem;
+        try {
+          problem = make_bearing_problem(gg, g, att, motion, gas, FlowModel::Continuum, href);
+        } catch (const ConfigError& e) {
+          c.status = fmt::format("failed: {}", e.what());
+          res.cases.push_back(c);
+          emit(c);
+          continue;
+        }
+        problem.flow = flow_for(run);
+        problem.scheme = run.ischeme == 0 ? ConvectionScheme::Upwind
+                                          : run.ischeme == 1 ? ConvectionScheme::Hybrid : ConvectionScheme::PowerLaw;
+        auto rep = solve_reynolds(problem, P, opt.solver);
+        c.iterations = rep.iterations, c.residual = rep.residual, c.seconds = rep.seconds;
+        if (!rep.converged()) {
+          c.status = fmt::format("failed: the Reynolds solver {} (residual {:.2e}) {}", to_string(rep.status),
+                                 rep.residual, rep.message);
+          P.clear();
+          res.cases.push_back(c);
+          emit(c);
+          continue;
+        }
+        c.ok = true;
+        c.status = "converged";
+        ReynoldsOperator op(problem);
+        const auto f = pressure_forces(op, P);
+        const double s = gas.pressure * g.length * g.length;  // normalized area integrals to newtons
+        c.force = f.total * s, c.force_pos = f.positive * s, c.force_neg = f.negative * s;
+        c.xc = f.x_center * g.length, c.yc = f.y_center * g.length;
+        const double xl = g.length / 2 + run.xf0, yl = g.width / 2 + run.yf0;
+        c.pitch_torque = f.moment_about(xl / g.length, yl / g.length, 0) * s * g.length;
+        c.roll_torque = f.moment_about(xl / g.length, yl / g.length, 1) * s * g.length;
+        c.p_max = f.p_max * gas.pressure;
+        if (run.isave) {
+          core::Field2D field(grid.nx(), grid.ny());
+          field.values() = P;
+          const auto name = (out / fmt::format("press{:02d}.dat", c.index)).string();
+          core::write_matrix_file(name, field);
+          res.written.push_back(name);
+        }
+        res.cases.push_back(c);
+        emit(c);
+      }
+
+  dat.print("fly heights at the points of interest (nm):\n");
+  for (const auto& c : res.cases) {
+    dat.print("{:>4}", c.index);
+    for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
+    dat.print("\n");
+  }
+  dat.close();
+  csv.close();
+  // Field files
+  core::write_grid_file((out / "x.dat").string(), grid.x, g.length);
+  core::write_grid_file((out / "y.dat").string(), grid.y, g.length);
+  core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, grid));
+  res.written.push_back((out / "x.dat").string());
+  res.written.push_back((out / "y.dat").string());
+  res.written.push_back((out / "geom.dat").string());
+  res.written.push_back((out / "result.dat").string());
+  res.written.push_back((out / "result.csv").string());
+  {
+    auto f = fmt::output_file((out / "result.json").string());
+    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"mode\": \"fixed attitude\",\n  \"grid\": [{}, {}],\n  \"runs\": [\n",
+            grid.nx(), grid.ny());
+    for (std::size_t k = 0; k < res.cases.size(); ++k) {
+      const auto& c = res.cases[k];
+      f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
+              "\"hm_m\": {:.9g}, \"pitch_rad\": {:.9g}, \"roll_rad\": {:.9g}, \"force_N\": {:.9g}, \"force_pos_N\": "
+              "{:.9g}, \"force_neg_N\": {:.9g}, \"xc_m\": {:.9g}, \"yc_m\": {:.9g}, \"pitch_torque_Nm\": {:.9g}, "
+              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"ok\": {}, \"status\": \"{}\"}}{}\n",
+              c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
+              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh,
+              c.ok ? "true" : "false", c.status, k + 1 < res.cases.size() ? "," : "");
+    }
+    f.print("  ]\n}}\n");
+  }
+  res.written.push_back((out / "result.json").string());
+  return res;
+}
+
+std::string FlyJobResult::report() const {
+  std::string s;
+  for (const auto& w : warnings) s += fmt::format("warning: {}\n", w);
+  for (const auto& c : cases) {
+    s += fmt::format("run {}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m\n", c.index,
+                     c.radius * 1e3, c.skew_deg, c.rpm, c.altitude);
+    s += fmt::format("  attitude hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad: {}\n", c.attitude.hm * 1e9,
+                     c.attitude.pitch * 1e6, c.attitude.roll * 1e6, c.status);
+    if (!c.ok) continue;
+    s += fmt::format("  air bearing force {:.5f} g (positive {:.5f} g, suction {:.5f} g), centre ({:.4f}, {:.4f}) mm\n",
+                     c.force / units::gram_force, c.force_pos / units::gram_force, c.force_neg / units::gram_force,
+                     c.xc * 1e3, c.yc * 1e3);
+    s += fmt::format("  torques about the load point: pitch {:.5f} uN m, roll {:.5f} uN m; peak pressure {:.3f} atm\n",
+                     c.pitch_torque / units::uNm, c.roll_torque / units::uNm, c.p_max / 101325.0);
+    s += "  fly height at the points of interest:";
+    for (double h : c.poi_fh) s += fmt::format(" {:.3f}", h * 1e9);
+    s += fmt::format(" nm; minimum {:.3f} nm at ({:.4f}, {:.4f}) mm\n", c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
+    s += fmt::format("  solver: {} V-cycles, relative residual {:.2e}, {:.3f} s\n", c.iterations, c.residual, c.seconds);
+  }
+  for (const auto& f : written) s += fmt::format("wrote {}\n", f);
+  return s;
+}
+
+}  // namespace hdi::simulation

@@ -1,0 +1,390 @@
+#include "hdi/simulation/run_file.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/error.hpp"
+#include "hdi/core/text_reader.hpp"
+
+namespace hdi::simulation {
+using core::TextReader;
+
+namespace {
+bool is_section(std::string_view line) {
+  auto t = TextReader::split(line);
+  return !t.empty() && t[0].size() >= 3 && t[0][0] == '*';
+}
+// Label lines start with a letter (hm(m), irad, xnt(i), ...); anything else is a value line, even a malformed one,
+// so that a bad number is reported as such rather than skipped as text.
+bool starts_numeric(std::string_view line) {
+  auto t = TextReader::split(line);
+  if (t.empty()) return false;
+  return !std::isalpha(static_cast<unsigned char>(t[0][0]));
+}
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Cursor over run.dat: sections, label lines and value records.
+class RunReader {
+ public:
+  RunReader(std::string name, const std::string& text) : r_(name, text), name_(std::move(name)), lines_(split(text)) {}
+  TextReader& r() { return r_; }
+  // Index of the next non-blank line (or lines_.size()).
+  std::size_t peek() const {
+    std::size_t k = static_cast<std::size_t>(r_.line_number());
+    while (k < lines_.size() && TextReader::split(lines_[k]).empty()) ++k;
+    return k;
+  }
+  bool next_is_section() const {
+    auto k = peek();
+    return k < lines_.size() && is_section(lines_[k]);
+  }
+  // Consumes the section header line whose title contains `title`; skips unknown blocks before it.
+  void section(const std::string& title, std::vector<std::string>& warnings, bool optional = false) {
+    skip_unknown(warnings);
+    auto k = peek();
+    if (k >= lines_.size() || !is_section(lines_[k]) || lower(lines_[k]).find(lower(title)) == std::string::npos) {
+      if (optional) return;
+      throw r_.error_at(static_cast<int>(std::min(k, lines_.size() - 1)) + 1, title,
+                        fmt::format("expected the section header '***{}***', found '{}'", title,
+                                    k < lines_.size() ? lines_[k] : std::string("end of file")));
+    }
+    while (static_cast<std::size_t>(r_.line_number()) <= k) r_.read_line(title);
+  }
+  bool at_section(const std::string& title) const {
+    auto k = peek();
+    return k < lines_.size() && is_section(lines_[k]) && lower(lines_[k]).find(lower(title)) != std::string::npos;
+  }
+  // Skips label lines (text that does not start with a number). When values follow, a label wrapped over
+  // several lines is consumed whole; when none follow (a count of zero), exactly one label line is.
+  void labels(const std::string& what, bool values_follow = true) {
+    bool any = false;
+    for (;;) {
+      auto k = peek();
+      if (k >= lines_.size() || is_section(lines_[k]) || starts_numeric(lines_[k])) break;
+      while (static_cast<std::size_t>(r_.line_number()) <= k) r_.read_line(what);
+      any = true;
+      if (!values_follow) break;
+    }
+    if (!any) {
+      auto k = peek();
+      throw r_.error_at(static_cast<int>(std::min(k, lines_.size() - 1)) + 1, what,
+                        fmt::format("expected the label line of {} before its values", what));
+    }
+  }
+  // Lines up to the next section header that are not expected: skipped with a warning.
+  void skip_unknown(std::vector<std::string>& warnings) {
+    auto k = peek();
+    if (k >= lines_.size() || is_section(lines_[k])) return;
+    const std::size_t first = k;
+    while (k < lines_.size() && !is_section(lines_[k])) ++k;
+    warnings.push_back(fmt::format("{}: skipped lines {}-{} (an unknown block starting '{}')", name_, first + 1, k,
+                                   lines_[first].substr(0, 40)));
+    while (static_cast<std::size_t>(r_.line_number()) < k) r_.read_line("unknown block");
+  }
+  int int_of(long v) { return static_cast<int>(v); }
+  std::vector<double> reals(long n, const std::string& field) {
+    if (n < 0 || n > 100000) throw r_.error(field, fmt::format("count {} out of range [0, 100000]", n));
+    return r_.read_reals(static_cast<int>(n), [&](int i) { return fmt::format("{} {}", field, i + 1); });
+  }
+  std::vector<long> ints(long n, const std::string& field) {
+    std::vector<std::string> names;
+    for (long i = 0; i < n; ++i) names.push_back(fmt::format("{} {}", field, i + 1));
+    return r_.read_ints(names);
+  }
+  const std::vector<std::string>& lines() const { return lines_; }
+
+ private:
+  static std::vector<std::string> split(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+      if (!l.empty() && l.back() == '\r') l.pop_back();
+      out.push_back(l);
+    }
+    return out;
+  }
+  TextReader r_;
+  std::string name_;
+  std::vector<std::string> lines_;
+};
+
+void check_count(TextReader& r, long v, long lo, long hi, const std::string& field) {
+  if (v < lo || v > hi) throw r.error(field, fmt::format("expected an integer in [{}, {}], found {}", lo, hi, v));
+}
+}  // namespace
+
+RunFile parse_run_file(const std::string& name, const std::string& text) {
+  RunFile f;
+  RunReader rr(name, text);
+  auto& r = rr.r();
+  if (r.at_end()) throw InputError(name, 0, "", "the file is empty (expected a run.dat)");
+  f.header1 = std::string(r.read_line("header line 1"));
+  f.header2 = std::string(r.read_line("header line 2"));
+  auto& w = f.warnings;
+
+  rr.section("Solution Control", w);
+  rr.labels("solution control");
+  auto sc = r.read_ints({"istiff", "isolv", "ioldg", "iadpt", "isave"});
+  f.istiff = rr.int_of(sc[0]), f.isolv = rr.int_of(sc[1]), f.ioldg = rr.int_of(sc[2]), f.iadpt = rr.int_of(sc[3]),
+  f.isave = rr.int_of(sc[4]);
+  check_count(r, f.isolv, 0, 2, "isolv");
+
+  rr.section("Attitude", w);
+  rr.labels("initial attitude");
+  auto at = r.read_reals({"hm", "pitch", "roll"});
+  f.hm = at[0], f.pitch = at[1], f.roll = at[2];
+
+  rr.section("Runs", w);
+  rr.labels("runs");
+  auto runs = r.read_ints({"irad", "irpm", "ialt", "sort"});
+  check_count(r, runs[0], 1, 100000, "irad");
+  check_count(r, runs[1], 1, 100000, "irpm");
+  check_count(r, runs[2], 0, 100000, "ialt");
+  f.sort = rr.int_of(runs[3]);
+  rr.labels("radii");
+  f.radii = rr.reals(runs[0], "radius");
+  rr.labels("skews");
+  f.skews_deg = rr.reals(runs[0], "skew");
+  rr.labels("RPMs");
+  f.rpms = rr.reals(runs[1], "rpm");
+  rr.labels("altitudes", runs[2] > 0);
+  f.altitudes = rr.reals(runs[2], "altitude");
+
+  rr.section("Air Parameters", w);
+  rr.labels("air parameters");
+  auto air = r.read_reals({"p0", "al", "vis"});
+  f.p0 = air[0], f.mean_free_path = air[1], f.viscosity = air[2];
+
+  rr.section("Load Parameters", w);
+  rr.labels("load parameters");
+  auto ld = r.read_reals({"f0", "xf0", "yf0", "psa", "rsa", "usestiff"});
+  f.f0 = ld[0], f.xf0 = ld[1], f.yf0 = ld[2], f.psa = ld[3], f.rsa = ld[4], f.usestiff = static_cast<int>(ld[5]);
+  rr.labels("torques");
+  auto tq = r.read_reals({"xfs", "yfs", "emax", "skp", "skr"});
+  f.xfs = tq[0], f.yfs = tq[1], f.emax = tq[2], f.skp = tq[3], f.skr = tq[4];
+
+  rr.section("Grid Control", w);
+  rr.labels("grid size");
+  auto nn = r.read_ints({"nx", "ny"});
+  check_count(r, nn[0], 3, 100000, "nx");
+  check_count(r, nn[1], 3, 100000, "ny");
+  f.nx = rr.int_of(nn[0]), f.ny = rr.int_of(nn[1]);
+  rr.labels("grid sections");
+  auto ns = r.read_ints({"nsx", "nsy", "isymm"});
+  check_count(r, ns[0], 1, 10000, "nsx");
+  check_count(r, ns[1], 1, 10000, "nsy");
+  f.nsx = rr.int_of(ns[0]), f.nsy = rr.int_of(ns[1]), f.isymm = rr.int_of(ns[2]);
+  rr.labels("xnt", f.nsx - 1 > 0);
+  f.xnt = rr.reals(f.nsx - 1, "xnt");
+  rr.labels("nxt", f.nsx - 1 > 0);
+  f.nxt = rr.ints(f.nsx - 1, "nxt");
+  rr.labels("dxr");
+  f.dxr = rr.reals(f.nsx, "dxr");
+  rr.labels("ynt", f.nsy - 1 > 0);
+  f.ynt = rr.reals(f.nsy - 1, "ynt");
+  rr.labels("nyt", f.nsy - 1 > 0);
+  f.nyt = rr.ints(f.nsy - 1, "nyt");
+  rr.labels("dyr");
+  f.dyr = rr.reals(f.nsy, "dyr");
+
+  rr.section("Adaptive Grid", w);
+  rr.labels("adaptive grid x");
+  {
+    auto t = r.read_tokens("adaptive grid x");
+    std::vector<double> v;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      double d;
+      if (!TextReader::parse_real(t[i], d))
+        throw r.error(fmt::format("adaptive grid x value {}", i + 1), fmt::format("expected a number, found '{}'", t[i]));
+      v.push_back(d);
+    }
+    if (v.size() < 3)
+      throw r.error("difmax_x decay_x ipmax_x", fmt::format("expected 3 or 4 values, found {}", v.size()));
+    f.difmax_x = v[0], f.decay_x = v[1], f.ipmax_x = static_cast<int>(v[2]);
+    f.has_iadaptmode = v.size() >= 4;
+    if (f.has_iadaptmode) f.iadaptmode_x = static_cast<int>(v[3]);
+  }
+  rr.labels("adaptive grid y");
+  auto ay = r.read_reals({"difmax_y", "decay_y", "ipmax_y"});
+  f.difmax_y = ay[0], f.decay_y = ay[1], f.ipmax_y = static_cast<int>(ay[2]);
+  for (int dir = 0; dir < 2; ++dir) {
+    rr.section(dir == 0 ? "Refinement in X" : "Refinement in Y", w);
+    rr.labels("number of regions");
+    const long nreg = r.read_int(dir == 0 ? "numXRegions" : "numYRegions");
+    check_count(r, nreg, 0, 100000, dir == 0 ? "numXRegions" : "numYRegions");
+    rr.labels("region bounds", nreg > 0);
+    auto& regs = dir == 0 ? f.x_regions : f.y_regions;
+    for (long k = 0; k < nreg; ++k) {
+      auto v = r.read_reals({fmt::format("region {} lower", k + 1), fmt::format("region {} upper", k + 1),
+                             fmt::format("region {} amount", k + 1)});
+      regs.push_back({v[0], v[1], v[2]});
+    }
+  }
+
+  rr.section("Reynolds Equation", w);
+  rr.labels("Reynolds equation");
+  auto re = r.read_reals({"ischeme", "imodel", "akmax", "beta", "gamma", "accommodation", "mgnest"});
+  f.ischeme = static_cast<int>(re[0]), f.imodel = static_cast<int>(re[1]), f.akmax = re[2], f.beta = re[3],
+  f.gamma = re[4], f.accommodation = re[5], f.mgnest = static_cast<int>(re[6]);
+  check_count(r, f.ischeme, 0, 2, "ischeme");
+  check_count(r, f.imodel, 0, 3, "imodel");
+
+  rr.section("Partial Contact", w);
+  rr.labels("partial contact");
+  auto pc = r.read_reals({"icmodel", "stdasp", "dnsasp", "ConstantA", "ConstantB"});
+  f.icmodel = static_cast<int>(pc[0]), f.stdasp = pc[1], f.dnsasp = pc[2], f.const_a = pc[3], f.const_b = pc[4];
+  rr.labels("asperity parameters");
+  auto pa = r.read_reals({"rdsasp", "eyoung", "yldstr", "elecpot"});
+  f.rdsasp = pa[0], f.eyoung = pa[1], f.yldstr = pa[2], f.elecpot = pa[3];
+  rr.labels("friction");
+  auto fr = r.read_reals({"frcoe", "pratio"});
+  f.frcoe = fr[0], f.pratio = fr[1];
+
+  rr.section("Sensitivities", w);  // skips (with a warning) an unknown block such as SBL_params before it
+  rr.labels("sensitivities 1");
+  auto s1 = r.read_reals({"crowninc", "camberinc", "twistinc"});
+  rr.labels("sensitivities 2");
+  auto s2 = r.read_reals({"tlnginc", "tanginc", "loadinc"});
+  rr.labels("sensitivities 3");
+  auto s3 = r.read_reals({"ptrqinc", "rtrqinc", "recessinc"});
+  f.crowninc = s1[0], f.camberinc = s1[1], f.twistinc = s1[2], f.tlnginc = s2[0], f.tanginc = s2[1],
+  f.loadinc = s2[2], f.ptrqinc = s3[0], f.rtrqinc = s3[1], f.recessinc = s3[2];
+  rr.labels("iwscale");
+  f.iwscale = static_cast<int>(r.read_int("iwscale"));
+
+  rr.skip_unknown(w);
+  if (rr.at_section("Additional Parameters")) {
+    rr.section("Additional Parameters", w);
+    f.has_additional = true;
+    rr.labels("additional parameters");
+    auto t = r.read_tokens("additional parameters");
+    std::vector<long> v;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      long x;
+      if (!TextReader::parse_int(t[i], x))
+        throw r.error(fmt::format("additional parameter {}", i + 1), fmt::format("expected an integer, found '{}'", t[i]));
+      v.push_back(x);
+    }
+    if (v.size() < 2) throw r.error("output_shear use_imf", "expected at least 2 values");
+    f.output_shear = static_cast<int>(v[0]), f.use_imf = static_cast<int>(v[1]);
+    f.has_use_standard_air = v.size() >= 3;
+    if (f.has_use_standard_air) f.use_standard_air = static_cast<int>(v[2]);
+    if (!rr.next_is_section() && rr.peek() < rr.lines().size()) {
+      rr.labels("humidity");
+      auto h = r.read_reals({"do_humidity", "temperature", "humidity"});
+      f.has_humidity = true, f.do_humidity = static_cast<int>(h[0]), f.temperature = h[1], f.humidity = h[2];
+    }
+  }
+  rr.skip_unknown(w);
+  if (rr.at_section("Comments")) {
+    rr.section("Comments", w);
+    std::string c;
+    while (static_cast<std::size_t>(r.line_number()) < rr.lines().size()) {
+      if (!c.empty()) c += "\n";
+      c += std::string(r.read_line("comments"));
+    }
+    f.comments = c;
+  }
+  return f;
+}
+
+RunFile read_run_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the run file (missing or unreadable)");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_run_file(path, text);
+}
+
+std::string format_run_file(const RunFile& f) {
+  auto R = airbearing::format_cml_real;
+  auto row = [&](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += fmt::format(" {:<15}", R(x));
+    return s + "\n";
+  };
+  std::string s = f.header1 + "\n" + f.header2 + "\n";
+  s += "***************Solution Control***************\nistiff isolv   ioldg   iadpt   isave\n";
+  s += fmt::format(" {:<7}{:<8}{:<8}{:<8}{}\n", f.istiff, f.isolv, f.ioldg, f.iadpt, f.isave);
+  s += "***************Intial Attitude***************\nhm(m)          pitch(rad)     roll(rad)\n";
+  s += row({f.hm, f.pitch, f.roll});
+  s += "***************Runs***************\nirad           irpm           ialt         sort\n";
+  s += fmt::format(" {:<15}{:<15}{:<15}{}\n", f.radii.size(), f.rpms.size(), f.altitudes.size(), f.sort);
+  s += "radii(m)\n" + row(f.radii) + "skews(deg)\n" + row(f.skews_deg) + "RPMs\n" + row(f.rpms) + "altitudes(m)\n" +
+       row(f.altitudes);
+  s += "***************Air Parameters***************\np0(pa)         al(m)          vis(nsm^-2)\n";
+  s += row({f.p0, f.mean_free_path, f.viscosity});
+  s += "***************Load Parameters***************\nf0(kg)         xf0(m)         yf0(m)         psa            "
+       "rsa            usestiff\n";
+  s += row({f.f0, f.xf0, f.yf0, f.psa, f.rsa}).substr(0, row({f.f0, f.xf0, f.yf0, f.psa, f.rsa}).size() - 1) +
+       fmt::format(" {}\n", f.usestiff);
+  s += "xfs(uNM)       yfs(uNM)       emax           skp            skr\n";
+  s += row({f.xfs, f.yfs, f.emax, f.skp, f.skr});
+  s += "***************Grid Control***************\nnx      ny\n";
+  s += fmt::format(" {:<8}{}\n", f.nx, f.ny);
+  s += "nsx      nsy     isymm\n" + fmt::format(" {:<8}{:<8}{}\n", f.nsx, f.nsy, f.isymm);
+  auto irow = [](const std::vector<long>& v) {
+    std::string t;
+    for (long x : v) t += fmt::format(" {}", x);
+    return t + "\n";
+  };
+  s += "xnt(i), i = 2, nsx\n" + row(f.xnt) + "nxt(i), i = 2, nsx\n" + irow(f.nxt) + "dxr(i), i = 1, nsx\n" + row(f.dxr);
+  s += "ynt(i), i = 2, nsy\n" + row(f.ynt) + "nyt(i), i = 2, nsy\n" + irow(f.nyt) + "dyr(i), i = 1, nsy\n" + row(f.dyr);
+  s += "**************Adaptive Grid****************\n";
+  if (f.has_iadaptmode)
+    s += "difmax_x        decay_x        ipmax_x      iadaptmode_x\n" +
+         fmt::format(" {:<15}{:<15}{:<13}{}\n", f.difmax_x, f.decay_x, f.ipmax_x, f.iadaptmode_x);
+  else
+    s += "difmax_x        decay_x        ipmax_x\n" + fmt::format(" {:<15}{:<15}{}\n", f.difmax_x, f.decay_x, f.ipmax_x);
+  s += "difmax_y        decay_y        ipmax_y\n" + fmt::format(" {:<15}{:<15}{}\n", f.difmax_y, f.decay_y, f.ipmax_y);
+  for (int dir = 0; dir < 2; ++dir) {
+    const auto& regs = dir == 0 ? f.x_regions : f.y_regions;
+    s += dir == 0 ? "********Mesh Refinement in X Direction*******\nnumXRegions\n"
+                  : "*******Mesh Refinement in Y Direction********\nnumYRegions\n";
+    s += fmt::format("{}\nLower         Upper          Amount\n", regs.size());
+    for (const auto& g : regs) s += row({g.lower, g.upper, g.amount});
+  }
+  s += "***************Reynolds Equation***************\nischeme        imdoel         akmax         beta           "
+       "gamma         accommodation   mgnest\n";
+  s += fmt::format(" {:<15}{:<15}", f.ischeme, f.imodel) + row({f.akmax, f.beta, f.gamma, f.accommodation}).substr(0, row({f.akmax, f.beta, f.gamma, f.accommodation}).size() - 1) +
+       fmt::format(" {}\n", f.mgnest);
+  s += "***************Partial Contact***************\nicmodel        stdasp(m)      dnsasp(m^-2)   ConstantA      "
+       "ConstantB\n";
+  s += fmt::format(" {:<15}", f.icmodel) + row({f.stdasp, f.dnsasp, f.const_a, f.const_b});
+  s += "rdsasp(m)      eyoung(pa)     yldstr(pa)     elecpot(v)\n" + row({f.rdsasp, f.eyoung, f.yldstr, f.elecpot});
+  s += "frcoe          pratio\n" + row({f.frcoe, f.pratio});
+  s += "***************Sensitivities***************\ncrowninc(m)    camberinc(m)   twistinc(m)\n" +
+       row({f.crowninc, f.camberinc, f.twistinc});
+  s += "tlnginc(m)     tanginc(rad)   loadinc(kg)\n" + row({f.tlnginc, f.tanginc, f.loadinc});
+  s += "ptrqinc(uNM)   rtrquinc(uNM)  recessinc(m)\n" + row({f.ptrqinc, f.rtrqinc, f.recessinc});
+  s += fmt::format("iwscale\n {}\n", f.iwscale);
+  if (f.has_additional) {
+    s += "***********************Additional Parameters*******************\n";
+    if (f.has_use_standard_air)
+      s += fmt::format("  output_shear   use_imf        use_standard_air\n  {:<15}{:<15}{}\n", f.output_shear, f.use_imf,
+                       f.use_standard_air);
+    else
+      s += fmt::format("  output_shear   use_imf\n  {:<15}{}\n", f.output_shear, f.use_imf);
+    if (f.has_humidity)
+      s += fmt::format("  do_humidity    temperature    humidity\n  {:<15}{:<15.6f}{:.6f}\n", f.do_humidity,
+                       f.temperature, f.humidity);
+  }
+  s += "***************Comments***************\n" + f.comments;
+  return s;
+}
+
+void write_run_file(const std::string& path, const RunFile& run) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path, 0, "", "cannot open the file for writing");
+  out << format_run_file(run);
+  if (!out) throw InputError(path, 0, "", "write failed");
+}
+
+}  // namespace hdi::simulation

@@ -1,0 +1,83 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hdi/core/error.hpp"
+#include "hdi/simulation/fly_job.hpp"
+
+using namespace hdi::simulation;
+namespace fs = std::filesystem;
+
+namespace {
+std::string src(const std::string& rel) { return std::string(HDI_SOURCE_DIR) + "/" + rel; }
+// A copy of the tfc3 case with a coarser grid (fast), in a fresh folder.
+fs::path tfc3_case(const std::string& name, int n = 97) {
+  fs::path dir = fs::temp_directory_path() / ("hdisim_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(src("examples/tfc3/rail.dat"), dir / "rail.dat");
+  auto run = read_run_file(src("examples/tfc3/run.dat"));
+  run.nx = run.ny = n;
+  write_run_file((dir / "run.dat").string(), run);
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("fixed-attitude fly reproduces the reference fly heights at the points of interest", "[simulation][fly]") {
+  auto dir = tfc3_case("poi");
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  opt.force_fixed_attitude = true;
+  opt.override_attitude = true;
+  opt.attitude = {6.8718e-9, 117.281e-6, -2.175e-6};  // the reference's solved attitude (../shared/cases/tfc3)
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 1);
+  const auto& c = res.cases[0];
+  REQUIRE(c.ok);
+  // reference FH at the four points: 2.839, 3.347, 3.872, 33.993 nm (quoted to 1 pm)
+  const double ref[4] = {2.839, 3.347, 3.872, 33.993};
+  REQUIRE(c.poi_fh.size() == 4);
+  for (int i = 0; i < 4; ++i) CHECK(c.poi_fh[static_cast<std::size_t>(i)] * 1e9 == Approx(ref[i]).margin(1.5e-3));
+  CHECK(c.force_pos > 0);
+  CHECK(c.force_neg < 0);
+  for (auto name : {"result.dat", "result.csv", "result.json", "x.dat", "y.dat", "geom.dat", "press01.dat"})
+    CHECK(fs::exists(dir / name));
+}
+
+TEST_CASE("a run whose attitude puts the slider into the disk is a failed row and not a crash", "[simulation][fly]") {
+  auto dir = tfc3_case("touch", 33);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  opt.force_fixed_attitude = true;
+  opt.override_attitude = true;
+  opt.attitude = {-50e-9, 0.0, 0.0};
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 1);
+  CHECK_FALSE(res.cases[0].ok);
+  CHECK(res.cases[0].status.find("touches the disk") != std::string::npos);
+  std::ifstream in(dir / "result.dat");
+  std::stringstream s;
+  s << in.rdbuf();
+  CHECK(s.str().find("failed") != std::string::npos);
+}
+
+TEST_CASE("missing files and a fly-height request end with a clear error", "[simulation][fly][errors]") {
+  FlyJobOptions opt;
+  opt.folder = (fs::temp_directory_path() / "hdisim_no_such_case").string();
+  try {
+    run_fly_job(opt);
+    FAIL("expected an InputError");
+  } catch (const hdi::InputError& e) {
+    CHECK(std::string(e.what()).find("run.dat") != std::string::npos);
+  }
+  auto dir = tfc3_case("isolv", 33);
+  FlyJobOptions o2;
+  o2.folder = dir.string();
+  try {
+    run_fly_job(o2);  // tfc3's run.dat asks for isolv = 1
+    FAIL("expected an InputError");
+  } catch (const hdi::InputError& e) {
+    CHECK(e.field() == "isolv");
+  }
+}
