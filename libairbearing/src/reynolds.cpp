@@ -375,4 +375,33 @@ PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<dou
   return f;
 }
 
+FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P) {
+  const auto& p = op.problem();
+  const std::size_t nx = op.nx(), ny = op.ny();
+  const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();
+  FlowFields f;
+  f.east_flow.resize((nx - 1) * ny), f.couette_x.resize((nx - 1) * ny), f.poiseuille_x.resize((nx - 1) * ny);
+  f.north_flow.resize(nx * (ny - 1)), f.couette_y.resize(nx * (ny - 1)), f.poiseuille_y.resize(nx * (ny - 1));
+  auto kn = [&](double Pm, double h) { return 0.5 * 1.7724538509055160 / (p.D0 * std::max(Pm, 1e-12) * h); };
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const std::size_t k = i + (nx - 1) * j, a = i + nx * j, b = a + 1;
+      const double h = p.film.east_h[k], Pm = 0.5 * (P[a] + P[b]);
+      f.east_flow[k] = op.east_flux(P, i, j).J;
+      f.couette_x[k] = -p.lambda_x[k] / (6 * h * (1 + 2 * kn(Pm, h)));
+      f.poiseuille_x[k] = 0.5 * h * (P[b] - P[a]) / p.grid.x.spacing(i);
+      f.shear_force_x += (f.couette_x[k] + f.poiseuille_x[k]) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t k = i + nx * j, a = k, b = k + nx;
+      const double h = p.film.north_h[k], Pm = 0.5 * (P[a] + P[b]);
+      f.north_flow[k] = op.north_flux(P, i, j).J;
+      f.couette_y[k] = -p.lambda_y[k] / (6 * h * (1 + 2 * kn(Pm, h)));
+      f.poiseuille_y[k] = 0.5 * h * (P[b] - P[a]) / p.grid.y.spacing(j);
+      f.shear_force_y += (f.couette_y[k] + f.poiseuille_y[k]) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
+    }
+  return f;
+}
+
 }  // namespace hdi::airbearing

@@ -474,3 +474,26 @@ TEST_CASE("a symmetric slider at zero skew with uniform disk speed carries no ro
     for (std::size_t i = 0; i < 81; ++i) asym = std::max(asym, std::abs(P[i + 81 * j] - P[i + 81 * (64 - j)]));
   CHECK(asym < 1e-5);
 }
+
+TEST_CASE("plane Couette shear and flow match the closed forms between parallel plates", "[airbearing][reynolds]") {
+  // Parallel plates (H = 1), continuum, P = 1 everywhere is the exact solution; shear -Lambda / 6 (= -mu U / h in
+  // units of pa hm / L) and mass flow Lambda H / 2 per unit width ... times the face length.
+  ReynoldsProblem p;
+  p.grid = {hdi::core::make_uniform_grid(0, 1, 11), hdi::core::make_uniform_grid(0, 0.5, 6)};
+  Field2D h(11, 6, 1.0);
+  p.film = film_from_nodes(p.grid, h);
+  p.set_uniform_bearing_number(12.0, 0.0);
+  p.flow = FlowFactor(FlowModel::Continuum);
+  p.D0 = 1e9;  // continuum: Kn -> 0 in the shear's slip correction
+  std::vector<double> P;
+  SolverOptions opt;
+  opt.method = SolverOptions::Method::Direct;
+  REQUIRE(solve_reynolds(p, P, opt).converged());
+  ReynoldsOperator op(p);
+  auto f = flow_fields(op, P);
+  for (double c : f.couette_x) CHECK(c == Approx(-2.0).epsilon(1e-8));  // slip term 2 Kn ~ 2e-9 remains
+  for (double q : f.poiseuille_x) CHECK(q == Approx(0.0).margin(1e-9));
+  CHECK(f.shear_force_x == Approx(-2.0 * 0.5).epsilon(1e-8));  // times the bearing area 1 x 0.5
+  // interior east faces carry Lambda P H = 12 per unit width (ds = 0.1 there)
+  CHECK(f.east_flow[3 + 10 * 2] == Approx(12.0 * 0.1).epsilon(1e-9));
+}

@@ -148,4 +148,15 @@ struct PressureForces {
 };
 PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P);
 
+/// Mass flow and shear of a solution, normalized. Shear on the slider surface in units of pa hm / L:
+/// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every flow model) and Poiseuille
+/// (H / 2) dP/dX, at the face centres between nodes (the reference's CShear / PShear placement).
+struct FlowFields {
+  std::vector<double> east_flow, north_flow;            ///< P H mass flow through each face (flux J)
+  std::vector<double> couette_x, poiseuille_x;          ///< on east faces
+  std::vector<double> couette_y, poiseuille_y;          ///< on north faces
+  double shear_force_x = 0, shear_force_y = 0;          ///< integrals of the total shear over the bearing
+};
+FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P);
+
 }  // namespace hdi::airbearing
