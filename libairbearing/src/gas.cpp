@@ -128,15 +128,14 @@ const FkTable& fk_table() {
 }
 
 // Fast form of the accurate table for the solver's inner loops: Q(D) = 6 Qp(D)/D as cubic Hermite pieces on
-// 64 equal intervals per octave of D (index from the binary exponent, no logarithm), nodes and slopes from the
-// accurate table; outside [2^-10, 2^14] the accurate evaluation takes over.
+// 64 equal intervals per octave of D (FlowFactor::fast_eval indexes them from the binary exponent), nodes and slopes
+// from the accurate table; outside [2^-10, 2^14] the accurate evaluation takes over.
 struct FastQ {
-  static constexpr int e_lo = -10, e_hi = 14, per = 64;
-  std::vector<double> c;  // 4 coefficients per interval
+  std::vector<double> c;  // 5 numbers per piece
   FastQ() {
     const auto& acc = fk_table();
-    const int n = (e_hi - e_lo) * per;
-    c.resize(4 * static_cast<std::size_t>(n));
+    constexpr int per = FlowFactor::kFastPer, n = FlowFactor::kFastOctaves * per;
+    c.resize(5 * static_cast<std::size_t>(n));
     auto q_at = [&](double D, double& q, double& dq) {
       double qp, dqp;
       acc.eval(D, qp, dqp);
@@ -144,29 +143,14 @@ struct FastQ {
     };
     for (int k = 0; k < n; ++k) {
       const int oct = k / per, sub = k % per;
-      const double base = std::ldexp(1.0, e_lo + oct), w = base / per;
+      const double base = std::ldexp(1.0, FlowFactor::kFastELo + oct), w = base / per;
       const double d0 = base + sub * w, d1 = d0 + w;
       double q0, g0, q1, g1;
       q_at(d0, q0, g0), q_at(d1, q1, g1);
-      // Hermite cubic in t = (D - d0)/w
-      const double m0 = g0 * w, m1 = g1 * w;
-      auto* a = &c[4 * static_cast<std::size_t>(k)];
-      a[0] = q0, a[1] = m0, a[2] = 3 * (q1 - q0) - 2 * m0 - m1, a[3] = 2 * (q0 - q1) + m0 + m1;
+      const double m0 = g0 * w, m1 = g1 * w;  // Hermite cubic in t = (D - d0)/w
+      auto* a = &c[5 * static_cast<std::size_t>(k)];
+      a[0] = q0, a[1] = m0, a[2] = 3 * (q1 - q0) - 2 * m0 - m1, a[3] = 2 * (q0 - q1) + m0 + m1, a[4] = 1 / w;
     }
-  }
-  bool eval(double D, double& q, double& dq) const {
-    int e;
-    const double m = std::frexp(D, &e);  // D = m 2^e, m in [0.5, 1)
-    const int oct = e - 1 - e_lo;        // D in [2^(e-1), 2^e)
-    if (oct < 0 || oct >= e_hi - e_lo) return false;
-    const double t_all = (2 * m - 1) * per;  // position within the octave in intervals
-    const int sub = std::min(per - 1, static_cast<int>(t_all));
-    const double t = t_all - sub;
-    const double* a = &c[4 * static_cast<std::size_t>(oct * per + sub)];
-    q = ((a[3] * t + a[2]) * t + a[1]) * t + a[0];
-    const double w = std::ldexp(1.0, e - 1) / per;
-    dq = ((3 * a[3] * t + 2 * a[2]) * t + a[1]) / w;
-    return true;
   }
 };
 const FastQ& fast_q() {
@@ -222,11 +206,11 @@ FlowFactor::FlowFactor(FlowModel model, std::vector<double> polynomial, double s
   if (model_ == FlowModel::Polynomial && poly_.empty())
     throw ConfigError("polynomial flow factor: give at least one coefficient (Q = sum c_k Kn^k)");
   if (!(slip_ > 0)) throw ConfigError(fmt::format("slip coefficient must be > 0, got {:g}", slip_));
-  if (model_ == FlowModel::FukuiKaneko) (void)fast_q();
+  if (model_ == FlowModel::FukuiKaneko) fast_ = fast_q().c.data();
   if (model_ == FlowModel::FukuiKanekoTable) (void)ref_table();
 }
 
-void FlowFactor::q_and_derivative(double D, double& q, double& dq) const {
+void FlowFactor::q_and_derivative_slow(double D, double& q, double& dq) const {
   D = std::max(D, 1e-12);
   const double kn = 0.5 * kSqrtPi / D, dkn = -kn / D;  // Kn and dKn/dD
   switch (model_) {
@@ -244,8 +228,6 @@ void FlowFactor::q_and_derivative(double D, double& q, double& dq) const {
       return;
     }
     case FlowModel::FukuiKaneko:
-      if (fast_q().eval(D, q, dq)) return;
-      [[fallthrough]];
     case FlowModel::FukuiKanekoTable: {
       double qp, dqp;
       if (model_ == FlowModel::FukuiKaneko) fk_table().eval(D, qp, dqp);

@@ -117,6 +117,20 @@ ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem)
   area_.resize(nx * ny);
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) area_[i + nx * j] = sx_[i] * sy_[j];
+  eF_.resize((nx - 1) * ny), eDh_.resize(eF_.size()), eC_.resize(eF_.size()), eS_.resize(eF_.size());
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const std::size_t f = i + (nx - 1) * j;
+      eF_[f] = p_.lambda_x[f] * p_.film.east_h[f], eDh_[f] = p_.D0 * p_.film.east_h[f];
+      eC_[f] = p_.film.east_h3[f] / dx_[i], eS_[f] = sy_[j];
+    }
+  nF_.resize(nx * (ny - 1)), nDh_.resize(nF_.size()), nC_.resize(nF_.size()), nS_.resize(nF_.size());
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t f = i + nx * j;
+      nF_[f] = p_.lambda_y[f] * p_.film.north_h[f], nDh_[f] = p_.D0 * p_.film.north_h[f];
+      nC_[f] = p_.film.north_h3[f] / dy_[j], nS_[f] = sx_[i];
+    }
 }
 
 bool ReynoldsOperator::fixed(std::size_t i, std::size_t j) const {
@@ -157,13 +171,11 @@ inline void weight(ConvectionScheme s, double pe, double& A, double& dA) {
 }
 }  // namespace
 
-ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, double h, double h3, double ds,
-                                              double dn) const {
+ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, double Dh, double c, double ds) const {
   const double Pm = 0.5 * (Pa + Pb);
   double Q, dQ;
-  p_.flow.q_and_derivative(p_.D0 * std::max(Pm, 1e-12) * h, Q, dQ);
-  const double G = Q * Pm * h3, dG = h3 * (Q + Pm * dQ * p_.D0 * h);  // diffusion coefficient and d/dPm
-  const double D = G / dn, dD = dG / dn;
+  p_.flow.q_and_derivative(Dh * std::max(Pm, 1e-12), Q, dQ);
+  const double D = Q * Pm * c, dD = c * (Q + Pm * dQ * Dh);  // diffusion coefficient over distance, d/dPm
   const double pe = D > 0 ? std::abs(F) / D : 1e300;
   double A = 1.0, dA = 0.0;
   weight(p_.scheme, pe, A, dA);
@@ -174,14 +186,12 @@ ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, do
 }
 
 ReynoldsOperator::Flux ReynoldsOperator::east_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
-  const std::size_t nx = this->nx(), f = i + (nx - 1) * j;
-  const double h = p_.film.east_h[f];
-  return face(P[i + nx * j], P[i + 1 + nx * j], p_.lambda_x[f] * h, h, p_.film.east_h3[f], sy_[j], dx_[i]);
+  const std::size_t nx = this->nx(), f = i + (nx - 1) * j, a = i + nx * j;
+  return face(P[a], P[a + 1], eF_[f], eDh_[f], eC_[f], eS_[f]);
 }
 ReynoldsOperator::Flux ReynoldsOperator::north_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
   const std::size_t nx = this->nx(), f = i + nx * j;
-  const double h = p_.film.north_h[f];
-  return face(P[i + nx * j], P[i + nx * (j + 1)], p_.lambda_y[f] * h, h, p_.film.north_h3[f], sx_[i], dy_[j]);
+  return face(P[f], P[f + nx], nF_[f], nDh_[f], nC_[f], nS_[f]);
 }
 
 double ReynoldsOperator::time_coefficient() const {

@@ -293,16 +293,27 @@ class Multigrid {
     }
   }
 
-  void cycle(std::size_t l) {
+  // One cycle on level l. On the finest level, if `stop_below` > 0 and the residual after pre-smoothing is already
+  // below it (relative to `scale`), the cycle ends there: P then satisfies the tolerance. Returns that residual.
+  double cycle(std::size_t l, double stop_below = 0.0, double scale = 1.0) {
     auto& L = levels_[l];
     if (l + 1 == levels_.size()) {  // coarsest: Newton with the direct solver
       const double r0 = std::max(L.op->residual_norm(L.P, L.f), 1e-300);
       newton_direct(*L.op, L.P, L.f, r0, 1e-10, 12);
-      return;
+      return 0.0;
     }
     smooth(l, opt_.pre_smooth, true);
     std::vector<double> R;
     L.op->residual(L.P, R, L.f);  // R = N(P) - f
+    double rel = 0.0;
+    if (stop_below > 0) {
+      double s2 = 0;
+      for (std::size_t j = 0; j < L.problem.grid.ny(); ++j)
+        for (std::size_t i = 0; i < L.problem.grid.nx(); ++i)
+          if (!L.op->fixed(i, j)) s2 += R[i + L.problem.grid.nx() * j] * R[i + L.problem.grid.nx() * j];
+      rel = std::sqrt(s2) / scale;
+      if (rel <= stop_below) return rel;
+    }
     inject(l);
     auto& C = levels_[l + 1];
     const std::vector<double> Pc0 = C.P;
@@ -323,11 +334,12 @@ class Multigrid {
         const std::size_t k = I + Nx * J;
         C.f[k] = C.op->fixed(I, J) ? 0.0 : C.f[k] + Nc[k];
       }
-    cycle(l + 1);
+    for (int g = 0; g < (l + 2 == levels_.size() ? 1 : opt_.cycle_index); ++g) cycle(l + 1);
     std::vector<double> e(Pc0.size());
     for (std::size_t k = 0; k < e.size(); ++k) e[k] = C.P[k] - Pc0[k];
     prolong_add(l, e, false);
     smooth(l, opt_.post_smooth, false);
+    return rel;
   }
 
   SolveReport run(std::vector<double>& P, bool cold, double scale) {
@@ -343,6 +355,7 @@ class Multigrid {
         prolong_add(l, levels_[l + 1].P, true);
         levels_[l].f.clear();
         cycle(l);
+        if (l > 0) cycle(l);  // a second cycle on the coarser levels is cheap and starts the finest closer
       }
       P = F.P;
       rep.history.push_back(F.op->residual_norm(P) / scale);  // after the FMG pass (counts as one cycle)
@@ -350,25 +363,30 @@ class Multigrid {
     } else {
       F.P = P;
     }
-    for (;;) {
-      const double rel = F.op->residual_norm(F.P) / scale;
-      if (rep.history.empty() || rep.history.back() != rel) rep.history.push_back(rel);
+    // Each cycle measures the residual after its pre-smoothing and stops there once below the tolerance, so the
+    // residual is evaluated once per cycle (the history holds those values).
+    double rel = F.op->residual_norm(F.P) / scale;
+    if (rep.history.empty() || rep.history.back() != rel) rep.history.push_back(rel);
+    rep.residual = rel;
+    if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+    while (rep.status != SolveReport::Status::Converged) {
+      if (rep.iterations >= opt_.max_iterations) {
+        rel = F.op->residual_norm(F.P) / scale;
+        rep.history.push_back(rel);
+        rep.residual = rel;
+        rep.status = rel <= opt_.tolerance ? SolveReport::Status::Converged : SolveReport::Status::MaxIterations;
+        break;
+      }
+      rel = cycle(0, opt_.tolerance, scale);
+      ++rep.iterations;
+      rep.history.push_back(rel);
       rep.residual = rel;
       if (!std::isfinite(rel)) {
         rep.status = SolveReport::Status::Diverged;
         rep.message = "the residual is not finite";
         break;
       }
-      if (rel <= opt_.tolerance) {
-        rep.status = SolveReport::Status::Converged;
-        break;
-      }
-      if (rep.iterations >= opt_.max_iterations) {
-        rep.status = SolveReport::Status::MaxIterations;
-        break;
-      }
-      cycle(0);
-      ++rep.iterations;
+      if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
     }
     P = F.P;
     return rep;

@@ -3,6 +3,8 @@
 ///
 /// Q(D) multiplies the continuum Poiseuille flow P H^3; D is the local inverse Knudsen number
 /// D = (sqrt(pi)/2) p h / (pa lambda_a) = D0 P H with D0 = (sqrt(pi)/2) hm / lambda_a.
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -48,12 +50,39 @@ class FlowFactor {
   /// Q at inverse Knudsen number D > 0.
   double q(double D) const;
   /// Q and its derivative dQ/dD.
-  void q_and_derivative(double D, double& q, double& dq) const;
+  void q_and_derivative(double D, double& q, double& dq) const {
+    if (fast_ && fast_eval(D, q, dq)) return;
+    q_and_derivative_slow(D, q, dq);
+  }
+
+  // Layout of the fast Fukui-Kaneko table: cubic pieces on kFastPer intervals per octave of D from 2^kFastELo.
+  static constexpr int kFastELo = -10, kFastOctaves = 24, kFastPer = 64;
 
  private:
+  void q_and_derivative_slow(double D, double& q, double& dq) const;
+  // Piece index from the binary exponent and mantissa of D (no logarithm): 5 numbers per piece, the cubic's
+  // coefficients in the local coordinate and the inverse piece width.
+  bool fast_eval(double D, double& q, double& dq) const {
+    std::uint64_t bits;
+    std::memcpy(&bits, &D, sizeof bits);
+    const int oct = static_cast<int>((bits >> 52) & 0x7ff) - 1023 - kFastELo;
+    if (oct < 0 || oct >= kFastOctaves) return false;
+    const std::uint64_t mb = (bits & 0xfffffffffffffULL) | 0x3ff0000000000000ULL;
+    double m;
+    std::memcpy(&m, &mb, sizeof m);
+    const double t_all = (m - 1.0) * kFastPer;
+    int sub = static_cast<int>(t_all);
+    if (sub >= kFastPer) sub = kFastPer - 1;
+    const double t = t_all - sub;
+    const double* a = fast_ + 5 * (oct * kFastPer + sub);
+    q = ((a[3] * t + a[2]) * t + a[1]) * t + a[0];
+    dq = ((3 * a[3] * t + 2 * a[2]) * t + a[1]) * a[4];
+    return true;
+  }
   FlowModel model_;
   std::vector<double> poly_;
   double slip_ = 1.0;
+  const double* fast_ = nullptr;
 };
 
 }  // namespace hdi::airbearing

@@ -91,6 +91,7 @@ struct SolverOptions {
   int pre_smooth = 1;           ///< alternating line sweeps before the coarse correction
   int post_smooth = 1;          ///< ... and after
   int max_levels = 12;          ///< multigrid levels at most (including the finest)
+  int cycle_index = 1;          ///< 1: V-cycles, 2: W-cycles (each coarse level visited twice)
   int coarsest_nodes = 9;       ///< stop coarsening when a direction has no more nodes than this
   bool full_multigrid = true;   ///< start from the coarsest level when the initial guess is cold (P = 1)
 };
@@ -125,10 +126,12 @@ class ReynoldsOperator {
   Flux north_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const;
 
  private:
-  Flux face(double Pa, double Pb, double F, double h, double h3, double ds, double dn) const;
+  Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
   double time_coefficient() const;
   ReynoldsProblem p_;
   std::vector<double> area_, dx_, dy_, sx_, sy_;  // CV areas, node spacings, CV side lengths
+  // Per face: convective strength Lambda H, D0 H, conductance H^3 / node distance, face length.
+  std::vector<double> eF_, eDh_, eC_, eS_, nF_, nDh_, nC_, nS_;
 };
 
 /// Solves a problem; P holds the initial guess (size nx*ny, or empty for P = 1) and receives the solution.
