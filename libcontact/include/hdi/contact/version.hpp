@@ -1,5 +1,6 @@
 #pragma once
-/// \file Library identification of hdi::contact (its models arrive with their issues; see docs/design.md).
+/// \file Library identification of hdi::contact (models: asperity.hpp, surface_forces.hpp, impact.hpp,
+/// elastic_contact.hpp; see docs/contact.md).
 namespace hdi::contact {
 /// Name and version of this library, e.g. "hdi::contact 0.1.0".
 const char* library_version();
