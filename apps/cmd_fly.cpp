@@ -12,15 +12,18 @@ Action add_fly_command(CLI::App& app) {
   auto direct = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "fly",
-      "Solve the air bearing of a CML case folder (rail.dat + run.dat) at a fixed attitude (run.dat isolv = 0) and\n"
+      "Solve the air bearing of a CML case folder (rail.dat + run.dat): the flying attitude that carries the load\n"
+      "(run.dat isolv = 1) or the pressure at a fixed attitude (isolv = 0), for every radius/rpm/altitude run, and\n"
       "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat (and pressNN.dat with isave = 1) there.\n"
-      "Run in the folder (like the reference solver) or give it. The steady fly-height solution (isolv = 1) comes "
-      "later.\nExample: hdi fly examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175 --out out/fly");
+      "Run in the folder (like the reference solver) or give it.\n"
+      "Examples: hdi fly examples/tfc3 --out out/fly\n"
+      "          hdi fly examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175 --out out/fixed");
   cmd->add_option("folder", opt->folder, "case folder holding rail.dat and run.dat")->capture_default_str();
   cmd->add_option("-o,--out", opt->output_dir, "folder for the outputs (default: the case folder)");
   cmd->add_option("--rail", opt->rail_path, "rail.dat to use instead of <folder>/rail.dat");
   cmd->add_option("--run", opt->run_path, "run.dat to use instead of <folder>/run.dat");
   cmd->add_flag("--fixed-attitude", opt->force_fixed_attitude, "solve at the attitude even if run.dat says isolv != 0");
+  cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
   cmd->add_option("--tolerance", opt->solver.tolerance, "relative residual of the Reynolds solve")->capture_default_str();

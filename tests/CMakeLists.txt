@@ -19,10 +19,10 @@ if(TARGET hdi)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/app_fly)
   set_tests_properties("app: hdi fly at the reference attitude gives the reference fly heights on tfc3" PROPERTIES
     PASS_REGULAR_EXPRESSION "converged.*fly height at the points of interest: 2.839 3.347 3.872 33.99[23] nm")
-  add_test(NAME "app: hdi fly refuses a fly-height run.dat with a clear message"
-           COMMAND hdi fly ${PROJECT_SOURCE_DIR}/examples/tfc3 --out ${CMAKE_CURRENT_BINARY_DIR}/app_fly_isolv)
-  set_tests_properties("app: hdi fly refuses a fly-height run.dat with a clear message" PROPERTIES
-    PASS_REGULAR_EXPRESSION "run.dat: field 'isolv': isolv = 1 \\(fly height\\) is not available yet")
+  add_test(NAME "app: hdi fly finds the flying attitude of tfc3"
+           COMMAND hdi fly ${PROJECT_SOURCE_DIR}/examples/tfc3 --out ${CMAKE_CURRENT_BINARY_DIR}/app_fly_height)
+  set_tests_properties("app: hdi fly finds the flying attitude of tfc3" PROPERTIES
+    PASS_REGULAR_EXPRESSION "air bearing force 0.80[0-9]* g.*fly height solution: .*stiffness")
   add_test(NAME "app: hdi geometry names file and line of a bad rail.dat"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_rail.cmake)

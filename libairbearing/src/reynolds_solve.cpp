@@ -387,6 +387,14 @@ class Multigrid {
         break;
       }
       if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+      // Stagnation: less than a factor 2 gained over the last 6 cycles (or worse than the start).
+      const std::size_t h = rep.history.size();
+      if (rep.status != SolveReport::Status::Converged && h > 7 &&
+          (rep.history[h - 1] > 0.5 * rep.history[h - 7] || rep.history[h - 1] > 10 * rep.history.front())) {
+        rep.status = SolveReport::Status::Diverged;
+        rep.message = fmt::format("multigrid stalled at a relative residual of {:.2e}", rel);
+        break;
+      }
     }
     P = F.P;
     return rep;
@@ -428,7 +436,18 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
       Multigrid mg(problem, options);
       double scale = mg.fine_op().residual_norm(ones);
       if (!(scale > 0)) scale = 1.0;
+      const std::vector<double> P0 = P;
       rep = mg.run(P, cold, scale);
+      if (!rep.converged() && options.fallback_to_direct) {
+        const std::string why = fmt::format("multigrid: {} after {} cycles (residual {:.2e}) {}", to_string(rep.status),
+                                            rep.iterations, rep.residual, rep.message);
+        P = P0;
+        ReynoldsOperator op(problem);
+        auto d = newton_direct(op, P, {}, scale, options.tolerance, std::max(options.max_iterations, 30));
+        d.message = why + "; then Newton + UMFPACK: " + (d.message.empty() ? to_string(d.status) : d.message);
+        d.iterations += rep.iterations;
+        rep = d;
+      }
     }
   } catch (const ConfigError& e) {
     rep.status = SolveReport::Status::Invalid;

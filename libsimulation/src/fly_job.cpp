@@ -10,6 +10,7 @@
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/airbearing/steady.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/units.hpp"
@@ -72,11 +73,11 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   auto rail = read_rail_file(rail_path, {});
   for (auto& w : rail.warnings) res.warnings.push_back(w);
   const auto& g = rail.geometry;
-  if (run.isolv != 0 && !opt.force_fixed_attitude)
+  const bool fly_height = opt.fly_height || (run.isolv == 1 && !opt.force_fixed_attitude);
+  if (run.isolv == 2 && !opt.force_fixed_attitude && !opt.fly_height)
     throw InputError(run_path, 0, "isolv",
-                     fmt::format("isolv = {} ({}) is not available yet: this version solves at a fixed attitude "
-                                 "(isolv = 0). Set isolv to 0, or pass --fixed-attitude to use the file's attitude.",
-                                 run.isolv, run.isolv == 1 ? "fly height" : "geometry only"));
+                     "isolv = 2 (geometry only): use `hdi geometry` for the geometry; set isolv to 0 (fixed attitude) "
+                     "or 1 (fly height) to solve");
   if (run.iadpt) res.warnings.push_back("iadpt = 1: the adaptive grid is not available yet; the initial grid is used");
   if (run.icmodel) res.warnings.push_back("icmodel > 0: contact forces are not included yet");
   if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
@@ -111,8 +112,8 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
 
   // result.dat and result.csv are written row by row and flushed, so an interrupted job keeps its finished runs.
   auto dat = fmt::output_file((out / "result.dat").string());
-  dat.print("hdisim 0.1.0 fixed-attitude solution (run.dat isolv = 0); grid {} x {}; units as labelled\n", grid.nx(),
-            grid.ny());
+  dat.print("hdisim 0.1.0 {} solution; grid {} x {}; units as labelled\n",
+            fly_height ? "fly-height (isolv = 1)" : "fixed-attitude (isolv = 0)", grid.nx(), grid.ny());
   dat.print("{:>4} {:>12} {:>10} {:>9} {:>10} {:>13} {:>13} {:>13} {:>11} {:>11} {:>11} {:>12} {:>12} {:>13} {:>13} "
             "{:>11} {:>11}  {}\n",
             "run", "radius(m)", "skew(deg)", "rpm", "alt(m)", "hm(m)", "pitch(rad)", "roll(rad)", "force(g)", "pos(g)",
@@ -170,6 +171,67 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
         problem.flow = flow_for(run);
         problem.scheme = run.ischeme == 0 ? ConvectionScheme::Upwind
                                           : run.ischeme == 1 ? ConvectionScheme::Hybrid : ConvectionScheme::PowerLaw;
+        if (fly_height) {
+          SteadySolver solver(gg, g, motion, gas, problem.flow, problem.scheme);
+          SuspensionLoad load;
+          load.force = run.f0 * units::kg_force;
+          load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
+          load.pitch_torque = run.xfs * units::uNm, load.roll_torque = run.yfs * units::uNm;
+          load.use_stiffness = run.usestiff != 0;
+          load.pitch_stiffness = run.skp, load.roll_stiffness = run.skr;
+          load.pitch_static = run.psa, load.roll_static = run.rsa;
+          SteadyOptions so;
+          so.load_tolerance = run.emax > 0 ? run.emax : 1e-4;
+          so.reynolds = opt.solver;
+          auto sr = solver.solve(att, load, so);
+          c.solved_attitude = true;
+          c.attitude = sr.attitude;
+          c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;
+          c.iterations = sr.cycles, c.seconds = sr.seconds, c.residual = sr.loads.reynolds.residual;
+          c.poi_fh.clear();
+          const Attitude solved = sr.attitude;
+          c.min_fh = 1e300;
+          for (std::size_t j = 0; j < grid.ny(); ++j)
+            for (std::size_t i = 0; i < grid.nx(); ++i) {
+              const double h = surface.spacing(solved, grid.x[i], grid.y[j]);
+              if (h < c.min_fh) c.min_fh = h, c.min_x = grid.x[i], c.min_y = grid.y[j];
+            }
+          for (const auto& pt : g.points_of_interest) {
+            const double h = surface.spacing(solved, pt.x, pt.y);
+            c.poi_fh.push_back(h);
+            if (h < c.min_fh) c.min_fh = h, c.min_x = pt.x, c.min_y = pt.y;
+          }
+          if (!sr.converged()) {
+            c.status = fmt::format("failed: attitude not found ({}; imbalance {:.2e})", sr.message, sr.imbalance);
+            res.cases.push_back(c);
+            emit(c);
+            continue;
+          }
+          c.ok = true;
+          c.status = "converged";
+          const auto& b = sr.loads;
+          c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
+          c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
+          P = solver.last_pressure();
+          if (run.istiff) {
+            try {
+              c.stiffness = solver.stiffness(solved, load, P, so);
+              c.has_stiffness = true;
+            } catch (const NumericalError& e) {
+              res.warnings.push_back(fmt::format("run {}: stiffness not computed: {}", c.index, e.what()));
+            }
+          }
+          if (run.isave) {
+            core::Field2D field(grid.nx(), grid.ny());
+            field.values() = P;
+            const auto name = (out / fmt::format("press{:02d}.dat", c.index)).string();
+            core::write_matrix_file(name, field);
+            res.written.push_back(name);
+          }
+          res.cases.push_back(c);
+          emit(c);
+          continue;
+        }
         auto rep = solve_reynolds(problem, P, opt.solver);
         c.iterations = rep.iterations, c.residual = rep.residual, c.seconds = rep.seconds;
         if (!rep.converged()) {
@@ -208,6 +270,12 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
     dat.print("\n");
   }
+  for (const auto& c : res.cases)
+    if (c.has_stiffness) {
+      dat.print("stiffness of run {} about the load point (rows: load g, pitch torque uN m, roll torque uN m; columns: "
+                "per nm toward the disk, per urad pitch, per urad roll):\n", c.index);
+      for (const auto& row : c.stiffness) dat.print("  {:>12.5f} {:>12.5f} {:>12.5f}\n", row[0], row[1], row[2]);
+    }
   dat.close();
   csv.close();
   // Field files
@@ -256,7 +324,16 @@ std::string FlyJobResult::report() const {
     s += "  fly height at the points of interest:";
     for (double h : c.poi_fh) s += fmt::format(" {:.3f}", h * 1e9);
     s += fmt::format(" nm; minimum {:.3f} nm at ({:.4f}, {:.4f}) mm\n", c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
-    s += fmt::format("  solver: {} V-cycles, relative residual {:.2e}, {:.3f} s\n", c.iterations, c.residual, c.seconds);
+    if (c.solved_attitude)
+      s += fmt::format("  fly height solution: {} attitude updates, {} Reynolds solves, {} V-cycles, load imbalance "
+                       "{:.1e}, {:.3f} s\n",
+                       c.attitude_iterations, c.reynolds_solves, c.iterations, c.imbalance, c.seconds);
+    else
+      s += fmt::format("  solver: {} V-cycles, relative residual {:.2e}, {:.3f} s\n", c.iterations, c.residual, c.seconds);
+    if (c.has_stiffness) {
+      s += "  stiffness (g, uN m per nm, urad):\n";
+      for (const auto& row : c.stiffness) s += fmt::format("    {:>10.4f} {:>10.4f} {:>10.4f}\n", row[0], row[1], row[2]);
+    }
   }
   for (const auto& f : written) s += fmt::format("wrote {}\n", f);
   return s;

@@ -62,7 +62,7 @@ TEST_CASE("a run whose attitude puts the slider into the disk is a failed row an
   CHECK(s.str().find("failed") != std::string::npos);
 }
 
-TEST_CASE("missing files and a fly-height request end with a clear error", "[simulation][fly][errors]") {
+TEST_CASE("missing files and a geometry-only request end with a clear error", "[simulation][fly][errors]") {
   FlyJobOptions opt;
   opt.folder = (fs::temp_directory_path() / "hdisim_no_such_case").string();
   try {
@@ -72,12 +72,33 @@ TEST_CASE("missing files and a fly-height request end with a clear error", "[sim
     CHECK(std::string(e.what()).find("run.dat") != std::string::npos);
   }
   auto dir = tfc3_case("isolv", 33);
+  auto run = read_run_file((dir / "run.dat").string());
+  run.isolv = 2;  // geometry only: the fly job points to hdi geometry
+  write_run_file((dir / "run.dat").string(), run);
   FlyJobOptions o2;
   o2.folder = dir.string();
   try {
-    run_fly_job(o2);  // tfc3's run.dat asks for isolv = 1
+    run_fly_job(o2);
     FAIL("expected an InputError");
   } catch (const hdi::InputError& e) {
     CHECK(e.field() == "isolv");
   }
+}
+
+TEST_CASE("a fly-height run balances the load and the pitch torque of run.dat", "[simulation][fly]") {
+  auto dir = tfc3_case("height", 65);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 1);
+  const auto& c = res.cases[0];
+  INFO(c.status);
+  REQUIRE(c.ok);
+  CHECK(c.solved_attitude);
+  // run.dat: f0 0.8 g, xfs 0.32 uN m, emax 1e-4 (normalized by F and F L)
+  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.pitch_torque == Approx(0.32e-6).margin(1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3));
+  CHECK(std::abs(c.roll_torque) <= 1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3);
+  CHECK(c.has_stiffness);
+  for (int i = 0; i < 3; ++i) CHECK(c.stiffness[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] > 0);
 }

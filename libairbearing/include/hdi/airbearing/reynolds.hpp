@@ -94,6 +94,8 @@ struct SolverOptions {
   int cycle_index = 1;          ///< 1: V-cycles, 2: W-cycles (each coarse level visited twice)
   int coarsest_nodes = 9;       ///< stop coarsening when a direction has no more nodes than this
   bool full_multigrid = true;   ///< start from the coarsest level when the initial guess is cold (P = 1)
+  /// If multigrid stalls or diverges, solve again with Newton + the direct solver (the report says so).
+  bool fallback_to_direct = true;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.

@@ -1,6 +1,7 @@
 #pragma once
 /// \file The fly job of the facade: a CML case folder (rail.dat + run.dat) solved at a fixed attitude (isolv = 0),
 /// with result.dat, result.csv, result.json and the field files written in the folder.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct FlyJobOptions {
   std::string run_path;            ///< overrides folder/run.dat
   std::string output_dir;          ///< where outputs go (default: the folder, as the reference does)
   bool force_fixed_attitude = false;  ///< treat isolv as 0 (fixed attitude) whatever the file says
+  bool fly_height = false;         ///< solve for the attitude (isolv = 1) whatever the file says
   bool override_attitude = false;  ///< use `attitude` instead of run.dat's initial attitude
   airbearing::Attitude attitude;   ///< [m, rad, rad], CML Air static convention
   airbearing::SolverOptions solver;
@@ -37,6 +39,11 @@ struct FlyCaseResult {
   double p_max = 0;              ///< peak pressure [Pa]
   std::vector<double> poi_fh;    ///< spacing at the points of interest [m]
   double min_fh = 0, min_x = 0, min_y = 0;  ///< smallest spacing over the grid nodes and points [m] and where
+  bool solved_attitude = false;  ///< true for fly-height runs (isolv = 1)
+  double imbalance = 0;          ///< final normalized load imbalance of a fly-height run
+  int attitude_iterations = 0, reynolds_solves = 0;
+  bool has_stiffness = false;
+  std::array<std::array<double, 3>, 3> stiffness{};  ///< CML units (g, uN m per nm, urad)
 };
 
 /// Everything the job did.

@@ -1,0 +1,208 @@
+#include "hdi/airbearing/steady.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+
+SteadySolver::SteadySolver(const GridGeometry& grid, const SliderGeometry& slider, const DiskMotion& motion,
+                           const GasParams& gas, FlowFactor flow, ConvectionScheme scheme)
+    : grid_(grid), slider_(slider), motion_(motion), gas_(gas), flow_(std::move(flow)), scheme_(scheme) {
+  auto problems = gas_.validate();
+  if (!problems.empty()) throw ConfigError("steady solver: " + problems.front());
+}
+
+double SteadySolver::min_spacing(const Attitude& att) const {
+  double m = 1e300;
+  for (const auto& c : grid_.cells) m = std::min(m, c.mean_h(1, att, slider_.length, slider_.width));
+  return m;
+}
+
+BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
+                                    const SolverOptions& options) const {
+  BearingLoads out;
+  // Film data must be positive: the slider may not touch the disk (no contact model in this solver yet).
+  ReynoldsProblem problem;
+  try {
+    problem = make_bearing_problem(grid_, slider_, att, motion_, gas_, FlowModel::Continuum, h_ref_);
+  } catch (const ConfigError& e) {
+    out.message = e.what();
+    return out;
+  }
+  for (double h : problem.film.cell)
+    if (!(h > 0)) {
+      out.message = "the slider touches the disk at this attitude";
+      return out;
+    }
+  problem.flow = flow_;
+  problem.scheme = scheme_;
+  out.reynolds = solve_reynolds(problem, P, options);
+  if (!out.reynolds.converged()) {
+    out.message = fmt::format("Reynolds solve {}: {}", to_string(out.reynolds.status), out.reynolds.message);
+    P.clear();
+    return out;
+  }
+  ReynoldsOperator op(problem);
+  const auto f = pressure_forces(op, P);
+  const double L = slider_.length, s = gas_.pressure * L * L;
+  out.ok = true;
+  out.force = f.total * s, out.force_pos = f.positive * s, out.force_neg = f.negative * s;
+  out.moment_x = f.moment_about(load.x / L, load.y / L, 0) * s * L;
+  out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
+  out.xc = f.x_center * L, out.yc = f.y_center * L;
+  out.p_max = f.p_max * gas_.pressure;
+  return out;
+}
+
+namespace {
+Eigen::Vector3d imbalance(const BearingLoads& b, const SuspensionLoad& load, const Attitude& att, double L) {
+  double tp = load.pitch_torque, tr = load.roll_torque;
+  if (load.use_stiffness)
+    tp = load.pitch_stiffness * (load.pitch_static - att.pitch), tr = load.roll_stiffness * (load.roll_static - att.roll);
+  const double F = load.force;
+  return {(b.force - F) / F, (b.moment_x - tp) / (F * L), (b.moment_y - tr) / (F * L)};
+}
+}  // namespace
+
+SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  SteadyReport rep;
+  if (!(load.force > 0)) {
+    rep.message = fmt::format("the suspension load must be > 0 N, got {:g}", load.force);
+    return rep;
+  }
+  const double L = slider_.length;
+  // Unknowns scaled to O(1): hm in nm, angles in urad.
+  const Eigen::Vector3d scale(1e-9, 1e-6, 1e-6);
+  auto to_att = [&](const Eigen::Vector3d& q) { return Attitude{q[0] * scale[0], q[1] * scale[1], q[2] * scale[2]}; };
+  Eigen::Vector3d q(initial.hm / scale[0], initial.pitch / scale[1], initial.roll / scale[2]);
+  std::vector<double> P;
+  auto eval = [&](const Eigen::Vector3d& x, std::vector<double>& Pw, BearingLoads& b) {
+    b = loads_at(to_att(x), load, Pw, opt.reynolds);
+    ++rep.reynolds_solves;
+    rep.cycles += b.reynolds.iterations;
+    return b.ok;
+  };
+  BearingLoads base;
+  if (!eval(q, P, base)) {
+    rep.message = "at the initial attitude: " + base.message;
+    rep.attitude = initial;
+    return rep;
+  }
+  Eigen::Vector3d r = imbalance(base, load, to_att(q), L);
+  Eigen::Matrix3d J;
+  bool have_J = false;
+  const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
+  for (int it = 0;; ++it) {
+    rep.imbalance = r.cwiseAbs().maxCoeff();
+    rep.history.push_back(rep.imbalance);
+    rep.iterations = it;
+    if (rep.imbalance <= opt.load_tolerance) {
+      rep.status = SteadyReport::Status::Converged;
+      break;
+    }
+    if (it >= opt.max_iterations) {
+      rep.status = SteadyReport::Status::MaxIterations;
+      rep.message = fmt::format("the load balance reached {:.2e} after {} updates (tolerance {:.1e})", rep.imbalance, it,
+                                opt.load_tolerance);
+      break;
+    }
+    if (!have_J) {  // forward differences, each warm-started from the base pressure
+      for (int k = 0; k < 3; ++k) {
+        Eigen::Vector3d qk = q;
+        qk[k] += steps[k];
+        std::vector<double> Pk = P;
+        BearingLoads bk;
+        if (!eval(qk, Pk, bk)) {  // step toward the disk failed: difference backwards
+          qk[k] = q[k] - steps[k];
+          Pk = P;
+          if (!eval(qk, Pk, bk)) {
+            rep.message = "cannot evaluate the Jacobian: " + bk.message;
+            rep.attitude = to_att(q);
+            rep.loads = base;
+            rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return rep;
+          }
+        }
+        J.col(k) = (imbalance(bk, load, to_att(qk), L) - r) / (qk[k] - q[k]);
+      }
+      have_J = true;
+    }
+    Eigen::Vector3d dq = J.fullPivLu().solve(-r);
+    // Damping: at most half the spacing per update and 100 urad in the angles; backtrack until the imbalance falls.
+    double limit = 1.0;
+    limit = std::min(limit, 0.5 * std::max(std::abs(q[0]), 1.0) / std::max(std::abs(dq[0]), 1e-300));
+    limit = std::min(limit, 100.0 / std::max(std::max(std::abs(dq[1]), std::abs(dq[2])), 1e-300));
+    double lambda = limit;
+    bool accepted = false;
+    for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
+      Eigen::Vector3d qn = q + lambda * dq;
+      std::vector<double> Pn = P;
+      BearingLoads bn;
+      if (!eval(qn, Pn, bn)) continue;
+      Eigen::Vector3d rn = imbalance(bn, load, to_att(qn), L);
+      if (rn.norm() < (1 - 1e-4 * lambda) * r.norm()) {
+        // Broyden update of the Jacobian with the step taken
+        const Eigen::Vector3d s = qn - q, y = rn - r;
+        J += (y - J * s) * s.transpose() / s.squaredNorm();
+        q = qn, r = rn, P.swap(Pn), base = bn;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      if (!have_J) break;
+      have_J = false;  // refresh the Jacobian once before giving up
+      static thread_local int refresh = 0;
+      if (++refresh > 3) {
+        refresh = 0;
+        rep.status = SteadyReport::Status::Failed;
+        rep.message = "the attitude iteration cannot reduce the load imbalance (a load the bearing cannot carry?)";
+        break;
+      }
+    }
+  }
+  rep.attitude = to_att(q);
+  rep.loads = base;
+  last_P_ = P;
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+Stiffness SteadySolver::stiffness(const Attitude& att, const SuspensionLoad& load, std::vector<double> P,
+                                  const SteadyOptions& opt) const {
+  Stiffness K{};
+  const double steps[3] = {opt.step_hm, opt.step_angle, opt.step_angle};
+  const double to_cols[3] = {1e-9, 1e-6, 1e-6};  // per nm, per urad
+  for (int k = 0; k < 3; ++k) {
+    BearingLoads b[2];
+    for (int side = 0; side < 2; ++side) {
+      Attitude a = att;
+      const double d = side == 0 ? steps[k] : -steps[k];
+      // Angles turn the slider about the load point (the pivot): hm moves so that the spacing there is kept.
+      if (k == 0) a.hm += d;
+      if (k == 1) a.pitch += d, a.hm -= d * (slider_.length - load.x);
+      if (k == 2) a.roll += d, a.hm -= d * (0.5 * slider_.width - load.y);
+      std::vector<double> Pk = P;
+      b[side] = loads_at(a, load, Pk, opt.reynolds);
+      if (!b[side].ok) throw NumericalError("stiffness: " + b[side].message);
+    }
+    // K(i, hm) = -dF_i/dhm (per nm toward the disk), K(i, angle) = dF_i/dangle, with F = (W, Mx, My): the
+    // diagonal is positive for a stable bearing (CML Air manual 3.1.3.6).
+    const double dW = (b[0].force - b[1].force) / (2 * steps[k]);
+    const double dMx = (b[0].moment_x - b[1].moment_x) / (2 * steps[k]);
+    const double dMy = (b[0].moment_y - b[1].moment_y) / (2 * steps[k]);
+    const double sign = k == 0 ? -1.0 : 1.0;
+    K[0][static_cast<std::size_t>(k)] = sign * dW * to_cols[k] / 9.80665e-3;
+    K[1][static_cast<std::size_t>(k)] = sign * dMx * to_cols[k] / 1e-6;
+    K[2][static_cast<std::size_t>(k)] = sign * dMy * to_cols[k] / 1e-6;
+  }
+  return K;
+}
+
+}  // namespace hdi::airbearing

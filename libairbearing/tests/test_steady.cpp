@@ -1,0 +1,101 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "hdi/airbearing/steady.hpp"
+#include "test_util.hpp"
+
+using namespace hdi::airbearing;
+
+namespace {
+// A symmetric three-pad slider (two side rails, a centre trailing pad), zero skew, uniform disk speed.
+struct Fixture {
+  SliderGeometry g;
+  std::unique_ptr<SurfaceModel> surface;
+  GridGeometry gg;
+  Fixture() {
+    const double L = 1e-3, W = 0.8e-3;
+    g = hdi::test::bare_slider(L, W, 2e-6);
+    g.rails.push_back(hdi::test::rect_rail(0.05e-3, 0.05e-3, 0.9e-3, 0.2e-3, 0.0));
+    g.rails.push_back(hdi::test::rect_rail(0.05e-3, 0.6e-3, 0.9e-3, 0.75e-3, 0.0));
+    g.rails.push_back(hdi::test::rect_rail(0.8e-3, 0.33e-3, 0.98e-3, 0.47e-3, 0.0));
+    surface = std::make_unique<SurfaceModel>(g);
+    gg = build_grid_geometry(*surface, {hdi::core::make_uniform_grid(0, L, 65), hdi::core::make_uniform_grid(0, W, 49)});
+  }
+  SteadySolver solver() const {
+    DiskMotion m{10.0 / 1000.0, 1000.0, 0.0, g.length / 2, g.width / 2};  // 10 m/s, uniform to 1e-6
+    return SteadySolver(gg, g, m, GasParams{}, FlowFactor(FlowModel::FukuiKaneko));
+  }
+};
+}  // namespace
+
+TEST_CASE("a solved attitude carries the load and re-running it at fixed attitude reproduces the load",
+          "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  SuspensionLoad load;
+  load.force = 1.0 * 9.80665e-3;  // 1 g
+  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  INFO(rep.message);
+  REQUIRE(rep.converged());
+  std::vector<double> P;
+  auto again = solver.loads_at(rep.attitude, load, P, opt.reynolds);
+  REQUIRE(again.ok);
+  CHECK(again.force == Approx(load.force).epsilon(2e-5));         // tolerance 1e-5 of F plus the Reynolds residual
+  CHECK(std::abs(again.moment_x) < 2e-5 * load.force * f.g.length);
+  // symmetric slider at zero skew and uniform speed: zero roll (and no roll moment)
+  CHECK(std::abs(rep.attitude.roll) < 0.05e-6);
+  CHECK(rep.attitude.hm > 0);
+  CHECK(rep.attitude.pitch > 0);
+}
+
+TEST_CASE("a pitch torque moves the force centre aft of the load point by torque over load", "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  SuspensionLoad load;
+  load.force = 1.0 * 9.80665e-3;
+  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  load.pitch_torque = 0.3e-6;
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(rep.converged());
+  CHECK(rep.loads.xc - load.x == Approx(load.pitch_torque / load.force).epsilon(1e-3));
+}
+
+TEST_CASE("stiffness signs are those of a stable bearing and agree with a halved step", "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  SuspensionLoad load;
+  load.force = 1.0 * 9.80665e-3;
+  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-6;
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(rep.converged());
+  auto K = solver.stiffness(rep.attitude, load, solver.last_pressure(), opt);
+  SteadyOptions half = opt;
+  half.step_hm /= 2, half.step_angle /= 2;
+  auto K2 = solver.stiffness(rep.attitude, load, solver.last_pressure(), half);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(K[i][i] > 0);
+    for (std::size_t j = 0; j < 3; ++j)
+      CHECK(K[i][j] == Approx(K2[i][j]).margin(1e-3 * std::abs(K[i][i])));  // central differences: O(step^2)
+  }
+  CHECK(std::abs(K[0][2]) < 1e-3 * K[0][0]);  // symmetric slider: roll does not change the load
+}
+
+TEST_CASE("a load the bearing cannot carry ends with a failed status and a message", "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  SuspensionLoad load;
+  load.force = 50.0 * 9.80665e-3;  // 50 g on a 1 mm slider at 10 m/s
+  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  SteadyOptions opt;
+  opt.max_iterations = 15;
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  CHECK_FALSE(rep.converged());
+  CHECK_FALSE(rep.message.empty());
+}
