@@ -175,6 +175,17 @@ double segment_distance(const Edge& e, double x, double y) {
   return std::sqrt(px * px + py * py);
 }
 
+// Normal distance to the edge's line for points whose foot lies on the edge; infinity elsewhere (the wall of an
+// edge covers only the strip beside it, so convex corners are not filled).
+double strip_distance(const Edge& e, double x, double y) {
+  const double dx = e.b.x - e.a.x, dy = e.b.y - e.a.y;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? ((x - e.a.x) * dx + (y - e.a.y) * dy) / len2 : -1.0;
+  if (t < 0.0 || t > 1.0) return std::numeric_limits<double>::infinity();
+  const double px = e.a.x + t * dx - x, py = e.a.y + t * dy - y;
+  return std::sqrt(px * px + py * py);
+}
+
 // Accumulators receive quadrature points (x, y, g, weight).
 struct CellAcc {
   double xc, yc, ia, ib;
@@ -245,6 +256,9 @@ struct SurfaceModel::Impl {
   std::array<double, 3> plane_of(int owner) const {
     return owner < 0 ? std::array<double, 3>{g.base_recess, 0.0, 0.0} : planes[static_cast<std::size_t>(owner)];
   }
+  double wall_distance(const Edge& e, double x, double y) const {
+    return p.round_wall_corners ? segment_distance(e, x, y) : strip_distance(e, x, y);
+  }
   // Recess at (x, y) in trap t, with the walls of the list (edge indices) applied.
   template <class EdgeList>
   double z_with(const Trap& t, const EdgeList& list, int count, double x, double y) const {
@@ -254,14 +268,14 @@ struct SurfaceModel::Impl {
       const Edge& e = edges[list[r]];
       if (e.rail != t.owner) continue;
       const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
-      double d = -segment_distance(e, x, y);
+      double d = -wall_distance(e, x, y);
       if (d >= w.first_distance()) z = std::max(z, w.at(d));
     }
     for (int r = 0; r < count; ++r) {  // walls of later rails standing on this surface
       const Edge& e = edges[list[r]];
       if (e.rail == t.owner) continue;
       const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
-      double d = segment_distance(e, x, y);
+      double d = wall_distance(e, x, y);
       if (d <= w.last_distance()) z = std::min(z, w.at(d));
     }
     if (tan_taper > 0 && x < xt) z = std::max(z, (xt - x) * tan_taper);

@@ -206,10 +206,16 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
     g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
     SurfaceModel s(g, tight);
     INFO(std::setprecision(17) << s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width);
-    // deficit against the base: R w / 2 per unit edge length, pi R w^2 / 12 per (rounded) convex corner
-    const double expected = R * (1 * mm * 1 * mm - side * side) - 4 * side * R * w / 2 - 4 * std::numbers::pi * R * w * w / 12;
-    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-7));
-    CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(expected).epsilon(1e-7));
+    // deficit R w / 2 per unit edge length; convex corners are left unfilled (the strip rule), or rounded with a
+    // deficit pi R w^2 / 12 each when round_wall_corners is set
+    const double strip = R * (1 * mm * 1 * mm - side * side) - 4 * side * R * w / 2;
+    const double expected = strip - 4 * std::numbers::pi * R * w * w / 12;
+    SurfaceParams rounded = tight;
+    rounded.round_wall_corners = true;
+    SurfaceModel sr(g, rounded);
+    CHECK(sr.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-7));
+    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(strip).epsilon(1e-7));
+    CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(strip).epsilon(1e-7));
     CHECK(s.recess(0.7 * mm + w / 2, 0.5 * mm) == Approx(R / 2).epsilon(1e-12));
   }
   SECTION("a wall straddling the edge: half inside the rail, half outside") {
@@ -217,9 +223,14 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
     g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
     SurfaceModel s(g, tight);
     INFO(std::setprecision(17) << grid_integral(s, uniform(g, 29, 31)));
-    // straight parts cancel (+R w/8 inside, -R w/8 outside); corners: -R w^2/24 inside, -pi R w^2/96 outside
-    const double expected = R * (1 * mm * 1 * mm - side * side) - 4 * R * w * w / 24 - 4 * std::numbers::pi * R * w * w / 96;
-    CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(expected).epsilon(1e-7));
+    // straight parts cancel (+R w/8 inside, -R w/8 outside); corners: -R w^2/24 inside (both strips overlap
+    // there), and outside -pi R w^2/96 when rounded, nothing with the strip rule
+    const double strip = R * (1 * mm * 1 * mm - side * side) - 4 * R * w * w / 24;
+    CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(strip).epsilon(1e-7));
+    SurfaceParams rounded = tight;
+    rounded.round_wall_corners = true;
+    CHECK(grid_integral(SurfaceModel(g, rounded), uniform(g, 29, 31)) ==
+          Approx(strip - 4 * std::numbers::pi * R * w * w / 96).epsilon(1e-7));
     CHECK(s.recess(0.7 * mm - w / 4, 0.5 * mm) == Approx(R / 4).epsilon(1e-12));
   }
 }

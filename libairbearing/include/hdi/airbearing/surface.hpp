@@ -68,6 +68,10 @@ struct SurfaceParams {
   /// tighten it (and raise wall_max_depth) for reference computations.
   double wall_tolerance = 1e-4;
   int wall_max_depth = 4;  ///< maximum adaptive subdivision depth (4^depth triangles per starting triangle)
+  /// false (default): an edge's wall covers the strip beside the edge only (the distance is the normal distance to
+  /// the edge's line, CML Air manual 3.1.3.3, and convex corners are left unfilled), which is what reproduces the
+  /// reference's tfc3 forces; true: distance to the edge segment, so walls round convex corners.
+  bool round_wall_corners = false;
   std::vector<std::string> validate() const;
 };
 
