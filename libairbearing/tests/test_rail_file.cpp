@@ -10,12 +10,7 @@ using namespace hdi::airbearing;
 using hdi::InputError;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hdi::test::slurp;
 void require_same(const SliderGeometry& a, const SliderGeometry& b, double rel = 1e-15) {
   auto near = [rel](double x, double y) { return x == Approx(y).epsilon(rel).margin(1e-300); };
   REQUIRE(near(a.length, b.length));

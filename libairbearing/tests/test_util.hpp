@@ -1,4 +1,6 @@
 #pragma once
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "hdi/airbearing/geometry.hpp"
@@ -7,6 +9,13 @@ namespace hdi::test {
 inline std::string source_path(const std::string& rel) { return std::string(HDI_SOURCE_DIR) + "/" + rel; }
 inline std::string tfc3_rail() { return source_path("examples/tfc3/rail.dat"); }
 inline std::string data(const std::string& name) { return source_path("libairbearing/tests/data/" + name); }
+/// The bytes of a file.
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 /// A rectangle rail with a step recess.
 inline airbearing::Rail rect_rail(double x0, double y0, double x1, double y1, double recess, int wall = 0) {

@@ -95,16 +95,17 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   std::error_code ec;
   fs::create_directories(out, ec);
 
-  // Lowest spacing over nodes and points of interest.
-  auto spacing_min = [&](FlyCaseResult& c) {
+  // Spacing at the points of interest and the lowest spacing over the nodes and those points, at an attitude.
+  auto spacing_min = [&](FlyCaseResult& c, const Attitude& a) {
     c.min_fh = 1e300;
+    c.poi_fh.clear();
     for (std::size_t j = 0; j < grid.ny(); ++j)
       for (std::size_t i = 0; i < grid.nx(); ++i) {
-        const double h = surface.spacing(att, grid.x[i], grid.y[j]);
+        const double h = surface.spacing(a, grid.x[i], grid.y[j]);
         if (h < c.min_fh) c.min_fh = h, c.min_x = grid.x[i], c.min_y = grid.y[j];
       }
     for (const auto& p : g.points_of_interest) {
-      const double h = surface.spacing(att, p.x, p.y);
+      const double h = surface.spacing(a, p.x, p.y);
       c.poi_fh.push_back(h);
       if (h < c.min_fh) c.min_fh = h, c.min_x = p.x, c.min_y = p.y;
     }
@@ -147,7 +148,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
         c.index = ++index;
         c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = alts[a];
         c.attitude = att;
-        spacing_min(c);
+        spacing_min(c, att);
         const auto gas = gas_for(run, c.altitude, res.warnings);
         if (!(c.min_fh > 0)) {
           c.status = fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at "
@@ -188,19 +189,8 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           c.attitude = sr.attitude;
           c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;
           c.iterations = sr.cycles, c.seconds = sr.seconds, c.residual = sr.loads.reynolds.residual;
-          c.poi_fh.clear();
           const Attitude solved = sr.attitude;
-          c.min_fh = 1e300;
-          for (std::size_t j = 0; j < grid.ny(); ++j)
-            for (std::size_t i = 0; i < grid.nx(); ++i) {
-              const double h = surface.spacing(solved, grid.x[i], grid.y[j]);
-              if (h < c.min_fh) c.min_fh = h, c.min_x = grid.x[i], c.min_y = grid.y[j];
-            }
-          for (const auto& pt : g.points_of_interest) {
-            const double h = surface.spacing(solved, pt.x, pt.y);
-            c.poi_fh.push_back(h);
-            if (h < c.min_fh) c.min_fh = h, c.min_x = pt.x, c.min_y = pt.y;
-          }
+          spacing_min(c, solved);
           if (!sr.converged()) {
             c.status = fmt::format("failed: attitude not found ({}; imbalance {:.2e})", sr.message, sr.imbalance);
             res.cases.push_back(c);
