@@ -138,6 +138,15 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               c.p_max, c.iterations, c.residual, c.seconds, c.status);
     csv.flush();
   };
+  // pressNN.dat (P = p/pa at the nodes) when run.dat asks for the pressure files.
+  auto save_pressure = [&](int index, const std::vector<double>& Pv) {
+    if (!run.isave) return;
+    core::Field2D field(grid.nx(), grid.ny());
+    field.values() = Pv;
+    const auto name = (out / fmt::format("press{:02d}.dat", index)).string();
+    core::write_matrix_file(name, field);
+    res.written.push_back(name);
+  };
   std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
   int index = 0;
   std::vector<double> P;  // warm start across runs
@@ -211,13 +220,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               res.warnings.push_back(fmt::format("run {}: stiffness not computed: {}", c.index, e.what()));
             }
           }
-          if (run.isave) {
-            core::Field2D field(grid.nx(), grid.ny());
-            field.values() = P;
-            const auto name = (out / fmt::format("press{:02d}.dat", c.index)).string();
-            core::write_matrix_file(name, field);
-            res.written.push_back(name);
-          }
+          save_pressure(c.index, P);
           res.cases.push_back(c);
           emit(c);
           continue;
@@ -243,13 +246,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
         c.pitch_torque = f.moment_about(xl / g.length, yl / g.length, 0) * s * g.length;
         c.roll_torque = f.moment_about(xl / g.length, yl / g.length, 1) * s * g.length;
         c.p_max = f.p_max * gas.pressure;
-        if (run.isave) {
-          core::Field2D field(grid.nx(), grid.ny());
-          field.values() = P;
-          const auto name = (out / fmt::format("press{:02d}.dat", c.index)).string();
-          core::write_matrix_file(name, field);
-          res.written.push_back(name);
-        }
+        save_pressure(c.index, P);
         res.cases.push_back(c);
         emit(c);
       }

@@ -1,3 +1,4 @@
+#include "text_util.hpp"
 #include <fmt/format.h>
 
 #include <cmath>
@@ -12,16 +13,8 @@ namespace hdi::suspension {
 using core::TextReader;
 
 namespace {
+using detail::numeric_line;
 
-// True if every token of the line parses as a real (a data line); header text lines are skipped only before
-// the first data line.
-bool numeric_line(const std::vector<std::string_view>& tok) {
-  if (tok.empty()) return false;
-  double v;
-  for (auto t : tok)
-    if (!TextReader::parse_real(t, v)) return false;
-  return true;
-}
 
 std::string path_in(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();

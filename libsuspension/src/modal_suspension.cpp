@@ -1,3 +1,4 @@
+#include "text_util.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
 
 #include <fmt/format.h>
@@ -27,6 +28,7 @@ std::vector<std::string> ModalSuspensionParams::validate() const {
 }
 
 namespace {
+using detail::numeric_line;
 ModalSuspensionParams checked(ModalSuspensionParams p) {
   if (auto e = p.validate(); !e.empty()) {
     std::string s;
@@ -106,13 +108,6 @@ std::vector<SuspensionMode> modes_from_model(const ModalResult& modal, const std
 }
 
 namespace {
-bool numeric_line(const std::vector<std::string_view>& tok) {
-  if (tok.empty()) return false;
-  double v;
-  for (auto t : tok)
-    if (!TextReader::parse_real(t, v)) return false;
-  return true;
-}
 // Skips header text: consumes lines until a numeric one, returns its tokens (throws at end).
 std::vector<std::string_view> first_data_line(TextReader& r, const std::string& what) {
   while (true) {
