@@ -98,6 +98,7 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
   Eigen::Matrix3d J;
   bool have_J = false;
   const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
+  int refreshes = 0;
   for (int it = 0;; ++it) {
     rep.imbalance = r.cwiseAbs().maxCoeff();
     rep.history.push_back(rep.imbalance);
@@ -155,12 +156,9 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
         break;
       }
     }
-    if (!accepted) {
-      if (!have_J) break;
-      have_J = false;  // refresh the Jacobian once before giving up
-      static thread_local int refresh = 0;
-      if (++refresh > 3) {
-        refresh = 0;
+    if (!accepted) {  // a fresh finite-difference Jacobian, at most three times, before giving up
+      have_J = false;
+      if (++refreshes > 3) {
         rep.status = SteadyReport::Status::Failed;
         rep.message = "the attitude iteration cannot reduce the load imbalance (a load the bearing cannot carry?)";
         break;
