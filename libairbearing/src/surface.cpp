@@ -845,4 +845,44 @@ std::vector<LevelArea> SurfaceModel::level_areas() const {
 
 std::size_t SurfaceModel::piece_count() const { return impl_->traps.size(); }
 
+SurfaceModel::MinSpacing SurfaceModel::min_spacing(const Attitude& att) const {
+  const auto& I = *impl_;
+  const auto& g = I.g;
+  const double L = g.length, W = g.width;
+  MinSpacing best{std::numeric_limits<double>::infinity(), 0, 0};
+  // h = a0 + ax x + ay y + hxx x^2 / 2 + hyy y^2 / 2 + hxy x y within a piece (plane of the owner + attitude +
+  // crown / camber / twist); walls and taper only deepen the surface next to the rail they belong to.
+  const double hxx = 8 * g.crown / (L * L), hyy = 8 * g.camber / (W * W), hxy = 4 * g.twist / (L * W);
+  auto consider = [&](const Trap& t, double x, double y) {
+    x = std::clamp(x, t.xa, t.xb);
+    const double lo = t.bottom(x), hi = t.top(x);
+    y = std::clamp(y, std::min(lo, hi), std::max(lo, hi));
+    const double h = att.hm + att.pitch * (L - x) + att.roll * (0.5 * W - y) + I.z_point(t, x, y) + g.profile_offset(x, y);
+    if (h < best.h) best = {h, x, y};
+  };
+  for (const auto& t : I.traps) {
+    const auto pl = I.plane_of(t.owner);
+    // gradient of h without the quadratic part
+    const double ax = pl[1] - att.pitch - 4 * g.crown / L - 2 * g.twist / L,
+                 ay = pl[2] - att.roll - 4 * g.camber / W - 2 * g.twist / W;
+    const Point2 v[4] = {{t.xa, t.ba}, {t.xb, t.bb}, {t.xb, t.tb}, {t.xa, t.ta}};
+    for (const auto& p : v) consider(t, p.x, p.y);
+    for (int k = 0; k < 4; ++k) {  // stationary point along each side
+      const Point2 a = v[k], b = v[(k + 1) % 4];
+      const double dx = b.x - a.x, dy = b.y - a.y;
+      const double curv = hxx * dx * dx + hyy * dy * dy + 2 * hxy * dx * dy;
+      if (!(curv > 0)) continue;
+      const double slope = (ax + hxx * a.x + hxy * a.y) * dx + (ay + hyy * a.y + hxy * a.x) * dy;
+      const double s = -slope / curv;
+      if (s > 0 && s < 1) consider(t, a.x + s * dx, a.y + s * dy);
+    }
+    const double det = hxx * hyy - hxy * hxy;  // interior minimum of a convex quadratic
+    if (hxx > 0 && det > 0) {
+      const double x = (-ax * hyy + ay * hxy) / det, y = (-ay * hxx + ax * hxy) / det;
+      if (x > t.xa && x < t.xb && y > t.bottom(x) && y < t.top(x)) consider(t, x, y);
+    }
+  }
+  return best;
+}
+
 }  // namespace hdi::airbearing

@@ -300,3 +300,49 @@ TEST_CASE("invalid geometry is refused with every problem listed", "[airbearing]
   CHECK(problems.size() >= 3);  // outside, wall index, self-intersection
   CHECK_THROWS_AS(SurfaceModel(g), hdi::ConfigError);
 }
+
+TEST_CASE("the exact minimum spacing is found at corners and at the crown's interior minimum",
+          "[airbearing][surface][clearance]") {
+  SECTION("a flat rail: the lowest corner at the trailing edge on the side the roll lowers") {
+    auto g = bare_slider(1 * mm, 0.8 * mm, 2e-6);
+    g.rails.push_back(rect_rail(0.1 * mm, 0.1 * mm, 0.93 * mm, 0.7 * mm, 0.0));
+    SurfaceModel s(g);
+    Attitude att{10e-9, 100e-6, 5e-6};  // positive roll raises the inner edge: the outer TE corner is lowest
+    auto m = s.min_spacing(att);
+    const double expected = 10e-9 + 100e-6 * (1e-3 - 0.93e-3) + 5e-6 * (0.4e-3 - 0.7e-3);
+    CHECK(m.h == Approx(expected).epsilon(1e-12));
+    CHECK(m.x == Approx(0.93e-3).epsilon(1e-12));
+    CHECK(m.y == Approx(0.7e-3).epsilon(1e-12));
+  }
+  SECTION("a crowned flat slider: the minimum of h = hm + pitch (L - x) - 4 C u (1 - u) inside") {
+    auto g = bare_slider(1 * mm, 0.8 * mm, 0.0);
+    g.crown = 20e-9;
+    SurfaceModel s(g);
+    Attitude att{10e-9, 20e-6, 0.0};
+    // dh/dx = -pitch - 4 C (1 - 2u)/L = 0 -> u = (1 + pitch L / (4 C)) / 2
+    const double L = 1e-3, u = 0.5 * (1 + 20e-6 * L / (4 * 20e-9));
+    CHECK(u < 1);
+    const double expected = 10e-9 + 20e-6 * (L - u * L) - 4 * 20e-9 * u * (1 - u);
+    auto m = s.min_spacing(att);
+    CHECK(m.h == Approx(expected).epsilon(1e-10));
+    CHECK(m.x == Approx(u * L).epsilon(1e-9));
+    // no grid node of a 193 x 193 grid does better
+    for (int i = 0; i < 193; ++i)
+      for (int j = 0; j < 193; ++j) CHECK_FALSE(s.spacing(att, L * i / 192, 0.8e-3 * j / 192) < m.h - 1e-18);
+  }
+}
+
+TEST_CASE("with crown camber and twist no grid point lies below the exact minimum spacing on tfc3",
+          "[airbearing][surface][clearance]") {
+  auto g = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  g.twist = 3e-9;
+  SurfaceModel s(g);
+  Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  auto m = s.min_spacing(att);
+  double grid_min = 1e300;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) grid_min = std::min(grid_min, s.spacing(att, g.length * i / 400, g.width * j / 400));
+  CHECK(m.h <= grid_min + 1e-18);
+  CHECK(m.h > grid_min - 0.2e-9);  // the exact minimum lies within a grid cell's slope of the sampled one
+  CHECK(s.spacing(att, m.x, m.y) == Approx(m.h).margin(1e-15));
+}

@@ -95,20 +95,12 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   std::error_code ec;
   fs::create_directories(out, ec);
 
-  // Spacing at the points of interest and the lowest spacing over the nodes and those points, at an attitude.
+  // Spacing at the points of interest and the exact minimum spacing over the slider, at an attitude.
   auto spacing_min = [&](FlyCaseResult& c, const Attitude& a) {
-    c.min_fh = 1e300;
+    const auto m = surface.min_spacing(a);
+    c.min_fh = m.h, c.min_x = m.x, c.min_y = m.y;
     c.poi_fh.clear();
-    for (std::size_t j = 0; j < grid.ny(); ++j)
-      for (std::size_t i = 0; i < grid.nx(); ++i) {
-        const double h = surface.spacing(a, grid.x[i], grid.y[j]);
-        if (h < c.min_fh) c.min_fh = h, c.min_x = grid.x[i], c.min_y = grid.y[j];
-      }
-    for (const auto& p : g.points_of_interest) {
-      const double h = surface.spacing(a, p.x, p.y);
-      c.poi_fh.push_back(h);
-      if (h < c.min_fh) c.min_fh = h, c.min_x = p.x, c.min_y = p.y;
-    }
+    for (const auto& p : g.points_of_interest) c.poi_fh.push_back(surface.spacing(a, p.x, p.y));
   };
 
   // result.dat and result.csv are written row by row and flushed, so an interrupted job keeps its finished runs.

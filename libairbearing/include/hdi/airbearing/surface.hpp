@@ -112,6 +112,14 @@ class SurfaceModel {
   /// wall-free pieces.
   double cell_average(const Rect& rect, const std::function<double(double, double, double)>& f) const;
 
+  /// Smallest spacing over the whole slider at an attitude, from the exact surface (not only at grid nodes).
+  struct MinSpacing {
+    double h = 0, x = 0, y = 0;  ///< spacing [m] and where [m]
+  };
+  /// Checks, on every piece of the decomposition, its corners, the stationary points of the quadratic surface
+  /// along its sides and inside it (crown, camber and twist make the surface quadratic).
+  MinSpacing min_spacing(const Attitude& attitude) const;
+
   /// Visible area per top-surface level.
   std::vector<LevelArea> level_areas() const;
   /// Number of trapezoids of the decomposition (a size figure for reports).

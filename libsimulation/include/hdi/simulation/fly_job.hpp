@@ -38,7 +38,7 @@ struct FlyCaseResult {
   double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
   double p_max = 0;              ///< peak pressure [Pa]
   std::vector<double> poi_fh;    ///< spacing at the points of interest [m]
-  double min_fh = 0, min_x = 0, min_y = 0;  ///< smallest spacing over the grid nodes and points [m] and where
+  double min_fh = 0, min_x = 0, min_y = 0;  ///< smallest spacing over the slider (exact geometry) [m] and where
   bool solved_attitude = false;  ///< true for fly-height runs (isolv = 1)
   double imbalance = 0;          ///< final normalized load imbalance of a fly-height run
   int attitude_iterations = 0, reynolds_solves = 0;
