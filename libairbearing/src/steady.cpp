@@ -82,8 +82,12 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
   auto to_att = [&](const Eigen::Vector3d& q) { return Attitude{q[0] * scale[0], q[1] * scale[1], q[2] * scale[2]}; };
   Eigen::Vector3d q(initial.hm / scale[0], initial.pitch / scale[1], initial.roll / scale[2]);
   std::vector<double> P;
+  // Inexact Newton: while the load imbalance is large the Reynolds solves need not be tight; the tolerance follows
+  // the imbalance (1e-3 of it, at most 1e-5) and is the requested one for the final check.
+  SolverOptions reynolds = opt.reynolds;
+  const double tight = opt.reynolds.tolerance;
   auto eval = [&](const Eigen::Vector3d& x, std::vector<double>& Pw, BearingLoads& b) {
-    b = loads_at(to_att(x), load, Pw, opt.reynolds);
+    b = loads_at(to_att(x), load, Pw, reynolds);
     ++rep.reynolds_solves;
     rep.cycles += b.reynolds.iterations;
     return b.ok;
@@ -104,9 +108,19 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
     rep.history.push_back(rep.imbalance);
     rep.iterations = it;
     if (rep.imbalance <= opt.load_tolerance) {
+      if (reynolds.tolerance > tight) {  // confirm with a tight solve
+        reynolds.tolerance = tight;
+        if (!eval(q, P, base)) {
+          rep.message = "at the final attitude: " + base.message;
+          break;
+        }
+        r = imbalance(base, load, to_att(q), L);
+        continue;
+      }
       rep.status = SteadyReport::Status::Converged;
       break;
     }
+    reynolds.tolerance = std::max(tight, std::min(1e-5, 1e-3 * rep.imbalance));
     if (it >= opt.max_iterations) {
       rep.status = SteadyReport::Status::MaxIterations;
       rep.message = fmt::format("the load balance reached {:.2e} after {} updates (tolerance {:.1e})", rep.imbalance, it,

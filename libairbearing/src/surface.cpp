@@ -33,25 +33,30 @@ const MomentIndex& moment_index() {
   static const MomentIndex idx;
   return idx;
 }
-double factorial(int n) { return n <= 1 ? 1.0 : n * factorial(n - 1); }
 }  // namespace
 
 int CellMoments::index(int i, int j, int k) { return moment_index().cell[i][j][k]; }
 int FaceMoments::index(int i, int k) { return moment_index().face[i][k]; }
 
+namespace {
+constexpr double kFact[4] = {1, 1, 2, 6};
+}  // namespace
+
 double CellMoments::mean_h(int n, const Attitude& att, double length, double width) const {
-  // h = A + B xi + C eta + g in the cell's scaled coordinates.
+  // h = A + B xi + C eta + g in the cell's scaled coordinates; multinomial expansion with powers by products.
   const double xc = 0.5 * (rect.x0 + rect.x1), yc = 0.5 * (rect.y0 + rect.y1);
   const double a = 0.5 * (rect.x1 - rect.x0), b = 0.5 * (rect.y1 - rect.y0);
   const double A = att.hm + att.pitch * (length - xc) + att.roll * (0.5 * width - yc);
   const double B = -att.pitch * a, C = -att.roll * b;
+  const double pA[4] = {1, A, A * A, A * A * A}, pB[4] = {1, B, B * B, B * B * B}, pC[4] = {1, C, C * C, C * C * C};
+  const auto& idx = moment_index().cell;
   double sum = 0.0;
   for (int i = 0; i <= n; ++i)
     for (int j = 0; i + j <= n; ++j)
       for (int k = 0; i + j + k <= n; ++k) {
-        int l = n - i - j - k;
-        double coef = factorial(n) / (factorial(i) * factorial(j) * factorial(k) * factorial(l));
-        sum += coef * std::pow(A, l) * std::pow(B, i) * std::pow(C, j) * (*this)(i, j, k);
+        const int l = n - i - j - k;
+        const double coef = kFact[n] / (kFact[i] * kFact[j] * kFact[k] * kFact[l]);
+        sum += coef * pA[l] * pB[i] * pC[j] * m[static_cast<std::size_t>(idx[i][j][k])];
       }
   return sum;
 }
@@ -61,12 +66,14 @@ double FaceMoments::mean_h(int n, const Attitude& att, double length, double wid
   const double A = att.hm + att.pitch * (length - xc) + att.roll * (0.5 * width - yc);
   // tau runs along the face: along x for horizontal faces, along y for vertical ones.
   const double B = (y0 == y1) ? -att.pitch * 0.5 * (x1 - x0) : -att.roll * 0.5 * (y1 - y0);
+  const double pA[4] = {1, A, A * A, A * A * A}, pB[4] = {1, B, B * B, B * B * B};
+  const auto& idx = moment_index().face;
   double sum = 0.0;
   for (int i = 0; i <= n; ++i)
     for (int k = 0; i + k <= n; ++k) {
-      int l = n - i - k;
-      double coef = factorial(n) / (factorial(i) * factorial(k) * factorial(l));
-      sum += coef * std::pow(A, l) * std::pow(B, i) * (*this)(i, k);
+      const int l = n - i - k;
+      const double coef = kFact[n] / (kFact[i] * kFact[k] * kFact[l]);
+      sum += coef * pA[l] * pB[i] * m[static_cast<std::size_t>(idx[i][k])];
     }
   return sum;
 }
