@@ -27,6 +27,12 @@ if(TARGET hdi)
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_rail.cmake)
 endif()
+if(TARGET example_fly_case)
+  add_test(NAME "example: fly_case finds the tfc3 attitude"
+           COMMAND example_fly_case ${PROJECT_SOURCE_DIR}/examples/tfc3 ${CMAKE_CURRENT_BINARY_DIR}/example_fly)
+  set_tests_properties("example: fly_case finds the tfc3 attitude" PROPERTIES
+    PASS_REGULAR_EXPRESSION "run 1: converged hm [0-9.]+ nm.*load 0.800")
+endif()
 if(TARGET example_geometry_summary)
   add_test(NAME "example: geometry_summary on tfc3"
            COMMAND example_geometry_summary ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
