@@ -21,6 +21,13 @@ struct Fixture {
     surface = std::make_unique<SurfaceModel>(g);
     gg = build_grid_geometry(*surface, {hdi::core::make_uniform_grid(0, L, 65), hdi::core::make_uniform_grid(0, W, 49)});
   }
+  /// 1 g near the pads' natural centre of pressure, no torques.
+  SuspensionLoad load() const {
+    SuspensionLoad l;
+    l.force = 1.0 * 9.80665e-3;
+    l.x = 0.62e-3, l.y = g.width / 2;
+    return l;
+  }
   SteadySolver solver() const {
     DiskMotion m{10.0 / 1000.0, 1000.0, 0.0, g.length / 2, g.width / 2};  // 10 m/s, uniform to 1e-6
     return SteadySolver(gg, g, m, GasParams{}, FlowFactor(FlowModel::FukuiKaneko));
@@ -32,9 +39,7 @@ TEST_CASE("a solved attitude carries the load and re-running it at fixed attitud
           "[airbearing][steady]") {
   Fixture f;
   auto solver = f.solver();
-  SuspensionLoad load;
-  load.force = 1.0 * 9.80665e-3;  // 1 g
-  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  auto load = f.load();
   SteadyOptions opt;
   opt.load_tolerance = 1e-5;
   auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
@@ -54,9 +59,7 @@ TEST_CASE("a solved attitude carries the load and re-running it at fixed attitud
 TEST_CASE("a pitch torque moves the force centre aft of the load point by torque over load", "[airbearing][steady]") {
   Fixture f;
   auto solver = f.solver();
-  SuspensionLoad load;
-  load.force = 1.0 * 9.80665e-3;
-  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  auto load = f.load();
   load.pitch_torque = 0.3e-6;
   SteadyOptions opt;
   opt.load_tolerance = 1e-5;
@@ -68,9 +71,7 @@ TEST_CASE("a pitch torque moves the force centre aft of the load point by torque
 TEST_CASE("stiffness signs are those of a stable bearing and agree with a halved step", "[airbearing][steady]") {
   Fixture f;
   auto solver = f.solver();
-  SuspensionLoad load;
-  load.force = 1.0 * 9.80665e-3;
-  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
+  auto load = f.load();
   SteadyOptions opt;
   opt.load_tolerance = 1e-6;
   auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
@@ -90,9 +91,8 @@ TEST_CASE("stiffness signs are those of a stable bearing and agree with a halved
 TEST_CASE("a load the bearing cannot carry ends with a failed status and a message", "[airbearing][steady]") {
   Fixture f;
   auto solver = f.solver();
-  SuspensionLoad load;
+  auto load = f.load();
   load.force = 50.0 * 9.80665e-3;  // 50 g on a 1 mm slider at 10 m/s
-  load.x = 0.62e-3, load.y = f.g.width / 2;  // near the pads' natural centre of pressure
   SteadyOptions opt;
   opt.max_iterations = 15;
   auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
