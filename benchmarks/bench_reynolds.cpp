@@ -1,15 +1,18 @@
 // Benchmark: the Reynolds solvers on tfc3 at the reference attitude (FK slip, standard air, 27 mm, 5.5 deg,
 // 10000 rpm; hm 6.8718 nm, pitch 117.281 urad, roll -2.175 urad), uniform grids.
-//   bench_reynolds [grid sizes...]   (default 129 257 513 1025; the direct solver runs up to 513)
+//   bench_reynolds [--no-direct] [grid sizes...]   (default 129 257 513 1025; the direct solver runs up to 513)
 // Prints per grid: geometry time, multigrid cold and warm (attitude perturbed by 1 %) cycles, time, mean
 // convergence factor per V-cycle, the direct solver's Newton steps and time, and the peak resident memory.
 #include <fmt/core.h>
 #include <sys/resource.h>
 
+#include <ctime>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/rail_file.hpp"
@@ -22,6 +25,11 @@ double peak_mb() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
+double thread_cpu() {  // CPU time of this thread [s]: the figure that other load on the machine disturbs least
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 double factor(const SolveReport& r) {  // geometric-mean residual reduction per cycle after the first
   if (r.history.size() < 3) return 0.0;
   const double first = r.history[1], last = r.history.back();
@@ -31,7 +39,11 @@ double factor(const SolveReport& r) {  // geometric-mean residual reduction per 
 
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
-  for (int i = 1; i < argc; ++i) sizes.push_back(std::strtoul(argv[i], nullptr, 10));
+  bool direct = true;  // --no-direct skips the Newton + UMFPACK column (for profiling the multigrid alone)
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--no-direct") direct = false;
+    else sizes.push_back(std::strtoul(argv[i], nullptr, 10));
+  }
   if (sizes.empty()) sizes = {129, 257, 513, 1025};
   const auto slider = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
   SurfaceModel surface(slider);
@@ -40,8 +52,8 @@ int main(int argc, char** argv) {
   const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
   const Attitude perturbed{att.hm * 1.01, att.pitch * 1.01, att.roll * 1.01};
   fmt::print("tfc3 at the reference attitude, FK slip, relative residual 1e-8; one core for the solvers\n");
-  fmt::print("{:>6} {:>9} | {:>6} {:>8} {:>7} | {:>6} {:>8} {:>7} | {:>6} {:>8} | {:>9} {:>10}\n", "grid", "geom s",
-             "cold", "s", "factor", "warm", "s", "factor", "newton", "s", "load", "peak MB");
+  fmt::print("{:>6} {:>9} | {:>6} {:>8} {:>8} {:>7} | {:>6} {:>8} {:>7} | {:>6} {:>8} | {:>9} {:>10}\n", "grid",
+             "geom s", "cold", "s", "cpu s", "factor", "warm", "s", "factor", "newton", "s", "load", "peak MB");
   for (auto n : sizes) {
     hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, slider.length, n),
                            hdi::core::make_uniform_grid(0, slider.width, n)};
@@ -53,7 +65,9 @@ int main(int argc, char** argv) {
     SolverOptions mg;
     mg.tolerance = 1e-8;
     std::vector<double> P;
+    const double c0 = thread_cpu();
     auto cold = solve_reynolds(problem, P, mg);
+    const double cold_cpu = thread_cpu() - c0;
     std::vector<double> Pw;
     (void)solve_reynolds(problem_p, Pw, mg);  // the neighbouring attitude's solution as the warm start
     auto warm = solve_reynolds(problem, Pw, mg);
@@ -61,7 +75,7 @@ int main(int argc, char** argv) {
     const auto f = pressure_forces(op, P);
     const double load_g = f.total * standard_air_25c().pressure * slider.length * slider.length / 9.80665e-3;
     std::string newton = "-", newton_s = "-";
-    if (n <= 513) {
+    if (direct && n <= 513) {
       SolverOptions dir;
       dir.method = SolverOptions::Method::Direct;
       dir.tolerance = 1e-8;
@@ -70,13 +84,16 @@ int main(int argc, char** argv) {
       newton = fmt::format("{}{}", d.iterations, d.converged() ? "" : "!");
       newton_s = fmt::format("{:.3f}", d.seconds);
     }
-    fmt::print("{:>6} {:>9.3f} | {:>5}{} {:>8.3f} {:>7.3f} | {:>5}{} {:>8.3f} {:>7.3f} | {:>6} {:>8} | {:>9.4f} {:>10.0f}\n",
-               fmt::format("{}^2", n), tg, cold.iterations, cold.converged() ? " " : "!", cold.seconds, factor(cold),
+    fmt::print("{:>6} {:>9.3f} | {:>5}{} {:>8.3f} {:>8.3f} {:>7.3f} | {:>5}{} {:>8.3f} {:>7.3f} | {:>6} {:>8} | {:>9.4f} "
+               "{:>10.0f}\n",
+               fmt::format("{}^2", n), tg, cold.iterations, cold.converged() ? " " : "!", cold.seconds, cold_cpu,
+               factor(cold),
                warm.iterations, warm.converged() ? " " : "!", warm.seconds, factor(warm), newton, newton_s, load_g,
                peak_mb());
   }
   fmt::print("cold: full multigrid from P = 1 (the FMG pass counts as one cycle); warm: from the solution at an\n"
              "attitude 1 % away; factor: mean residual reduction per V-cycle after the first; load in grams\n"
-             "(air bearing force, positive minus suction); '!' marks a solve that did not converge.\n");
+             "(air bearing force, positive minus suction); '!' marks a solve that did not converge; cpu s: CPU time of\n"
+             "the cold solve's thread.\n");
   return 0;
 }

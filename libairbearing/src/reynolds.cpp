@@ -108,6 +108,12 @@ ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem)
     throw ConfigError(msg);
   }
   const std::size_t nx = p_.grid.nx(), ny = p_.grid.ny();
+  nx_ = nx, ny_ = ny;
+  fixed_.assign(nx * ny, 0);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      fixed_[i + nx * j] = (i == 0 && p_.west == BoundaryKind::Ambient) || (i + 1 == nx && p_.east == BoundaryKind::Ambient) ||
+                           (j == 0 && p_.south == BoundaryKind::Ambient) || (j + 1 == ny && p_.north == BoundaryKind::Ambient);
   const auto ex = p_.grid.x.dual_edges(), ey = p_.grid.y.dual_edges();
   sx_.resize(nx), sy_.resize(ny), dx_.resize(nx - 1), dy_.resize(ny - 1);
   for (std::size_t i = 0; i < nx; ++i) sx_[i] = ex[i + 1] - ex[i];
@@ -131,11 +137,6 @@ ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem)
       nF_[f] = p_.lambda_y[f] * p_.film.north_h[f], nDh_[f] = p_.D0 * p_.film.north_h[f];
       nC_[f] = p_.film.north_h3[f] / dy_[j], nS_[f] = sx_[i];
     }
-}
-
-bool ReynoldsOperator::fixed(std::size_t i, std::size_t j) const {
-  return (i == 0 && p_.west == BoundaryKind::Ambient) || (i + 1 == nx() && p_.east == BoundaryKind::Ambient) ||
-         (j == 0 && p_.south == BoundaryKind::Ambient) || (j + 1 == ny() && p_.north == BoundaryKind::Ambient);
 }
 
 namespace {
@@ -171,7 +172,7 @@ inline void weight(ConvectionScheme s, double pe, double& A, double& dA) {
 }
 }  // namespace
 
-ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, double Dh, double c, double ds) const {
+inline ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, double F, double Dh, double c, double ds) const {
   const double Pm = 0.5 * (Pa + Pb);
   double Q, dQ;
   p_.flow.q_and_derivative(Dh * std::max(Pm, 1e-12), Q, dQ);
@@ -247,20 +248,45 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
   const std::size_t nx = this->nx(), ny = this->ny();
   const std::size_t nl = dir == 0 ? ny : nx, len = dir == 0 ? nx : ny;
   const double c = time_coefficient();
-  thread_local std::vector<double> lo, di, up, rhs, fa, fb, fj;
+  thread_local std::vector<double> lo, di, up, rhs, fa, fb, fj, cj, cself, cother, dprev;
   lo.resize(len), di.resize(len), up.resize(len), rhs.resize(len);
   fa.resize(len), fb.resize(len), fj.resize(len);
+  cj.resize(len), cself.resize(len), cother.resize(len), dprev.assign(len, 0.0);
+  // Lines are visited in ascending order: for y lines that is downstream (the disk drags air from the leading to
+  // the trailing edge); for x lines, ordering them along the weak cross flow was measured to make no difference.
+  // Each cross face between consecutive lines is evaluated once, while the first of the two is relaxed (with the
+  // old pressures of both); the second takes that flux updated linearly by the change just made on the first,
+  // J + dJ/dP_prev * dP_prev, the Newton linearization the line solve uses anyway. This saves a third of the face
+  // evaluations of a sweep; the residuals that decide convergence are always evaluated exactly.
+  auto east = [&](std::size_t i, std::size_t j) {
+    const std::size_t f = i + (nx - 1) * j, a = i + nx * j;
+    return face(P[a], P[a + 1], eF_[f], eDh_[f], eC_[f], eS_[f]);
+  };
+  auto north = [&](std::size_t i, std::size_t j) {
+    const std::size_t f = i + nx * j;
+    return face(P[f], P[f + nx], nF_[f], nDh_[f], nC_[f], nS_[f]);
+  };
   for (std::size_t l = 0; l < nl; ++l) {
+    const bool has_prev = l > 0, has_next = l + 1 < nl;
     auto node = [&](std::size_t k) { return dir == 0 ? k + nx * l : l + nx * k; };
     auto is_fixed = [&](std::size_t k) { return dir == 0 ? fixed(k, l) : fixed(l, k); };
     // Line faces (along the line): flux between k and k+1.
     for (std::size_t k = 0; k + 1 < len; ++k) {
-      Flux f = dir == 0 ? east_flux(P, k, l) : north_flux(P, l, k);
+      Flux f = dir == 0 ? east(k, l) : north(l, k);
       fj[k] = f.J, fa[k] = f.dJa, fb[k] = f.dJb;
     }
     bool any = false;
     for (std::size_t k = 0; k < len; ++k) {
       const std::size_t n = node(k);
+      // The face toward the next line, needed there even where this node is fixed.
+      double jn = 0, dn_self = 0, dn_other = 0;
+      if (has_next) {
+        const Flux f = dir == 0 ? north(k, l) : east(l, k);
+        jn = f.J, dn_self = f.dJa, dn_other = f.dJb;
+      }
+      double jp = 0, dp_other = 0;  // the face toward the previous line, from the cache
+      if (has_prev) jp = cj[k] + cself[k] * dprev[k], dp_other = cother[k];
+      if (has_next) cj[k] = jn, cself[k] = dn_self, cother[k] = dn_other;
       if (is_fixed(k)) {
         lo[k] = up[k] = 0, di[k] = 1, rhs[k] = 0;
         continue;
@@ -272,14 +298,8 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
       lo[k] = k > 0 ? -fa[k - 1] : 0.0;
       up[k] = k + 1 < len ? fb[k] : 0.0;
       // Cross faces: neighbours on adjacent lines are frozen.
-      if (l + 1 < nl) {
-        Flux f = dir == 0 ? north_flux(P, k, l) : east_flux(P, l, k);
-        r += f.J, d += f.dJa;
-      }
-      if (l > 0) {
-        Flux f = dir == 0 ? north_flux(P, k, l - 1) : east_flux(P, l - 1, k);
-        r -= f.J, d -= f.dJb;
-      }
+      if (has_next) r += jn, d += dn_self;
+      if (has_prev) r -= jp, d -= dp_other;
       if (c > 0) {
         const double m = p_.film.cell[n] * P[n];
         const double rate = p_.time_scheme == TimeScheme::Bdf2
@@ -292,22 +312,28 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
       else if (!p_.source.empty()) r -= p_.source[n];
       di[k] = d, rhs[k] = -r;
     }
-    if (!any) continue;
+    if (!any) {
+      std::fill(dprev.begin(), dprev.end(), 0.0);
+      continue;
+    }
     // Thomas algorithm (the line matrix is an M-matrix for monotone schemes; guard tiny pivots anyway).
+    // di holds the reciprocal pivots, so each node costs one division.
+    di[0] = 1.0 / di[0];
     for (std::size_t k = 1; k < len; ++k) {
-      const double m = lo[k] / di[k - 1];
-      di[k] -= m * up[k - 1];
+      const double m = lo[k] * di[k - 1];
+      di[k] = 1.0 / (di[k] - m * up[k - 1]);
       rhs[k] -= m * rhs[k - 1];
     }
-    rhs[len - 1] /= di[len - 1];
-    for (std::size_t k = len - 1; k-- > 0;) rhs[k] = (rhs[k] - up[k] * rhs[k + 1]) / di[k];
+    rhs[len - 1] *= di[len - 1];
+    for (std::size_t k = len - 1; k-- > 0;) rhs[k] = (rhs[k] - up[k] * rhs[k + 1]) * di[k];
     for (std::size_t k = 0; k < len; ++k) {
       const std::size_t n = node(k);
       double dp = rhs[k];
-      if (!std::isfinite(dp)) continue;
+      if (!std::isfinite(dp) || is_fixed(k)) dp = 0.0;
       // keep the pressure positive: never remove more than 90 % of it in one update
       if (P[n] + dp < 0.1 * P[n]) dp = -0.9 * P[n];
       P[n] += dp;
+      dprev[k] = dp;
     }
   }
 }

@@ -56,6 +56,17 @@ FlowFactor flow_for(const RunFile& run) {
   }
 }
 
+// ischeme 0-2 are the reference's; 3 (exponential) and 4 (central) are hdisim extensions (docs/formats.md).
+ConvectionScheme scheme_for(int ischeme) {
+  switch (ischeme) {
+    case 0: return ConvectionScheme::Upwind;
+    case 1: return ConvectionScheme::Hybrid;
+    case 3: return ConvectionScheme::Exponential;
+    case 4: return ConvectionScheme::Central;
+    default: return ConvectionScheme::PowerLaw;
+  }
+}
+
 std::string row_label(const FlyCaseResult& c) {
   return fmt::format("{:>4} {:>12.5E} {:>10.4f} {:>9.1f} {:>10.1f}", c.index, c.radius, c.skew_deg, c.rpm, c.altitude);
 }
@@ -171,8 +182,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           continue;
         }
         problem.flow = flow_for(run);
-        problem.scheme = run.ischeme == 0 ? ConvectionScheme::Upwind
-                                          : run.ischeme == 1 ? ConvectionScheme::Hybrid : ConvectionScheme::PowerLaw;
+        problem.scheme = scheme_for(run.ischeme);
         if (fly_height) {
           SteadySolver solver(gg, g, motion, gas, problem.flow, problem.scheme);
           SuspensionLoad load;

@@ -234,7 +234,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   auto re = r.read_reals({"ischeme", "imodel", "akmax", "beta", "gamma", "accommodation", "mgnest"});
   f.ischeme = static_cast<int>(re[0]), f.imodel = static_cast<int>(re[1]), f.akmax = re[2], f.beta = re[3],
   f.gamma = re[4], f.accommodation = re[5], f.mgnest = static_cast<int>(re[6]);
-  check_count(r, f.ischeme, 0, 2, "ischeme");
+  check_count(r, f.ischeme, 0, 4, "ischeme");  // 3, 4: hdisim extensions
   check_count(r, f.imodel, 0, 3, "imodel");
 
   rr.section("Partial Contact", w);

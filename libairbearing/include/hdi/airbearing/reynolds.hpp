@@ -103,10 +103,10 @@ class ReynoldsOperator {
  public:
   explicit ReynoldsOperator(const ReynoldsProblem& problem);  ///< throws ConfigError on an invalid problem
   const ReynoldsProblem& problem() const { return p_; }
-  std::size_t nx() const { return p_.grid.nx(); }
-  std::size_t ny() const { return p_.grid.ny(); }
+  std::size_t nx() const { return nx_; }
+  std::size_t ny() const { return ny_; }
   /// True for nodes whose pressure is fixed (ambient sides).
-  bool fixed(std::size_t i, std::size_t j) const;
+  bool fixed(std::size_t i, std::size_t j) const { return fixed_[i + nx_ * j] != 0; }
   /// Control-volume area of node n (normalized).
   double area(std::size_t n) const { return area_[n]; }
   /// Residual of every node (fixed nodes: P - 1); `source` (may be empty) is subtracted (FAS).
@@ -131,6 +131,8 @@ class ReynoldsOperator {
   Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
   double time_coefficient() const;
   ReynoldsProblem p_;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<unsigned char> fixed_;  // 1 for nodes on ambient sides
   std::vector<double> area_, dx_, dy_, sx_, sy_;  // CV areas, node spacings, CV side lengths
   // Per face: convective strength Lambda H, D0 H, conductance H^3 / node distance, face length.
   std::vector<double> eF_, eDh_, eC_, eS_, nF_, nDh_, nC_, nS_;
