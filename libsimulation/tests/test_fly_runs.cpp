@@ -1,0 +1,79 @@
+// Several runs per case: radii, rpms and altitudes, in the reference's order, each row physically sensible.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "hdi/airbearing/gas.hpp"
+#include "hdi/simulation/fly_job.hpp"
+
+using namespace hdi::simulation;
+namespace fs = std::filesystem;
+using Catch::Detail::Approx;
+
+namespace {
+fs::path runs_case(const std::string& name, const RunFile& tweak_from) {
+  fs::path dir = fs::temp_directory_path() / ("hdisim_runs_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat", dir / "rail.dat");
+  write_run_file((dir / "run.dat").string(), tweak_from);
+  return dir;
+}
+RunFile coarse_tfc3() {
+  auto run = read_run_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/run.dat");
+  run.nx = run.ny = 65;
+  run.istiff = 0;
+  return run;
+}
+}  // namespace
+
+TEST_CASE("altitude runs fly lower in thinner air", "[simulation][fly][runs]") {
+  auto run = coarse_tfc3();
+  run.altitudes = {0.0, 3000.0};
+  auto dir = runs_case("altitude", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 2);
+  const auto& sea = res.cases[0];
+  const auto& high = res.cases[1];
+  INFO(sea.status << " / " << high.status);
+  REQUIRE(sea.ok);
+  REQUIRE(high.ok);
+  CHECK(sea.altitude == 0.0);
+  CHECK(high.altitude == 3000.0);
+  // both carry the same load
+  CHECK(sea.force == Approx(high.force).epsilon(2e-4));
+  // lower ambient pressure and a longer mean free path (1976 standard atmosphere: 70.1 kPa at 3 km) lower the
+  // bearing's stiffness per spacing, so the slider flies lower
+  CHECK(high.attitude.hm < sea.attitude.hm);
+  CHECK(high.min_fh < sea.min_fh);
+  const auto atm = hdi::airbearing::standard_atmosphere(3000.0, 1.0);
+  CHECK(atm.pressure == Approx(70121.0).epsilon(2e-3));
+}
+
+TEST_CASE("runs over radii and rpms come in the reference's order", "[simulation][fly][runs]") {
+  auto run = coarse_tfc3();
+  run.radii = {20e-3, 27e-3};
+  run.skews_deg = {2.0, 5.5};
+  run.rpms = {7200.0, 10000.0};
+  auto dir = runs_case("order", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 4);
+  // radii vary fastest, then rpms (then altitudes)
+  CHECK(res.cases[0].radius == Approx(20e-3));
+  CHECK(res.cases[1].radius == Approx(27e-3));
+  CHECK(res.cases[0].rpm == Approx(7200.0));
+  CHECK(res.cases[2].rpm == Approx(10000.0));
+  CHECK(res.cases[3].skew_deg == Approx(5.5));
+  for (const auto& c : res.cases) {
+    INFO(c.index << ": " << c.status);
+    REQUIRE(c.ok);
+    CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(2e-4));
+  }
+  // the rows differ: each run solved its own conditions (the suction of this slider grows with speed, so the
+  // fly height need not rise with it; only that the runs are distinct is asserted here)
+  CHECK(res.cases[0].attitude.hm != res.cases[1].attitude.hm);
+  CHECK(res.cases[0].attitude.hm != res.cases[2].attitude.hm);
+}
