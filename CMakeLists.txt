@@ -16,6 +16,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
 find_package(SuiteSparseUmfpack REQUIRED)
 
 include(HdiHelpers)

@@ -7,4 +7,5 @@ namespace hdi::app {
 using Action = std::function<int()>;
 Action add_geometry_command(CLI::App& app);
 Action add_fly_command(CLI::App& app);
+Action add_convert_command(CLI::App& app);
 }  // namespace hdi::app

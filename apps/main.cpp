@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   auto geometry = hdi::app::add_geometry_command(app);
   auto fly = hdi::app::add_fly_command(app);
+  auto convert = hdi::app::add_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("geometry")) return geometry();
     if (app.got_subcommand("fly")) return fly();
+    if (app.got_subcommand("convert")) return convert();
   } catch (const hdi::Error& e) {
     fmt::print(stderr, "hdi: error: {}\n", e.what());
     return 1;

@@ -26,6 +26,12 @@ if(TARGET hdi)
   add_test(NAME "app: hdi geometry names file and line of a bad rail.dat"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_rail.cmake)
+  add_test(NAME "app: hdi convert turns tfc3 run.dat into case.toml and back"
+           COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/convert_case.cmake)
+  add_test(NAME "app: hdi convert names file line and key of a bad TOML case"
+           COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_case.cmake)
 endif()
 if(TARGET example_fly_case)
   add_test(NAME "example: fly_case finds the tfc3 attitude"
