@@ -1,0 +1,80 @@
+#pragma once
+/// \file Adaptive grids for the steady air bearing (CML Air 8.01 manual 3.1.3.5.2, run.dat "Adaptive Grid" and
+/// "Mesh Refinement" blocks): node density from the pressure (or geometry) gradient of a first solution, spread by
+/// an exponentially decaying kernel, mapped to [1, Max/Min], multiplied in refinement bands, equidistributed, and
+/// the grid lines snapped onto the step edges of the rails. The manual gives no formulas; the definitions used
+/// here are those of docs/grids.md.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "hdi/airbearing/geometry.hpp"
+#include "hdi/core/grid.hpp"
+
+namespace hdi::airbearing {
+
+/// A mesh refinement region along one axis: the node density is multiplied by `amount` in [lower, upper].
+struct RefinementBand {
+  double lower = 0.0;   ///< lower bound [m], >= 0
+  double upper = 0.0;   ///< upper bound [m], > lower and <= the slider length (x) or width (y)
+  double amount = 1.0;  ///< density factor, > 0 (> 1 refines, < 1 coarsens)
+};
+
+/// Options of adapt_grid, named after the run.dat fields (defaults: the manual's sample run.dat and tfc3).
+struct AdaptiveGridOptions {
+  double difmax_x = 100.0;  ///< Max/Min: ratio of the largest to the smallest node density along x, >= 1 (1: uniform)
+  double decay_x = 50.0;    ///< decay factor along x, >= 0: the kernel exp(-decay |x - x'| / L); larger is more abrupt
+  double difmax_y = 40.0;   ///< the same along y, >= 1
+  double decay_y = 50.0;    ///< the same along y (kernel scale W), >= 0
+  int ipmax_x = 0;          ///< weight of a grid line x = const: 0 the maximum gradient over all y, 1 the average
+  int ipmax_y = 0;          ///< weight of a grid line y = const: 0 maximum over all x, 1 average
+  int adapt_mode_x = 1;     ///< iadaptmode_x: 1 adapt x to the pressure gradient, 0 to the geometry gradient along x
+  int adapt_mode_y = 1;     ///< the same for y (run.dat has no such field: 1, the pressure gradient, as the reference)
+  /// Pressure mode only: the line weight is the pressure-gradient weight scaled to a maximum of 1 plus this times
+  /// the geometry-gradient weight scaled to a maximum of 1, >= 0. 0 is the manual's pure pressure weight; on tfc3
+  /// that starves the oblique rail edges upstream of the trailing pad and gives loads worse than a uniform grid,
+  /// while 1 gives the best loads of the variants measured (docs/grids.md).
+  double geometry_weight_x = 1.0;
+  double geometry_weight_y = 1.0;  ///< the same along y
+  std::vector<RefinementBand> x_bands;  ///< mesh refinement regions along x [m]
+  std::vector<RefinementBand> y_bands;  ///< mesh refinement regions along y [m]
+  bool snap_to_rail_edges = true;       ///< move the nearest grid line onto every axis-parallel rail edge
+  /// A snap is refused when it would leave an adjacent cell smaller than this fraction of its neighbour (or make a
+  /// pair that was already below it worse); in (0, 1).
+  double snap_min_cell_ratio = 0.3;
+  /// Lists every problem (empty when valid) for a slider of the given length and width [m].
+  std::vector<std::string> validate(double length, double width) const;
+};
+
+/// Node density on the sample points s (increasing, at least 2) from raw weights at those points (>= 0):
+/// the weights smoothed by the normalized kernel exp(-decay |s - s'| / (s_back - s_front)) (control-volume
+/// quadrature), mapped linearly onto [1, difmax] (minimum to 1, maximum to difmax; all 1 when the smoothed
+/// weights are uniform), then multiplied by each band's amount at the points inside the band (bounds inclusive).
+/// Throws ConfigError on invalid arguments.
+std::vector<double> density_from_weights(const std::vector<double>& s, const std::vector<double>& weights,
+                                         double difmax, double decay, const std::vector<RefinementBand>& bands = {});
+
+/// n nodes on [s_front, s_back] that equidistribute the density w (> 0 at the points s, linear in between):
+/// node i satisfies integral from s_front to x_i of w = i / (n - 1) times the whole integral, solved exactly on
+/// each linear piece. End nodes are exactly s_front and s_back; a constant density gives make_uniform_grid exactly.
+core::Grid1D equidistribute(const std::vector<double>& s, const std::vector<double>& w, std::size_t n);
+
+/// Moves grid nodes onto edge coordinates: for each edge strictly inside the grid (closest candidates first) the
+/// nearest node, which then lies within half of the cell containing the edge, moves onto it unless it is an end
+/// node, is already on another edge, or the move would leave an adjacent cell below min_cell_ratio of its neighbour
+/// (or lower the ratio of a pair already below it). The grid stays strictly increasing.
+core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& edges, double min_cell_ratio = 0.3);
+
+/// Coordinates of the step lines of the slider along one axis (0: x values of rail edges parallel to y, and the
+/// taper start; 1: y values of rail edges parallel to x), sorted, merged within 1e-9 of the slider size, strictly
+/// inside the slider. An edge counts as parallel when its direction is within 1e-6 rad of the axis.
+std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis);
+
+/// A new grid of nx_new by ny_new nodes adapted to a first solution on `grid`: P holds p / pa at the nodes of
+/// `grid` (index i + nx j, x fastest as core::Field2D), which must span the slider [0, L] x [0, W] in metres.
+/// P may be empty when both axes adapt to the geometry. A uniform P (no gradient) gives uniform lines along a
+/// pressure-mode axis (then refined in bands and snapped). Throws ConfigError for invalid options or inputs.
+core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, std::size_t nx_new,
+                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options = {});
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,410 @@
+#include "hdi/airbearing/adaptive_grid.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "hdi/airbearing/surface.hpp"
+#include "hdi/core/error.hpp"
+
+namespace hdi::airbearing {
+
+namespace {
+
+// Joins a list of problems into one ConfigError message.
+[[noreturn]] void fail(const std::string& what, const std::vector<std::string>& problems) {
+  std::string msg = what + ":";
+  for (const auto& p : problems) msg += "\n  " + p;
+  throw ConfigError(msg);
+}
+
+void check_samples(const char* what, const std::vector<double>& s, std::vector<std::string>& problems) {
+  if (s.size() < 2) {
+    problems.push_back(fmt::format("{}: need at least 2 sample points, got {}", what, s.size()));
+    return;
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s[i])) {
+      problems.push_back(fmt::format("{}: sample point {} is not finite", what, i));
+      return;
+    }
+    if (i > 0 && !(s[i] > s[i - 1])) {
+      problems.push_back(fmt::format("{}: sample points must increase strictly, but s[{}] = {:g} <= s[{}] = {:g}",
+                                     what, i, s[i], i - 1, s[i - 1]));
+      return;
+    }
+  }
+}
+
+void check_bands(const char* axis, const std::vector<RefinementBand>& bands, double lo, double hi,
+                 std::vector<std::string>& problems) {
+  const double tol = 1e-9 * (hi - lo);
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    const auto& b = bands[k];
+    if (!std::isfinite(b.lower) || !std::isfinite(b.upper) || !(b.upper > b.lower))
+      problems.push_back(fmt::format("{} refinement band {}: need lower < upper, got [{:g}, {:g}] m", axis, k + 1,
+                                     b.lower, b.upper));
+    else if (b.lower < lo - tol || b.upper > hi + tol)
+      problems.push_back(fmt::format("{} refinement band {}: [{:g}, {:g}] m must lie within the slider [{:g}, {:g}] m",
+                                     axis, k + 1, b.lower, b.upper, lo, hi));
+    if (!(b.amount > 0) || !std::isfinite(b.amount))
+      problems.push_back(fmt::format("{} refinement band {}: amount must be > 0 (density factor), got {:g}", axis,
+                                     k + 1, b.amount));
+  }
+}
+
+// Control-volume widths of the sample points (half cells at the ends): the quadrature of the smoothing kernel.
+std::vector<double> dual_widths(const std::vector<double>& s) {
+  const std::size_t n = s.size();
+  std::vector<double> d(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double left = i > 0 ? s[i] - s[i - 1] : 0.0;
+    const double right = i + 1 < n ? s[i + 1] - s[i] : 0.0;
+    d[i] = 0.5 * (left + right);
+  }
+  return d;
+}
+
+// sum_m q_m exp(-a |s_i - s_m|) for every i, by one forward and one backward recursion (exact, O(n)).
+std::vector<double> exponential_sum(const std::vector<double>& s, const std::vector<double>& q, double a) {
+  const std::size_t n = s.size();
+  std::vector<double> fwd(n), bwd(n), out(n);
+  fwd[0] = q[0];
+  for (std::size_t i = 1; i < n; ++i) fwd[i] = q[i] + std::exp(-a * (s[i] - s[i - 1])) * fwd[i - 1];
+  bwd[n - 1] = q[n - 1];
+  for (std::size_t i = n - 1; i-- > 0;) bwd[i] = q[i] + std::exp(-a * (s[i + 1] - s[i])) * bwd[i + 1];
+  for (std::size_t i = 0; i < n; ++i) out[i] = fwd[i] + bwd[i] - q[i];
+  return out;
+}
+
+// Gradients this small (P in units of pa, or g scaled by its range, per unit of x / L) are round-off of a uniform
+// field.
+constexpr double kNoiseGradient = 1e-8;
+
+double cell_ratio(double a, double b) { return std::min(a, b) / std::max(a, b); }
+
+// Raw weight of every grid line along `axis` (0: lines x = x_i, 1: lines y = y_j) from a nodal field F
+// (index i + nx j): at a node the larger of the two one-sided difference magnitudes |dF| / (dx / scale) along
+// the axis, then the maximum (ipmax 0) or the average (ipmax 1) over the nodes of the line.
+std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<double>& F, int axis, int ipmax,
+                                 double scale) {
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  const auto& g = axis == 0 ? grid.x : grid.y;
+  const std::size_t n = g.size(), m = axis == 0 ? ny : nx;
+  std::vector<double> w(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    double acc = 0.0;
+    for (std::size_t l = 0; l < m; ++l) {
+      auto at = [&](std::size_t kk) { return axis == 0 ? F[kk + nx * l] : F[l + nx * kk]; };
+      double grad = 0.0;
+      if (k > 0) grad = std::abs(at(k) - at(k - 1)) / ((g[k] - g[k - 1]) / scale);
+      if (k + 1 < n) grad = std::max(grad, std::abs(at(k + 1) - at(k)) / ((g[k + 1] - g[k]) / scale));
+      acc = ipmax == 0 ? std::max(acc, grad) : acc + grad;
+    }
+    w[k] = ipmax == 0 ? acc : acc / static_cast<double>(m);
+  }
+  return w;
+}
+
+// One axis of adapt_grid: density on the old nodes plus the band bounds, equidistributed, snapped.
+core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, double size, std::size_t n_new,
+                        double difmax, double decay, const std::vector<RefinementBand>& bands,
+                        const std::vector<double>& edges, bool snap, double min_ratio) {
+  if (*std::max_element(weights.begin(), weights.end()) <= kNoiseGradient)
+    std::fill(weights.begin(), weights.end(), 0.0);
+  std::vector<double> s = old.nodes();
+  s.front() = 0.0;
+  s.back() = size;
+  // Band bounds become sample points (weights interpolated), each with a point just outside the band, so that
+  // the density jumps at the bounds (over 1e-9 of the size) and a band narrower than a first-grid cell still acts.
+  std::vector<double> extra;
+  const double delta = 1e-9 * size;
+  for (const auto& b : bands)
+    for (double v : {b.lower - delta, b.lower, b.upper, b.upper + delta}) extra.push_back(v);
+  if (!extra.empty()) {
+    std::vector<double> s2 = s, w2 = weights;
+    for (double v : extra) {
+      const std::size_t k = old.locate(v);
+      if (v <= s[k] || v >= s[k + 1]) continue;
+      const double t = (v - s[k]) / (s[k + 1] - s[k]);
+      s2.push_back(v);
+      w2.push_back((1 - t) * weights[k] + t * weights[k + 1]);
+    }
+    std::vector<std::size_t> order(s2.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s2[a] < s2[b]; });
+    s.clear();
+    weights.clear();
+    for (std::size_t k : order)
+      if (s.empty() || s2[k] > s.back()) s.push_back(s2[k]), weights.push_back(w2[k]);
+  }
+  const auto density = density_from_weights(s, weights, difmax, decay, bands);
+  auto grid = equidistribute(s, density, n_new);
+  if (snap && !edges.empty()) grid = snap_to_edges(grid, edges, min_ratio);
+  return grid;
+}
+
+}  // namespace
+
+std::vector<std::string> AdaptiveGridOptions::validate(double length, double width) const {
+  std::vector<std::string> p;
+  auto check_axis = [&](const char* axis, double difmax, double decay, int ipmax, int mode) {
+    if (!(difmax >= 1) || !std::isfinite(difmax))
+      p.push_back(fmt::format("difmax_{} (Max/Min) must be >= 1 (1 = uniform grid), got {:g}", axis, difmax));
+    if (!(decay >= 0) || !std::isfinite(decay))
+      p.push_back(fmt::format("decay_{} must be >= 0 (0 spreads every weight over the whole slider), got {:g}", axis,
+                              decay));
+    if (ipmax != 0 && ipmax != 1)
+      p.push_back(fmt::format("ipmax_{} must be 0 (maximum gradient) or 1 (average gradient), got {}", axis, ipmax));
+    if (mode != 0 && mode != 1)
+      p.push_back(
+          fmt::format("adapt_mode_{} must be 1 (pressure gradient) or 0 (geometry gradient), got {}", axis, mode));
+  };
+  check_axis("x", difmax_x, decay_x, ipmax_x, adapt_mode_x);
+  check_axis("y", difmax_y, decay_y, ipmax_y, adapt_mode_y);
+  if (!(length > 0) || !(width > 0))
+    p.push_back(fmt::format("slider size must be positive, got {:g} x {:g} m", length, width));
+  else {
+    check_bands("x", x_bands, 0.0, length, p);
+    check_bands("y", y_bands, 0.0, width, p);
+  }
+  for (auto [axis, gw] : {std::pair{"x", geometry_weight_x}, std::pair{"y", geometry_weight_y}})
+    if (!(gw >= 0) || !std::isfinite(gw))
+      p.push_back(fmt::format("geometry_weight_{} must be >= 0 (0 = pressure gradient only), got {:g}", axis, gw));
+  if (!(snap_min_cell_ratio > 0 && snap_min_cell_ratio < 1))
+    p.push_back(fmt::format("snap_min_cell_ratio must lie in (0, 1), got {:g}", snap_min_cell_ratio));
+  return p;
+}
+
+std::vector<double> density_from_weights(const std::vector<double>& s, const std::vector<double>& weights,
+                                         double difmax, double decay, const std::vector<RefinementBand>& bands) {
+  std::vector<std::string> problems;
+  check_samples("density", s, problems);
+  if (weights.size() != s.size())
+    problems.push_back(fmt::format("density: {} weights for {} sample points", weights.size(), s.size()));
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    if (!(weights[i] >= 0) || !std::isfinite(weights[i])) {
+      problems.push_back(fmt::format("density: weight {} must be finite and >= 0, got {:g}", i, weights[i]));
+      break;
+    }
+  if (!(difmax >= 1) || !std::isfinite(difmax))
+    problems.push_back(fmt::format("density: difmax (Max/Min) must be >= 1, got {:g}", difmax));
+  if (!(decay >= 0) || !std::isfinite(decay))
+    problems.push_back(fmt::format("density: decay must be >= 0, got {:g}", decay));
+  if (problems.empty()) check_bands("density", bands, s.front(), s.back(), problems);
+  if (!problems.empty()) fail("invalid adaptive grid density", problems);
+
+  const std::size_t n = s.size();
+  const double a = decay / (s.back() - s.front());
+  const auto dw = dual_widths(s);
+  std::vector<double> q(n);
+  for (std::size_t i = 0; i < n; ++i) q[i] = dw[i] * weights[i];
+  const auto num = exponential_sum(s, q, a), den = exponential_sum(s, dw, a);
+  std::vector<double> smooth(n);
+  for (std::size_t i = 0; i < n; ++i) smooth[i] = num[i] / den[i];
+  const auto [lo, hi] = std::minmax_element(smooth.begin(), smooth.end());
+  const double smin = *lo, smax = *hi;
+  std::vector<double> d(n, 1.0);
+  // Differences below 1e-10 of the largest weight are round-off of the sums (e.g. decay 0: one global mean).
+  if (smax > 0 && smax - smin > 1e-10 * smax)
+    for (std::size_t i = 0; i < n; ++i) d[i] = 1.0 + (difmax - 1.0) * (smooth[i] - smin) / (smax - smin);
+  for (const auto& b : bands)
+    for (std::size_t i = 0; i < n; ++i)
+      if (s[i] >= b.lower && s[i] <= b.upper) d[i] *= b.amount;
+  return d;
+}
+
+core::Grid1D equidistribute(const std::vector<double>& s, const std::vector<double>& w, std::size_t n) {
+  std::vector<std::string> problems;
+  check_samples("equidistribution", s, problems);
+  if (w.size() != s.size())
+    problems.push_back(fmt::format("equidistribution: {} densities for {} sample points", w.size(), s.size()));
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (!(w[i] > 0) || !std::isfinite(w[i])) {
+      problems.push_back(fmt::format("equidistribution: density {} must be finite and > 0, got {:g}", i, w[i]));
+      break;
+    }
+  if (n < 2) problems.push_back(fmt::format("equidistribution: need at least 2 nodes, got {}", n));
+  if (!problems.empty()) fail("invalid equidistribution", problems);
+
+  if (std::all_of(w.begin(), w.end(), [&](double v) { return v == w.front(); }))
+    return core::make_uniform_grid(s.front(), s.back(), n);
+  const std::size_t m = s.size();
+  std::vector<double> cum(m, 0.0);  // integral of w from s_front to s_k (exact: trapezoid on linear pieces)
+  for (std::size_t k = 1; k < m; ++k) cum[k] = cum[k - 1] + 0.5 * (w[k - 1] + w[k]) * (s[k] - s[k - 1]);
+  const double total = cum.back();
+  std::vector<double> x(n);
+  x.front() = s.front();
+  x.back() = s.back();
+  std::size_t k = 0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double target = total * static_cast<double>(i) / static_cast<double>(n - 1);
+    while (k + 2 < m && cum[k + 1] < target) ++k;
+    // On [s_k, s_k+1]: w0 t + slope t^2 / 2 = r, the root in [0, h] in the form free of cancellation.
+    const double h = s[k + 1] - s[k], w0 = w[k], slope = (w[k + 1] - w[k]) / h;
+    const double r = std::max(target - cum[k], 0.0);
+    const double disc = std::max(w0 * w0 + 2.0 * slope * r, 0.0);
+    const double t = 2.0 * r / (w0 + std::sqrt(disc));
+    x[i] = s[k] + std::min(t, h);
+  }
+  return core::Grid1D(std::move(x));  // strictly increasing because w > 0 (Grid1D checks)
+}
+
+core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& edges, double min_cell_ratio) {
+  if (!(min_cell_ratio > 0 && min_cell_ratio < 1))
+    throw ConfigError(fmt::format("snap to edges: min_cell_ratio must lie in (0, 1), got {:g}", min_cell_ratio));
+  std::vector<double> x = grid.nodes();
+  const std::size_t n = x.size();
+  if (n < 3) return grid;
+  // Candidates (edge, distance to its nearest node in cells), closest first.
+  struct Candidate {
+    double edge, rel;
+  };
+  std::vector<Candidate> cand;
+  for (double e : edges) {
+    if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
+    const std::size_t k = grid.locate(e);
+    const double h = x[k + 1] - x[k];
+    cand.push_back({e, std::min(e - x[k], x[k + 1] - e) / h});
+  }
+  std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
+  std::vector<char> locked(n, 0);
+  locked.front() = locked.back() = 1;
+  auto cell = [&](const std::vector<double>& v, std::size_t c) { return v[c + 1] - v[c]; };
+  for (const auto& c : cand) {
+    // Nearest node on the current grid (earlier snaps may have moved the neighbours).
+    auto it = std::upper_bound(x.begin(), x.end(), c.edge);
+    const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, n - 1) - 1;
+    const std::size_t p = (c.edge - x[k] <= x[k + 1] - c.edge) ? k : k + 1;
+    if (x[p] == c.edge) {  // already on a node
+      locked[p] = 1;
+      continue;
+    }
+    if (locked[p]) continue;
+    if (!(c.edge > x[p - 1] && c.edge < x[p + 1])) continue;  // cannot happen for the nearest node; kept as a guard
+    // Cells p-1 and p change: the pairs (p-2, p-1), (p-1, p), (p, p+1) that exist are checked.
+    const std::size_t a0 = p >= 2 ? p - 2 : 0, a1 = std::min(p, n - 3);
+    std::vector<double> r_old;
+    for (std::size_t a = a0; a <= a1; ++a) r_old.push_back(cell_ratio(cell(x, a), cell(x, a + 1)));
+    const double old = x[p];
+    x[p] = c.edge;
+    bool ok = true;
+    for (std::size_t a = a0; a <= a1; ++a)
+      if (cell_ratio(cell(x, a), cell(x, a + 1)) < std::min(min_cell_ratio, r_old[a - a0])) ok = false;
+    if (ok)
+      locked[p] = 1;
+    else
+      x[p] = old;
+  }
+  return core::Grid1D(std::move(x));
+}
+
+std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis) {
+  if (axis != 0 && axis != 1) throw ConfigError(fmt::format("rail edge coordinates: axis must be 0 (x) or 1 (y), got {}", axis));
+  const SurfaceModel surface(slider);
+  const double size = axis == 0 ? slider.length : slider.width;
+  const double tol = 1e-9 * size, eps = 1e-7 * std::max(slider.length, slider.width);
+  std::vector<double> out;
+  for (const auto& rail : slider.rails) {
+    const std::size_t nv = rail.vertices.size();
+    for (std::size_t k = 0; k < nv; ++k) {
+      const Point2 a = rail.vertices[k], b = rail.vertices[(k + 1) % nv];
+      const double along = axis == 0 ? std::abs(b.y - a.y) : std::abs(b.x - a.x);
+      const double across = axis == 0 ? std::abs(b.x - a.x) : std::abs(b.y - a.y);
+      if (!(along > 0) || across > 1e-6 * along) continue;
+      const double c = axis == 0 ? 0.5 * (a.x + b.x) : 0.5 * (a.y + b.y);
+      if (!(c > tol && c < size - tol)) continue;
+      // Keep the edge only if it is visible somewhere: the owning rail differs on its two sides.
+      bool visible = false;
+      for (int t = 0; t < 8 && !visible; ++t) {
+        const double f = (t + 0.5) / 8.0;
+        const double px = a.x + f * (b.x - a.x), py = a.y + f * (b.y - a.y);
+        visible = axis == 0 ? surface.owner(c - eps, py) != surface.owner(c + eps, py)
+                            : surface.owner(px, c - eps) != surface.owner(px, c + eps);
+      }
+      if (visible) out.push_back(c);
+    }
+  }
+  if (axis == 0 && slider.taper_length > tol && slider.taper_length < size - tol && slider.taper_angle != 0)
+    out.push_back(slider.taper_length);
+  std::sort(out.begin(), out.end());
+  std::vector<double> merged;
+  for (double c : out)
+    if (merged.empty() || c - merged.back() > tol) merged.push_back(c);
+  return merged;
+}
+
+core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, std::size_t nx_new,
+                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options) {
+  auto problems = options.validate(slider.length, slider.width);
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  if (nx < 2 || ny < 2) problems.push_back(fmt::format("the first grid must have at least 2 x 2 nodes, got {} x {}", nx, ny));
+  if (nx_new < 2 || ny_new < 2)
+    problems.push_back(fmt::format("the new grid must have at least 2 x 2 nodes, got {} x {}", nx_new, ny_new));
+  if (problems.empty()) {
+    const double tol = 1e-9 * std::max(slider.length, slider.width);
+    if (std::abs(grid.x.front()) > tol || std::abs(grid.x.back() - slider.length) > tol ||
+        std::abs(grid.y.front()) > tol || std::abs(grid.y.back() - slider.width) > tol)
+      problems.push_back(fmt::format(
+          "the first grid spans [{:g}, {:g}] x [{:g}, {:g}] m but the slider is {:g} x {:g} m (give the grid in "
+          "metres, not normalized by the length)",
+          grid.x.front(), grid.x.back(), grid.y.front(), grid.y.back(), slider.length, slider.width));
+  }
+  const bool need_p = options.adapt_mode_x == 1 || options.adapt_mode_y == 1;
+  if (problems.empty() && (need_p || !P.empty())) {
+    if (P.size() != nx * ny)
+      problems.push_back(fmt::format("pressure: {} values for a {} x {} grid (need {}, x index fastest)", P.size(), nx,
+                                     ny, nx * ny));
+    else
+      for (std::size_t k = 0; k < P.size(); ++k)
+        if (!std::isfinite(P[k])) {
+          problems.push_back(fmt::format("pressure: value {} (i = {}, j = {}) is not finite", k, k % nx, k / nx));
+          break;
+        }
+  }
+  if (!problems.empty()) fail("adaptive grid", problems);
+
+  // The surface offset g at the nodes, scaled by its range, where a weight needs it.
+  std::vector<double> G;
+  const bool need_g = options.adapt_mode_x == 0 || options.adapt_mode_y == 0 ||
+                      (options.adapt_mode_x == 1 && options.geometry_weight_x > 0) ||
+                      (options.adapt_mode_y == 1 && options.geometry_weight_y > 0);
+  if (need_g) {
+    const SurfaceModel surface(slider);
+    G.resize(nx * ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) G[i + nx * j] = surface.offset(grid.x[i], grid.y[j]);
+    const auto [lo, hi] = std::minmax_element(G.begin(), G.end());
+    const double range = *hi - *lo, base = *lo;
+    for (double& v : G) v = range > 0 ? (v - base) / range : 0.0;
+  }
+  const double L = slider.length;
+  auto weights = [&](int axis, int mode, int ipmax, double geometry_weight) {
+    if (mode == 0) return line_weights(grid, G, axis, ipmax, L);
+    auto w = line_weights(grid, P, axis, ipmax, L);
+    const double wmax = *std::max_element(w.begin(), w.end());
+    if (wmax <= kNoiseGradient) return std::vector<double>(w.size(), 0.0);  // uniform pressure: uniform grid
+    for (double& v : w) v /= wmax;
+    if (geometry_weight > 0) {
+      const auto wg = line_weights(grid, G, axis, ipmax, L);
+      const double gmax = *std::max_element(wg.begin(), wg.end());
+      if (gmax > 0)
+        for (std::size_t k = 0; k < w.size(); ++k) w[k] += geometry_weight * wg[k] / gmax;
+    }
+    return w;
+  };
+  auto wx = weights(0, options.adapt_mode_x, options.ipmax_x, options.geometry_weight_x);
+  auto wy = weights(1, options.adapt_mode_y, options.ipmax_y, options.geometry_weight_y);
+  core::Grid2D out;
+  out.x = adapt_axis(grid.x, std::move(wx), slider.length, nx_new, options.difmax_x, options.decay_x, options.x_bands,
+                     options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{},
+                     options.snap_to_rail_edges, options.snap_min_cell_ratio);
+  out.y = adapt_axis(grid.y, std::move(wy), slider.width, ny_new, options.difmax_y, options.decay_y, options.y_bands,
+                     options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{},
+                     options.snap_to_rail_edges, options.snap_min_cell_ratio);
+  return out;
+}
+
+}  // namespace hdi::airbearing

@@ -1,0 +1,433 @@
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "hdi/airbearing/adaptive_grid.hpp"
+#include "hdi/airbearing/bearing.hpp"
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/airbearing/reynolds.hpp"
+#include "hdi/core/error.hpp"
+#include "test_util.hpp"
+
+using namespace hdi::airbearing;
+using hdi::core::Grid1D;
+using hdi::core::Grid2D;
+using hdi::core::make_uniform_grid;
+using hdi::test::bare_slider;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+std::vector<double> linspace(double a, double b, std::size_t n) { return make_uniform_grid(a, b, n).nodes(); }
+
+// Cell densities 1 / dx of a grid, normalized so that a uniform grid gives 1.
+std::vector<double> cell_density(const Grid1D& g) {
+  std::vector<double> d(g.size() - 1);
+  const double mean = g.length() / double(g.size() - 1);
+  for (std::size_t i = 0; i + 1 < g.size(); ++i) d[i] = mean / g.spacing(i);
+  return d;
+}
+double max_over_min(const std::vector<double>& v) {
+  auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *hi / *lo;
+}
+bool strictly_increasing(const Grid1D& g) {
+  for (std::size_t i = 1; i < g.size(); ++i)
+    if (!(g[i] > g[i - 1])) return false;
+  return true;
+}
+double min_neighbour_ratio(const Grid1D& g) {
+  double r = 1.0;
+  for (std::size_t i = 0; i + 2 < g.size(); ++i)
+    r = std::min(r, std::min(g.spacing(i), g.spacing(i + 1)) / std::max(g.spacing(i), g.spacing(i + 1)));
+  return r;
+}
+std::size_t nodes_in(const Grid1D& g, double a, double b) {
+  return static_cast<std::size_t>(std::count_if(g.nodes().begin(), g.nodes().end(), [&](double v) { return v >= a && v <= b; }));
+}
+bool on_node(const Grid1D& g, double v) { return std::find(g.nodes().begin(), g.nodes().end(), v) != g.nodes().end(); }
+
+// A step weight: 0 on [0, 1/2), 1 on [1/2, 1].
+std::vector<double> step_weights(const std::vector<double>& s) {
+  std::vector<double> w(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) w[i] = s[i] >= 0.5 ? 1.0 : 0.0;
+  return w;
+}
+
+// Where the cell density of a grid first rises through the fraction f of its range (cell midpoints interpolated).
+double crossing(const Grid1D& g, double f) {
+  const auto d = cell_density(g);
+  auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+  const double level = *lo + f * (*hi - *lo);
+  for (std::size_t i = 0; i + 1 < d.size(); ++i)
+    if (d[i] < level && d[i + 1] >= level) {
+      const double x0 = 0.5 * (g[i] + g[i + 1]), x1 = 0.5 * (g[i + 1] + g[i + 2]);
+      return x0 + (level - d[i]) / (d[i + 1] - d[i]) * (x1 - x0);
+    }
+  return -1.0;
+}
+
+// tfc3 at the reference attitude of ../shared/cases/tfc3 (CML Air 193^2 adaptive answer): FK slip, standard air.
+struct Tfc3Run {
+  double load = 0, x_cp = 0, y_cp = 0;  // normalized force integral of (P - 1), centre of pressure (X, Y)
+  std::vector<double> P;
+  bool converged = false;
+};
+Tfc3Run run_tfc3(const SliderGeometry& slider, const SurfaceModel& surface, const Grid2D& grid) {
+  DiskMotion m{10000 * 2 * kPi / 60, 27e-3, 5.5 * kPi / 180, slider.length / 2, slider.width / 2};
+  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  auto gg = build_grid_geometry(surface, grid);
+  auto problem = make_bearing_problem(gg, slider, att, m, standard_air_25c(), FlowModel::FukuiKaneko, att.hm);
+  Tfc3Run r;
+  SolverOptions opt;
+  opt.tolerance = 1e-9;
+  r.converged = solve_reynolds(problem, r.P, opt).converged();
+  ReynoldsOperator op(problem);
+  const auto f = pressure_forces(op, r.P);
+  r.load = f.total, r.x_cp = f.x_center, r.y_cp = f.y_center;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("equidistributing a linear density reproduces the analytic inverse CDF", "[airbearing][adaptive]") {
+  // w = 1 + a x on [0, 1]: integral x + a x^2 / 2 = T gives x = (sqrt(1 + 2 a T) - 1) / a.
+  const std::vector<double> s{0.0, 0.05, 0.3, 0.31, 0.6, 0.87, 1.0};
+  for (double a : {4.0, -0.8, 40.0}) {
+    std::vector<double> w(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k) w[k] = 1.0 + a * s[k];
+    const std::size_t n = 41;
+    const auto g = equidistribute(s, w, n);
+    REQUIRE(g.size() == n);
+    CHECK(g.front() == 0.0);
+    CHECK(g.back() == 1.0);
+    const double total = 1.0 + a / 2.0;
+    double err = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double T = total * double(i) / double(n - 1);
+      err = std::max(err, std::abs(g[i] - (std::sqrt(1.0 + 2.0 * a * T) - 1.0) / a));
+    }
+    INFO("a = " << a);
+    CHECK(err < 1e-10);  // the density is linear on every piece, so the root is exact up to round-off
+  }
+}
+
+TEST_CASE("difmax 1 gives the uniform grid exactly", "[airbearing][adaptive]") {
+  const auto s = linspace(0.0, 2e-3, 101);
+  std::vector<double> w(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) w[k] = std::abs(std::sin(5000.0 * s[k]));
+  const auto d = density_from_weights(s, w, 1.0, 50.0);
+  for (double v : d) REQUIRE(v == 1.0);
+  CHECK(equidistribute(s, d, 77).nodes() == make_uniform_grid(0.0, 2e-3, 77).nodes());
+
+  // The same through adapt_grid on a real pressure-like field, snapping off.
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  Grid2D grid{make_uniform_grid(0, slider.length, 33), make_uniform_grid(0, slider.width, 25)};
+  std::vector<double> P(33 * 25);
+  for (std::size_t j = 0; j < 25; ++j)
+    for (std::size_t i = 0; i < 33; ++i) P[i + 33 * j] = 1.0 + std::exp(-std::pow((grid.x[i] - 0.8e-3) / 0.1e-3, 2));
+  AdaptiveGridOptions opt;
+  opt.difmax_x = opt.difmax_y = 1.0;
+  auto out = adapt_grid(grid, P, 57, 41, slider, opt);
+  CHECK(out.x.nodes() == make_uniform_grid(0, slider.length, 57).nodes());
+  CHECK(out.y.nodes() == make_uniform_grid(0, slider.width, 41).nodes());
+}
+
+TEST_CASE("a uniform pressure gives the uniform grid", "[airbearing][adaptive]") {
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  Grid2D grid{make_uniform_grid(0, slider.length, 17), make_uniform_grid(0, slider.width, 9)};
+  const std::vector<double> P(17 * 9, 1.0);
+  auto out = adapt_grid(grid, P, 129, 65, slider);
+  CHECK(out.x.nodes() == make_uniform_grid(0, slider.length, 129).nodes());
+  CHECK(out.y.nodes() == make_uniform_grid(0, slider.width, 65).nodes());
+  // With rails the uniform grid is only snapped onto their edges.
+  auto railed = slider;
+  railed.rails.push_back(hdi::test::rect_rail(0.2013e-3, 0.1e-3, 0.7e-3, 0.3e-3, 0.0));
+  auto snapped = adapt_grid(grid, P, 129, 65, railed);
+  CHECK(snapped.x.nodes() ==
+        snap_to_edges(make_uniform_grid(0, slider.length, 129), rail_edge_coordinates(railed, 0)).nodes());
+  CHECK(on_node(snapped.x, 0.2013e-3));
+}
+
+TEST_CASE("the density ratio of a grid adapted to a step weight equals difmax", "[airbearing][adaptive]") {
+  const auto s = linspace(0.0, 1.0, 2001);
+  const auto w = step_weights(s);
+  for (double difmax : {5.0, 20.0, 100.0}) {
+    const auto d = density_from_weights(s, w, difmax, 50.0);
+    CHECK(max_over_min(d) == Approx(difmax).epsilon(1e-12));  // the map sends the extremes to 1 and difmax
+    const auto g = equidistribute(s, d, 1025);
+    INFO("difmax = " << difmax);
+    // The cells farthest from the step see the plateaus (the kernel tail there is below 1e-9).
+    CHECK(max_over_min(cell_density(g)) == Approx(difmax).epsilon(0.03));
+    CHECK(strictly_increasing(g));
+  }
+}
+
+TEST_CASE("a larger decay factor gives a sharper density transition", "[airbearing][adaptive]") {
+  // The kernel exp(-a |x - x'|) smooths a unit step into 1/2 exp(-a d) on either side: the 10 % to 90 % rise
+  // is 2 ln 5 / a wide (a = decay / L, L = 1); the grid resolves it with cells of ~1e-3.
+  const auto s = linspace(0.0, 1.0, 4001);
+  const auto w = step_weights(s);
+  double previous = 1e9;
+  for (double decay : {12.5, 25.0, 50.0, 100.0}) {
+    const auto g = equidistribute(s, density_from_weights(s, w, 20.0, decay), 2049);
+    const double width = crossing(g, 0.9) - crossing(g, 0.1);
+    INFO("decay " << decay << ": transition width " << width);
+    CHECK(width == Approx(2.0 * std::log(5.0) / decay).epsilon(0.05));  // 5 %: the cell-midpoint interpolation
+    CHECK(width < previous);
+    previous = width;
+  }
+}
+
+TEST_CASE("a refinement band multiplies the local density by its amount", "[airbearing][adaptive]") {
+  const auto s = linspace(0.0, 1.0, 2001);
+  const std::vector<double> w(s.size(), 0.0);
+  for (double k : {4.0, 0.5}) {
+    const auto d = density_from_weights(s, w, 100.0, 50.0, {{0.3, 0.5, k}});
+    const auto g = equidistribute(s, d, 513);
+    double inside = 0, outside = 0;
+    int ni = 0, no = 0;
+    for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+      const double dens = 1.0 / g.spacing(i);
+      if (g[i] >= 0.3 + 0.01 && g[i + 1] <= 0.5 - 0.01) inside += dens, ++ni;
+      if (g[i + 1] <= 0.3 - 0.01 || g[i] >= 0.5 + 0.01) outside += dens, ++no;
+    }
+    INFO("amount " << k);
+    CHECK((inside / ni) / (outside / no) == Approx(k).epsilon(0.01));  // densities 1 and k, piecewise constant
+  }
+  // Through adapt_grid, a band narrower than a first-grid cell still acts (its bounds become sample points).
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  Grid2D grid{make_uniform_grid(0, slider.length, 17), make_uniform_grid(0, slider.width, 9)};
+  AdaptiveGridOptions opt;
+  opt.x_bands = {{0.61e-3, 0.65e-3, 3.0}};
+  auto out = adapt_grid(grid, std::vector<double>(17 * 9, 1.0), 201, 9, slider, opt);
+  // Density 1, and 3 on 0.04 mm: integral 1.08 mm, so cells of 1.08 / 200 / 3 mm inside and 1.08 / 200 mm outside.
+  for (std::size_t i = 0; i + 1 < out.nx(); ++i) {
+    const double a = out.x[i], b = out.x[i + 1];
+    if (a >= 0.611e-3 && b <= 0.649e-3) CHECK(out.x.spacing(i) == Approx(1.08e-3 / 200 / 3).epsilon(1e-6));
+    if (b <= 0.609e-3 || a >= 0.651e-3) CHECK(out.x.spacing(i) == Approx(1.08e-3 / 200).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("snapping puts the nodes onto the rail edges of tfc3 and keeps the grid graded", "[airbearing][adaptive]") {
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  for (int axis : {0, 1}) {
+    const double size = axis == 0 ? slider.length : slider.width;
+    const auto edges = rail_edge_coordinates(slider, axis);
+    REQUIRE(edges.size() >= 3);  // tfc3: x = 0.207, 0.7677, 0.84 mm; eight y values
+    for (std::size_t n : {65u, 129u, 257u}) {
+      const auto g0 = make_uniform_grid(0, size, n);
+      const auto g = snap_to_edges(g0, edges, 0.3);
+      REQUIRE(g.size() == n);
+      CHECK(g.front() == 0.0);
+      CHECK(g.back() == size);
+      CHECK(strictly_increasing(g));
+      CHECK(min_neighbour_ratio(g) >= 0.3);  // uniform start: every pair keeps the bound
+      const double h = size / double(n - 1);
+      std::size_t snapped = 0;
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        if (on_node(g, edges[k])) {
+          ++snapped;
+          continue;
+        }
+        // An edge left off a node has a neighbouring edge within two cells that took or blocked its node.
+        const double gap = std::min(k > 0 ? edges[k] - edges[k - 1] : 1e9, k + 1 < edges.size() ? edges[k + 1] - edges[k] : 1e9);
+        INFO("axis " << axis << ", n " << n << ": edge " << edges[k] << " not on a node, nearest other edge " << gap);
+        CHECK(gap < 2.0 * h);
+      }
+      // No node moved more than half a cell.
+      for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(g[i] - g0[i]) <= 0.5 * h * (1 + 1e-12));
+      UNSCOPED_INFO("axis " << axis << " n " << n << ": " << snapped << " of " << edges.size() << " edges on nodes");
+      CHECK(double(snapped) >= 0.6 * double(edges.size()));
+    }
+  }
+}
+
+TEST_CASE("snapping a graded grid never lowers a neighbour ratio below the bound or below the input", "[airbearing][adaptive]") {
+  // x = L (1 - (1 - xi)^3): cells shrinking toward the trailing edge (the last pairs are below 0.7); tfc3's x edges.
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  const double L = slider.length;
+  const auto edges = rail_edge_coordinates(slider, 0);
+  for (std::size_t n : {17u, 65u, 129u}) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = L * (1.0 - std::pow(1.0 - double(i) / double(n - 1), 3.0));
+    x.back() = L;
+    const Grid1D g0(x);
+    for (double r : {0.3, 0.7}) {
+      const auto g = snap_to_edges(g0, edges, r);
+      CHECK(strictly_increasing(g));
+      CHECK(g.front() == 0.0);
+      CHECK(g.back() == L);
+      for (std::size_t i = 0; i + 2 < n; ++i) {
+        auto ratio = [&](const Grid1D& v) {
+          return std::min(v.spacing(i), v.spacing(i + 1)) / std::max(v.spacing(i), v.spacing(i + 1));
+        };
+        INFO("n " << n << ", bound " << r << ", cells " << i << " and " << i + 1);
+        CHECK(ratio(g) >= std::min(r, ratio(g0)) * (1 - 1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("rail edge coordinates are the axis-parallel visible edges", "[airbearing][adaptive]") {
+  auto slider = bare_slider(1e-3, 0.8e-3, 2e-6);
+  slider.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.2e-3, 0.5e-3, 0.6e-3, 0.0));
+  slider.rails.push_back(hdi::test::rect_rail(0.3e-3, 0.0, 1e-3, 0.1e-3, 0.0));  // edges on the slider border dropped
+  Rail tri;  // a triangle: only its edge x = 0.7 mm is parallel to y
+  tri.vertices = {{0.7e-3, 0.3e-3}, {0.9e-3, 0.5e-3}, {0.7e-3, 0.7e-3}};
+  tri.wall.assign(3, 0);
+  slider.rails.push_back(tri);
+  slider.rails.push_back(hdi::test::rect_rail(0.05e-3, 0.25e-3, 0.2e-3, 0.55e-3, 1e-6));  // hides x = 0.1 mm
+  slider.taper_length = 0.02e-3, slider.taper_angle = 1e-3;
+  CHECK(rail_edge_coordinates(slider, 0) == std::vector<double>{0.02e-3, 0.05e-3, 0.1e-3, 0.2e-3, 0.3e-3, 0.5e-3, 0.7e-3});
+  CHECK(rail_edge_coordinates(slider, 1) == std::vector<double>{0.1e-3, 0.2e-3, 0.25e-3, 0.55e-3, 0.6e-3});
+  // x = 0.1 mm is still visible outside the hiding rail (y in [0.2, 0.25] and [0.55, 0.6] mm): make it fully hidden.
+  slider.rails.back() = hdi::test::rect_rail(0.05e-3, 0.15e-3, 0.2e-3, 0.65e-3, 1e-6);
+  CHECK(rail_edge_coordinates(slider, 0) == std::vector<double>{0.02e-3, 0.05e-3, 0.2e-3, 0.3e-3, 0.5e-3, 0.7e-3});
+}
+
+TEST_CASE("a sharp pressure peak near the trailing edge clusters the nodes there", "[airbearing][adaptive]") {
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  const double L = slider.length, W = slider.width;
+  Grid2D grid{make_uniform_grid(0, L, 97), make_uniform_grid(0, W, 65)};
+  std::vector<double> P(97 * 65);
+  for (std::size_t j = 0; j < 65; ++j)
+    for (std::size_t i = 0; i < 97; ++i)
+      P[i + 97 * j] = 1.0 + 5.0 * std::exp(-std::pow((grid.x[i] - 0.9 * L) / (0.02 * L), 2) -
+                                           std::pow((grid.y[j] - 0.5 * W) / (0.05 * W), 2));
+  const auto out = adapt_grid(grid, P, 129, 129, slider);
+  REQUIRE(out.nx() == 129);
+  REQUIRE(out.ny() == 129);
+  CHECK(strictly_increasing(out.x));
+  CHECK(strictly_increasing(out.y));
+  CHECK(out.x.front() == 0.0);
+  CHECK(out.x.back() == L);
+  CHECK(out.y.back() == W);
+  const auto in_x = nodes_in(out.x, 0.85 * L, 0.95 * L), in_y = nodes_in(out.y, 0.4 * W, 0.6 * W);
+  UNSCOPED_INFO("nodes in [0.85, 0.95] L: " << in_x << " (uniform 12.8); in [0.4, 0.6] W: " << in_y
+                                            << " (uniform 25.6)");
+  CHECK(in_x > 4 * 13);  // difmax 100 over a peak 4 % of L wide: most of the nodes go there
+  CHECK(in_y > 2 * 26);
+  // The densest cells are at the steep flanks of the peak, not far from it.
+  const auto dx = cell_density(out.x);
+  const auto imax = std::size_t(std::max_element(dx.begin(), dx.end()) - dx.begin());
+  CHECK(std::abs(out.x[imax] - 0.9 * L) < 0.05 * L);
+}
+
+TEST_CASE("the maximum and the average over a grid line weight different features", "[airbearing][adaptive]") {
+  // Feature A at x = 0.3 L: steep but on a few y lines only; feature B at x = 0.7 L: gentler, across the width.
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  const double L = slider.length, W = slider.width;
+  Grid2D grid{make_uniform_grid(0, L, 129), make_uniform_grid(0, W, 65)};
+  std::vector<double> P(129 * 65);
+  for (std::size_t j = 0; j < 65; ++j)
+    for (std::size_t i = 0; i < 129; ++i) {
+      const double x = grid.x[i], y = grid.y[j];
+      P[i + 129 * j] = 1.0 + 4.0 * std::exp(-std::pow((x - 0.3 * L) / (0.03 * L), 2) - std::pow((y - 0.5 * W) / (0.02 * W), 2)) +
+                       1.0 * std::exp(-std::pow((x - 0.7 * L) / (0.03 * L), 2));
+    }
+  AdaptiveGridOptions opt;
+  opt.snap_to_rail_edges = false;
+  opt.ipmax_x = 0;
+  const auto gmax = adapt_grid(grid, P, 129, 33, slider, opt);
+  opt.ipmax_x = 1;
+  const auto gavg = adapt_grid(grid, P, 129, 33, slider, opt);
+  const auto a_max = nodes_in(gmax.x, 0.2 * L, 0.4 * L), b_max = nodes_in(gmax.x, 0.6 * L, 0.8 * L);
+  const auto a_avg = nodes_in(gavg.x, 0.2 * L, 0.4 * L), b_avg = nodes_in(gavg.x, 0.6 * L, 0.8 * L);
+  INFO("max: " << a_max << " / " << b_max << ", average: " << a_avg << " / " << b_avg);
+  CHECK(a_max > b_max);
+  CHECK(b_avg > a_avg);
+}
+
+TEST_CASE("geometry mode clusters the nodes at the step edges of tfc3", "[airbearing][adaptive]") {
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  Grid2D grid{make_uniform_grid(0, slider.length, 129), make_uniform_grid(0, slider.width, 129)};
+  AdaptiveGridOptions opt;
+  opt.adapt_mode_x = opt.adapt_mode_y = 0;
+  opt.snap_to_rail_edges = false;
+  const auto out = adapt_grid(grid, {}, 129, 129, slider, opt);  // no pressure needed
+  CHECK(strictly_increasing(out.x));
+  CHECK(strictly_increasing(out.y));
+  // Mean distance of a node to the nearest axis-parallel step line, against the uniform grid's.
+  auto mean_distance = [](const Grid1D& g, const std::vector<double>& edges) {
+    double sum = 0;
+    for (double v : g.nodes()) {
+      double d = 1e9;
+      for (double e : edges) d = std::min(d, std::abs(v - e));
+      sum += d;
+    }
+    return sum / double(g.size());
+  };
+  const auto ex = rail_edge_coordinates(slider, 0);
+  const double adapted = mean_distance(out.x, ex), uniform = mean_distance(grid.x, ex);
+  UNSCOPED_INFO("geometry mode: mean node distance to an x step line " << adapted << " m, uniform " << uniform << " m");
+  CHECK(adapted < 0.8 * uniform);
+}
+
+TEST_CASE("invalid adaptive grid options and inputs are refused with a message naming them", "[airbearing][adaptive]") {
+  const auto slider = bare_slider(1e-3, 0.8e-3, 1e-6);
+  Grid2D grid{make_uniform_grid(0, slider.length, 9), make_uniform_grid(0, slider.width, 9)};
+  const std::vector<double> P(81, 1.0);
+  auto refused = [&](AdaptiveGridOptions o, const std::string& what) {
+    INFO(what);
+    CHECK_THROWS_WITH(adapt_grid(grid, P, 33, 33, slider, o), Catch::Contains(what));
+  };
+  AdaptiveGridOptions o;
+  o.difmax_x = 0.5;
+  refused(o, "difmax_x");
+  o = {};
+  o.decay_y = -1;
+  refused(o, "decay_y");
+  o = {};
+  o.ipmax_x = 2;
+  refused(o, "ipmax_x");
+  o = {};
+  o.adapt_mode_x = 3;
+  refused(o, "adapt_mode_x");
+  o = {};
+  o.x_bands = {{0.5e-3, 1.2e-3, 2.0}};
+  refused(o, "within the slider");
+  o = {};
+  o.y_bands = {{0.1e-3, 0.2e-3, 0.0}};
+  refused(o, "amount must be > 0");
+  o = {};
+  o.y_bands = {{0.3e-3, 0.2e-3, 2.0}};
+  refused(o, "lower < upper");
+  o = {};
+  o.snap_min_cell_ratio = 1.5;
+  refused(o, "snap_min_cell_ratio");
+  CHECK_THROWS_AS(adapt_grid(grid, std::vector<double>(80, 1.0), 33, 33, slider), hdi::ConfigError);
+  Grid2D normalized{make_uniform_grid(0, 1, 9), make_uniform_grid(0, 0.8, 9)};
+  CHECK_THROWS_WITH(adapt_grid(normalized, P, 33, 33, slider), Catch::Contains("metres"));
+  CHECK_THROWS_AS(adapt_grid(grid, P, 1, 33, slider), hdi::ConfigError);
+  CHECK_THROWS_AS(equidistribute({0.0, 1.0}, {1.0, 0.0}, 5), hdi::ConfigError);
+  CHECK_THROWS_AS(density_from_weights({0.0, 1.0, 1.0}, {1.0, 1.0, 1.0}, 10, 5), hdi::ConfigError);
+}
+
+TEST_CASE("an adapted 129 grid gives the tfc3 load closer to the fine-grid load than a uniform 129 grid",
+          "[airbearing][adaptive][tfc3]") {
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  const SurfaceModel surface(slider);
+  auto uniform = [&](std::size_t n) {
+    return Grid2D{make_uniform_grid(0, slider.length, n), make_uniform_grid(0, slider.width, n)};
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto u129 = run_tfc3(slider, surface, uniform(129));
+  const auto adapted_grid = adapt_grid(uniform(129), u129.P, 129, 129, slider);
+  const auto a129 = run_tfc3(slider, surface, adapted_grid);
+  const auto u385 = run_tfc3(slider, surface, uniform(385));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(u129.converged);
+  REQUIRE(a129.converged);
+  REQUIRE(u385.converged);
+  CHECK(strictly_increasing(adapted_grid.x));
+  CHECK(strictly_increasing(adapted_grid.y));
+  const double grams = standard_air_25c().pressure * slider.length * slider.length / 9.80665e-3;
+  WARN("tfc3 net load [g]: uniform 129^2 " << u129.load * grams << ", adapted 129^2 " << a129.load * grams
+                                           << ", uniform 385^2 " << u385.load * grams << "; x_cp / L " << u129.x_cp
+                                           << ", " << a129.x_cp << ", " << u385.x_cp << "; " << seconds << " s");
+  // The net load is a small difference of large parts (+3.2 g, -2.3 g), so it is the sensitive figure.
+  CHECK(std::abs(a129.load - u385.load) < std::abs(u129.load - u385.load));
+  CHECK(std::abs(a129.x_cp - u385.x_cp) < std::abs(u129.x_cp - u385.x_cp));
+}
