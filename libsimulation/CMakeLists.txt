@@ -1,8 +1,4 @@
 hdi_add_library(simulation
-<<<<<<< HEAD
-  SOURCES src/geometry_job.cpp src/run_file.cpp src/fly_job.cpp src/sensitivity.cpp
-=======
-  SOURCES src/geometry_job.cpp src/run_file.cpp src/case_file.cpp src/fly_job.cpp
->>>>>>> h-toml
+  SOURCES src/geometry_job.cpp src/run_file.cpp src/case_file.cpp src/fly_job.cpp src/sensitivity.cpp
   PUBLIC_DEPS hdi::core hdi::airbearing hdi::disk hdi::contact hdi::suspension
   PRIVATE_DEPS fmt::fmt tomlplusplus::tomlplusplus)
