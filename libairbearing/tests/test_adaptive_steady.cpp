@@ -1,0 +1,73 @@
+// Steady flying on adaptive grids: tfc3 (../shared/cases/tfc3 conditions) on a coarse grid, one adaptation.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "hdi/airbearing/adaptive_steady.hpp"
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/error.hpp"
+
+using namespace hdi::airbearing;
+
+namespace {
+struct Tfc3 {
+  SliderGeometry g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
+  SurfaceModel surface{g};
+  DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
+                    g.width / 2};
+  SuspensionLoad load;
+  Tfc3() {
+    load.force = 0.8 * 9.80665e-3;
+    load.x = g.length / 2 + 63e-6, load.y = g.width / 2;
+    load.pitch_torque = 0.32e-6;
+  }
+  hdi::core::Grid2D uniform(std::size_t n) const {
+    return {hdi::core::make_uniform_grid(0, g.length, n), hdi::core::make_uniform_grid(0, g.width, n)};
+  }
+  AdaptiveSteadyResult fly(std::size_t n, int passes) const {
+    AdaptiveSteadyOptions ao;
+    ao.passes = passes;
+    return solve_steady_adaptive(surface, g, uniform(n), motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko),
+                                 ConvectionScheme::PowerLaw, {5e-9, 100e-6, 0.0}, load, SteadyOptions{}, ao);
+  }
+};
+}  // namespace
+
+TEST_CASE("an adapted coarse grid flies closer to the fine-grid attitude than the uniform one",
+          "[airbearing][steady][adaptive]") {
+  Tfc3 t;
+  const auto coarse = t.fly(129, 0);
+  const auto adapted = t.fly(129, 1);
+  const auto fine = t.fly(385, 0);
+  REQUIRE(coarse.report.converged());
+  REQUIRE(adapted.report.converged());
+  REQUIRE(fine.report.converged());
+  REQUIRE(adapted.passes.size() == 2);
+  const double hf = fine.report.attitude.hm;
+  WARN("hm: uniform 129^2 " << coarse.report.attitude.hm * 1e9 << " nm, adapted 129^2 " << adapted.report.attitude.hm * 1e9
+                            << " nm, uniform 385^2 " << hf * 1e9 << " nm");
+  CHECK(std::abs(adapted.report.attitude.hm - hf) < 0.5 * std::abs(coarse.report.attitude.hm - hf));
+  // the adapted grid keeps the node counts, spans the slider and is not uniform
+  const auto& grid = adapted.grid();
+  CHECK(grid.nx() == 129);
+  CHECK(grid.ny() == 129);
+  CHECK(grid.x.front() == 0.0);
+  CHECK(grid.x.back() == Catch::Detail::Approx(t.g.length));
+  double smallest = 1, largest = 0;
+  for (std::size_t i = 0; i + 1 < grid.nx(); ++i)
+    smallest = std::min(smallest, grid.x.spacing(i)), largest = std::max(largest, grid.x.spacing(i));
+  CHECK(largest > 5 * smallest);
+  // the solver returned is the last grid's: its pressure field has that grid's size
+  CHECK(adapted.solver->last_pressure().size() == grid.nx() * grid.ny());
+}
+
+TEST_CASE("invalid adaptive grid options are refused before solving", "[airbearing][steady][adaptive]") {
+  Tfc3 t;
+  AdaptiveSteadyOptions ao;
+  ao.passes = 1;
+  ao.grid.difmax_x = 0.5;  // Max/Min below 1
+  CHECK_THROWS_AS(solve_steady_adaptive(t.surface, t.g, t.uniform(33), t.motion, standard_air_25c(),
+                                        FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
+                                        {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, ao),
+                  hdi::ConfigError);
+}
