@@ -14,7 +14,9 @@ Action add_fly_command(CLI::App& app) {
       "fly",
       "Solve the air bearing of a CML case folder (rail.dat + run.dat): the flying attitude that carries the load\n"
       "(run.dat isolv = 1) or the pressure at a fixed attitude (isolv = 0), for every radius/rpm/altitude run, and\n"
-      "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat (and pressNN.dat with isave = 1) there.\n"
+      "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat, a picture pressNN.svg per run (and\n"
+      "pressNN.dat, cprssNN.dat, imfNN.dat with isave = 1) there. Asperity contact (icmodel) and intermolecular\n"
+      "forces (use_imf) of run.dat's Partial Contact section enter the load balance.\n"
       "Run in the folder (like the reference solver) or give it.\n"
       "Examples: hdi fly examples/tfc3 --out out/fly\n"
       "          hdi fly examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175 --out out/fixed");

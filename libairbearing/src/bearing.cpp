@@ -31,6 +31,22 @@ FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double 
   return f;
 }
 
+std::size_t clamp_film(FilmField& f, double floor) {
+  if (!(floor > 0)) throw ConfigError(fmt::format("film floor must be > 0, got {:g}", floor));
+  std::size_t n = 0;
+  const double floor3 = floor * floor * floor;
+  auto raise = [&](std::vector<double>& v, double lo) {
+    for (double& x : v)
+      if (!(x >= lo)) x = lo, ++n;
+  };
+  raise(f.cell, floor);
+  raise(f.east_h, floor);
+  raise(f.east_h3, floor3);
+  raise(f.north_h, floor);
+  raise(f.north_h3, floor3);
+  return n;
+}
+
 void set_bearing_numbers(ReynoldsProblem& p, const core::Grid2D& grid, const DiskMotion& m, const GasParams& gas,
                          double hm, double length) {
   const std::size_t nx = grid.nx(), ny = grid.ny();

@@ -17,6 +17,13 @@ SteadySolver::SteadySolver(const GridGeometry& grid, const SliderGeometry& slide
   if (!problems.empty()) throw ConfigError("steady solver: " + problems.front());
 }
 
+void SteadySolver::set_extra_loads(ExtraLoadModel model, ExtraLoadSettings settings) {
+  if (!(settings.film_floor > 0) || !std::isfinite(settings.film_floor))
+    throw ConfigError(fmt::format("ExtraLoadSettings.film_floor = {:g} m: must be finite and > 0 [m]", settings.film_floor));
+  extra_ = std::move(model);
+  extra_settings_ = settings;
+}
+
 double SteadySolver::min_spacing(const Attitude& att) const {
   double m = 1e300;
   for (const auto& c : grid_.cells) m = std::min(m, c.mean_h(1, att, slider_.length, slider_.width));
@@ -25,8 +32,12 @@ double SteadySolver::min_spacing(const Attitude& att) const {
 
 BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
                                     const SolverOptions& options) const {
+  return loads_scaled(att, load, P, options, 1.0);
+}
+
+BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
+                                        const SolverOptions& options, double extra_scale) const {
   BearingLoads out;
-  // Film data must be positive: the slider may not touch the disk (no contact model in this solver yet).
   ReynoldsProblem problem;
   try {
     problem = make_bearing_problem(grid_, slider_, att, motion_, gas_, FlowModel::Continuum, h_ref_);
@@ -34,11 +45,17 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
     out.message = e.what();
     return out;
   }
-  for (double h : problem.film.cell)
-    if (!(h > 0)) {
-      out.message = "the slider touches the disk at this attitude";
-      return out;
-    }
+  if (extra_ && extra_settings_.allows_contact) {
+    // The extra loads carry the slider where it touches the disk; the Reynolds film stays positive.
+    out.film_clamped = clamp_film(problem.film, extra_settings_.film_floor / h_ref_);
+  } else {
+    // Film data must be positive: without a contact model the slider may not touch the disk.
+    for (double h : problem.film.cell)
+      if (!(h > 0)) {
+        out.message = "the slider touches the disk at this attitude";
+        return out;
+      }
+  }
   problem.flow = flow_;
   problem.scheme = scheme_;
   out.reynolds = solve_reynolds(problem, P, options);
@@ -56,6 +73,13 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
   out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
   out.xc = f.x_center * L, out.yc = f.y_center * L;
   out.p_max = f.p_max * gas_.pressure;
+  if (extra_) {
+    const ExtraLoads e = extra_(att, load);
+    const double k = extra_scale;
+    out.contact_force = k * e.contact_force, out.contact_moment_x = k * e.contact_moment_x;
+    out.contact_moment_y = k * e.contact_moment_y;
+    out.imf_force = k * e.imf_force, out.imf_moment_x = k * e.imf_moment_x, out.imf_moment_y = k * e.imf_moment_y;
+  }
   return out;
 }
 
@@ -65,11 +89,66 @@ Eigen::Vector3d imbalance(const BearingLoads& b, const SuspensionLoad& load, con
   if (load.use_stiffness)
     tp = load.pitch_stiffness * (load.pitch_static - att.pitch), tr = load.roll_stiffness * (load.roll_static - att.roll);
   const double F = load.force;
-  return {(b.force - F) / F, (b.moment_x - tp) / (F * L), (b.moment_y - tr) / (F * L)};
+  return {(b.total_force() - F) / F, (b.total_moment_x() - tp) / (F * L), (b.total_moment_y() - tr) / (F * L)};
 }
 }  // namespace
 
 SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt) const {
+  SteadyReport rep = solve_stage(initial, load, opt, 1.0);
+  if (rep.converged() || !extra_ || !(load.force > 0)) return rep;
+  // Continuation in the extra loads: strong intermolecular attraction (or contact) at a poor initial attitude can
+  // keep the iteration from the equilibrium. Solve with the air bearing alone, then raise the extra loads from 0 to
+  // 1 in steps that halve when a stage fails (at most 1/32) and grow again when it converges.
+  const auto t0 = std::chrono::steady_clock::now();
+  SteadyReport total = rep;
+  auto add = [&](const SteadyReport& r) {
+    total.iterations += r.iterations, total.reynolds_solves += r.reynolds_solves, total.cycles += r.cycles;
+    total.history.insert(total.history.end(), r.history.begin(), r.history.end());
+  };
+  SteadyReport stage = solve_stage(initial, load, opt, 0.0);
+  add(stage);
+  bool done = false;
+  double s = 0;
+  if (stage.converged()) {
+    double ds = 0.5;
+    while (ds >= 1.0 / 32) {
+      const double next = std::min(1.0, s + ds);
+      SteadyReport r = solve_stage(stage.attitude, load, opt, next);
+      add(r);
+      if (r.converged()) {
+        stage = r, s = next;
+        if (s >= 1.0) {
+          done = true;
+          break;
+        }
+        ds = std::min(2 * ds, 1.0 - s);
+      } else {
+        ds *= 0.5;
+      }
+    }
+  }
+  const double seconds = rep.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!done) {  // report the direct attempt (the continuation did not help)
+    rep.iterations = total.iterations, rep.reynolds_solves = total.reynolds_solves, rep.cycles = total.cycles;
+    rep.seconds = seconds;
+    if (!stage.converged())
+      rep.message += "; the air bearing alone cannot carry the load from this attitude either (continuation failed)";
+    else
+      rep.message += fmt::format(
+          "; continuation reached {:.3g} of the contact and intermolecular loads (at hm {:.3f} nm, pitch {:.2f} urad, "
+          "roll {:.2f} urad) and no equilibrium was found beyond: an attraction the air bearing cannot resist?",
+          s, stage.attitude.hm * 1e9, stage.attitude.pitch * 1e6, stage.attitude.roll * 1e6);
+    return rep;
+  }
+  stage.iterations = total.iterations, stage.reynolds_solves = total.reynolds_solves, stage.cycles = total.cycles;
+  stage.history = total.history;
+  stage.seconds = seconds;
+  stage.message = "converged by continuation in the contact and intermolecular loads";
+  return stage;
+}
+
+SteadyReport SteadySolver::solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt,
+                                       double extra_scale) const {
   const auto t0 = std::chrono::steady_clock::now();
   SteadyReport rep;
   if (!(load.force > 0)) {
@@ -87,7 +166,7 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
   SolverOptions reynolds = opt.reynolds;
   const double tight = opt.reynolds.tolerance;
   auto eval = [&](const Eigen::Vector3d& x, std::vector<double>& Pw, BearingLoads& b) {
-    b = loads_at(to_att(x), load, Pw, reynolds);
+    b = loads_scaled(to_att(x), load, Pw, reynolds, extra_scale);
     ++rep.reynolds_solves;
     rep.cycles += b.reynolds.iterations;
     return b.ok;
@@ -206,9 +285,9 @@ Stiffness SteadySolver::stiffness(const Attitude& att, const SuspensionLoad& loa
     }
     // K(i, hm) = -dF_i/dhm (per nm toward the disk), K(i, angle) = dF_i/dangle, with F = (W, Mx, My): the
     // diagonal is positive for a stable bearing (CML Air manual 3.1.3.6).
-    const double dW = (b[0].force - b[1].force) / (2 * steps[k]);
-    const double dMx = (b[0].moment_x - b[1].moment_x) / (2 * steps[k]);
-    const double dMy = (b[0].moment_y - b[1].moment_y) / (2 * steps[k]);
+    const double dW = (b[0].total_force() - b[1].total_force()) / (2 * steps[k]);
+    const double dMx = (b[0].total_moment_x() - b[1].total_moment_x()) / (2 * steps[k]);
+    const double dMy = (b[0].total_moment_y() - b[1].total_moment_y()) / (2 * steps[k]);
     const double sign = k == 0 ? -1.0 : 1.0;
     K[0][static_cast<std::size_t>(k)] = sign * dW * to_cols[k] / 9.80665e-3;
     K[1][static_cast<std::size_t>(k)] = sign * dMx * to_cols[k] / 1e-6;

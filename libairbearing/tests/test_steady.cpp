@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "hdi/airbearing/steady.hpp"
+#include "hdi/core/error.hpp"
 #include "test_util.hpp"
 
 using namespace hdi::airbearing;
@@ -98,4 +99,62 @@ TEST_CASE("a load the bearing cannot carry ends with a failed status and a messa
   auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
   CHECK_FALSE(rep.converged());
   CHECK_FALSE(rep.message.empty());
+}
+
+TEST_CASE("an extra load model that returns no load leaves the attitude solution bit for bit unchanged",
+          "[airbearing][steady][contact]") {
+  Fixture f;
+  auto load = f.load();
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  auto plain = f.solver().solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(plain.converged());
+  auto hooked_solver = f.solver();
+  int calls = 0;
+  hooked_solver.set_extra_loads([&](const Attitude&, const SuspensionLoad&) {
+    ++calls;
+    return ExtraLoads{};
+  }, ExtraLoadSettings{false});
+  auto hooked = hooked_solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(hooked.converged());
+  CHECK(calls == hooked.reynolds_solves);
+  CHECK(hooked.attitude.hm == plain.attitude.hm);
+  CHECK(hooked.attitude.pitch == plain.attitude.pitch);
+  CHECK(hooked.attitude.roll == plain.attitude.roll);
+  CHECK(hooked.iterations == plain.iterations);
+}
+
+TEST_CASE("extra loads enter the balance with the air bearing's signs", "[airbearing][steady][contact]") {
+  Fixture f;
+  auto load = f.load();
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-6;
+  auto solver = f.solver();
+  // a constant upward force of a quarter of the load acting at the load point: the air bearing carries 3/4
+  solver.set_extra_loads([&](const Attitude&, const SuspensionLoad& l) {
+    ExtraLoads e;
+    e.contact_force = 0.25 * l.force;
+    return e;
+  });
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(rep.converged());
+  CHECK(rep.loads.force == Approx(0.75 * load.force).epsilon(3e-6));  // tolerance 1e-6 of F plus the Reynolds residual
+  CHECK(rep.loads.total_force() == Approx(load.force).epsilon(3e-6));
+  CHECK(std::abs(rep.loads.moment_x) < 3e-6 * load.force * f.g.length);
+}
+
+TEST_CASE("clamp_film raises cell and face films below the floor and reports how many", "[airbearing][contact]") {
+  FilmField film;
+  film.cell = {-1.0, 0.05, 2.0};
+  film.east_h = {0.0, 3.0};
+  film.east_h3 = {-0.5, 27.0};
+  film.north_h = {0.2};
+  film.north_h3 = {0.0001};
+  CHECK(clamp_film(film, 0.1) == 5);
+  CHECK(film.cell == std::vector<double>{0.1, 0.1, 2.0});
+  CHECK(film.east_h == std::vector<double>{0.1, 3.0});
+  CHECK(film.east_h3[0] == Approx(1e-3));
+  CHECK(film.east_h3[1] == 27.0);
+  CHECK(film.north_h3[0] == Approx(1e-3));
+  CHECK_THROWS_AS(clamp_film(film, 0.0), hdi::ConfigError);
 }

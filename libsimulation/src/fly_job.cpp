@@ -6,14 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/steady.hpp"
+#include "hdi/airbearing/svg.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/units.hpp"
+#include "hdi/simulation/contact_loads.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -79,7 +82,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
                      "isolv = 2 (geometry only): use `hdi geometry` for the geometry; set isolv to 0 (fixed attitude) "
                      "or 1 (fly height) to solve");
   if (run.iadpt) res.warnings.push_back("iadpt = 1: the adaptive grid is not available yet; the initial grid is used");
-  if (run.icmodel) res.warnings.push_back("icmodel > 0: contact forces are not included yet");
+  const ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
   if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
   core::Grid2D grid;
   if (run.ioldg) {
@@ -91,6 +94,10 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   }
   SurfaceModel surface(g);
   const auto gg = build_grid_geometry(surface, grid);
+  // Asperity contact and intermolecular forces (run.dat Partial Contact, use_imf), when switched on.
+  std::optional<ContactLoads> contact;
+  if (contact_params.active()) contact.emplace(surface, grid, contact_params);
+  const bool allows_contact = contact_params.asperity;
   const Attitude att = opt.override_attitude ? opt.attitude : Attitude{run.hm, run.pitch, run.roll};
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -107,37 +114,84 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   auto dat = fmt::output_file((out / "result.dat").string());
   dat.print("hdisim 0.1.0 {} solution; grid {} x {}; units as labelled\n",
             fly_height ? "fly-height (isolv = 1)" : "fixed-attitude (isolv = 0)", grid.nx(), grid.ny());
+  // With contact or intermolecular forces switched on, two columns (their forces in g) come before the status;
+  // without, the layout is unchanged.
   dat.print("{:>4} {:>12} {:>10} {:>9} {:>10} {:>13} {:>13} {:>13} {:>11} {:>11} {:>11} {:>12} {:>12} {:>13} {:>13} "
-            "{:>11} {:>11}  {}\n",
+            "{:>11} {:>11}{}  {}\n",
             "run", "radius(m)", "skew(deg)", "rpm", "alt(m)", "hm(m)", "pitch(rad)", "roll(rad)", "force(g)", "pos(g)",
-            "neg(g)", "xc(m)", "yc(m)", "ptorque(uNm)", "rtorque(uNm)", "minFH(nm)", "pmax(atm)", "status");
+            "neg(g)", "xc(m)", "yc(m)", "ptorque(uNm)", "rtorque(uNm)", "minFH(nm)", "pmax(atm)",
+            contact ? fmt::format(" {:>11} {:>11}", "cforce(g)", "imf(g)") : std::string(), "status");
   dat.flush();
   auto csv = fmt::output_file((out / "result.csv").string());
   csv.print("run,radius_m,skew_deg,rpm,altitude_m,hm_m,pitch_rad,roll_rad,force_N,force_pos_N,force_neg_N,xc_m,yc_m,"
-            "pitch_torque_Nm,roll_torque_Nm,min_fh_m,min_x_m,min_y_m,p_max_Pa,iterations,residual,seconds,status\n");
+            "pitch_torque_Nm,roll_torque_Nm,min_fh_m,min_x_m,min_y_m,p_max_Pa,iterations,residual,seconds,status,"
+            "contact_force_N,contact_pitch_torque_Nm,contact_roll_torque_Nm,imf_force_N,imf_pitch_torque_Nm,"
+            "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N\n");
   csv.flush();
   auto emit = [&](const FlyCaseResult& c) {
     dat.print("{} {:>13.5E} {:>13.5E} {:>13.5E} {:>11.5f} {:>11.5f} {:>11.5f} {:>12.5E} {:>12.5E} {:>13.5f} {:>13.5f} "
-              "{:>11.4f} {:>11.5f}  {}\n",
+              "{:>11.4f} {:>11.5f}{}  {}\n",
               row_label(c), c.attitude.hm, c.attitude.pitch, c.attitude.roll, c.force / units::gram_force,
               c.force_pos / units::gram_force, c.force_neg / units::gram_force, c.xc, c.yc, c.pitch_torque / units::uNm,
-              c.roll_torque / units::uNm, c.min_fh * 1e9, c.p_max / 101325.0, c.status);
+              c.roll_torque / units::uNm, c.min_fh * 1e9, c.p_max / 101325.0,
+              contact ? fmt::format(" {:>11.5f} {:>11.5f}", c.contact_force / units::gram_force,
+                                    c.imf_force / units::gram_force)
+                      : std::string(),
+              c.status);
     dat.flush();
     csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-              "{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{:.4g},\"{}\"\n",
+              "{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{:.4g},\"{}\",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+              "{:.9g},{:.9g},{:.9g}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
-              c.p_max, c.iterations, c.residual, c.seconds, c.status);
+              c.p_max, c.iterations, c.residual, c.seconds, c.status, c.contact_force, c.contact_pitch_torque,
+              c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque, c.friction_force,
+              c.real_contact_area, c.contact_p_max, c.total_force());
     csv.flush();
   };
-  // pressNN.dat (P = p/pa at the nodes) when run.dat asks for the pressure files.
-  auto save_pressure = [&](int index, const std::vector<double>& Pv) {
+  // pressNN.svg (a picture of (p - pa)/pa) for every converged run; pressNN.dat (P = p/pa at the nodes) when
+  // run.dat asks for the pressure files.
+  auto save_pressure = [&](const FlyCaseResult& c, const std::vector<double>& Pv) {
+    const int index = c.index;
+    {
+      PressureSvgOptions so;
+      so.title = fmt::format("run {}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm; hm {:.3f} nm, pitch {:.2f} urad, "
+                             "roll {:.2f} urad; (p - pa)/pa",
+                             index, c.radius * 1e3, c.skew_deg, c.rpm, c.attitude.hm * 1e9, c.attitude.pitch * 1e6,
+                             c.attitude.roll * 1e6);
+      const auto name = (out / fmt::format("press{:02d}.svg", index)).string();
+      auto f = fmt::output_file(name);
+      f.print("{}", pressure_svg(g, grid, Pv, so));
+      f.close();
+      res.written.push_back(name);
+    }
     if (!run.isave) return;
     core::Field2D field(grid.nx(), grid.ny());
     field.values() = Pv;
     const auto name = (out / fmt::format("press{:02d}.dat", index)).string();
     core::write_matrix_file(name, field);
     res.written.push_back(name);
+  };
+  // The contact and surface-force loads of a finished run at its attitude; with isave, cprssNN.dat (asperity
+  // contact) and imfNN.dat (intermolecular + electrostatic) in kgf/m^2 (the manual's kg/(m*m)), pressNN.dat's layout.
+  auto contact_results = [&](FlyCaseResult& c, const Attitude& a) {
+    if (!contact) return;
+    const double xl = g.length / 2 + run.xf0, yl = g.width / 2 + run.yf0;
+    const auto e = contact->evaluate(a, xl, yl, run.isave != 0);
+    c.has_contact = contact_params.asperity, c.has_imf = contact_params.surface_forces;
+    c.contact_force = e.loads.contact_force, c.contact_pitch_torque = e.loads.contact_moment_x;
+    c.contact_roll_torque = e.loads.contact_moment_y;
+    c.imf_force = e.loads.imf_force, c.imf_pitch_torque = e.loads.imf_moment_x, c.imf_roll_torque = e.loads.imf_moment_y;
+    c.friction_force = std::hypot(e.friction_x, e.friction_y);
+    c.real_contact_area = e.real_area, c.contact_p_max = e.contact_p_max;
+    if (!run.isave) return;
+    auto write = [&](const char* stem, const core::Field2D& f) {
+      const auto name = (out / fmt::format("{}{:02d}.dat", stem, c.index)).string();
+      core::write_matrix_file(name, f, 1.0 / units::kg_force);
+      res.written.push_back(name);
+    };
+    if (contact_params.asperity) write("cprss", e.contact_pressure);
+    if (contact_params.surface_forces) write("imf", e.imf_pressure);
   };
   std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
   int index = 0;
@@ -151,7 +205,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
         c.attitude = att;
         spacing_min(c, att);
         const auto gas = gas_for(run, c.altitude, res.warnings);
-        if (!(c.min_fh > 0)) {
+        if (!(c.min_fh > 0) && !allows_contact) {
           c.status = fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at "
                                  "x {:.4f} mm, y {:.4f} mm) and no contact model is active",
                                  c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
@@ -160,7 +214,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           continue;
         }
         DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
-        const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh;
+        if (contact) contact->set_disk_motion(motion);
+        // film scale: |hm|, else the smallest spacing, else (in contact) 10 nm
+        const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh > 1e-10 ? c.min_fh : 10e-9;
         ReynoldsProblem problem;
         try {
           problem = make_bearing_problem(gg, g, att, motion, gas, FlowModel::Continuum, href);
@@ -170,11 +226,14 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           emit(c);
           continue;
         }
+        std::size_t clamped = 0;
+        if (allows_contact) clamped = clamp_film(problem.film, ExtraLoadSettings{}.film_floor / href);
         problem.flow = flow_for(run);
         problem.scheme = run.ischeme == 0 ? ConvectionScheme::Upwind
                                           : run.ischeme == 1 ? ConvectionScheme::Hybrid : ConvectionScheme::PowerLaw;
         if (fly_height) {
           SteadySolver solver(gg, g, motion, gas, problem.flow, problem.scheme);
+          if (contact) solver.set_extra_loads(contact->model(), contact->settings());
           SuspensionLoad load;
           load.force = run.f0 * units::kg_force;
           load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
@@ -203,6 +262,11 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           const auto& b = sr.loads;
           c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
           c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
+          contact_results(c, solved);
+          if (b.film_clamped > 0)
+            res.warnings.push_back(fmt::format("run {}: the slider touches the disk; {} film values were raised to "
+                                               "the {:g} nm floor for the Reynolds solve",
+                                               c.index, b.film_clamped, ExtraLoadSettings{}.film_floor * 1e9));
           P = solver.last_pressure();
           if (run.istiff) {
             try {
@@ -212,7 +276,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               res.warnings.push_back(fmt::format("run {}: stiffness not computed: {}", c.index, e.what()));
             }
           }
-          save_pressure(c.index, P);
+          save_pressure(c, P);
           res.cases.push_back(c);
           emit(c);
           continue;
@@ -238,7 +302,12 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
         c.pitch_torque = f.moment_about(xl / g.length, yl / g.length, 0) * s * g.length;
         c.roll_torque = f.moment_about(xl / g.length, yl / g.length, 1) * s * g.length;
         c.p_max = f.p_max * gas.pressure;
-        save_pressure(c.index, P);
+        contact_results(c, att);
+        if (clamped > 0)
+          res.warnings.push_back(fmt::format("run {}: the slider touches the disk; {} film values were raised to the "
+                                             "{:g} nm floor for the Reynolds solve",
+                                             c.index, clamped, ExtraLoadSettings{}.film_floor * 1e9));
+        save_pressure(c, P);
         res.cases.push_back(c);
         emit(c);
       }
@@ -248,6 +317,20 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     dat.print("{:>4}", c.index);
     for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
     dat.print("\n");
+  }
+  if (contact) {
+    dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
+              "contact area um^2, peak contact pressure atm):\n");
+    dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
+              "cptorque", "crtorque", "imf(g)", "imfptorque", "imfrtorque", "friction", "area(um2)", "cpmax(atm)",
+              "total(g)");
+    for (const auto& c : res.cases)
+      dat.print("{:>4} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>11.4f} {:>11.5f} "
+                "{:>11.5f}\n",
+                c.index, c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
+                c.contact_roll_torque / units::uNm, c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
+                c.imf_roll_torque / units::uNm, c.friction_force / units::gram_force, c.real_contact_area * 1e12,
+                c.contact_p_max / 101325.0, c.total_force() / units::gram_force);
   }
   for (const auto& c : res.cases)
     if (c.has_stiffness) {
@@ -275,10 +358,16 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
       f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
               "\"hm_m\": {:.9g}, \"pitch_rad\": {:.9g}, \"roll_rad\": {:.9g}, \"force_N\": {:.9g}, \"force_pos_N\": "
               "{:.9g}, \"force_neg_N\": {:.9g}, \"xc_m\": {:.9g}, \"yc_m\": {:.9g}, \"pitch_torque_Nm\": {:.9g}, "
-              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"ok\": {}, \"status\": \"{}\"}}{}\n",
+              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"contact_force_N\": {:.9g}, "
+              "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
+              "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
+              "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
+              "\"ok\": {}, \"status\": \"{}\"}}{}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
-              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh,
-              c.ok ? "true" : "false", c.status, k + 1 < res.cases.size() ? "," : "");
+              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.contact_force,
+              c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
+              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.ok ? "true" : "false",
+              c.status, k + 1 < res.cases.size() ? "," : "");
     }
     f.print("  ]\n}}\n");
   }
@@ -300,6 +389,18 @@ std::string FlyJobResult::report() const {
                      c.xc * 1e3, c.yc * 1e3);
     s += fmt::format("  torques about the load point: pitch {:.5f} uN m, roll {:.5f} uN m; peak pressure {:.3f} atm\n",
                      c.pitch_torque / units::uNm, c.roll_torque / units::uNm, c.p_max / 101325.0);
+    if (c.has_contact)
+      s += fmt::format("  asperity contact force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m), friction {:.5f} g, "
+                       "real area {:.4f} um2, peak contact pressure {:.4g} atm\n",
+                       c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
+                       c.contact_roll_torque / units::uNm, c.friction_force / units::gram_force,
+                       c.real_contact_area * 1e12, c.contact_p_max / 101325.0);
+    if (c.has_imf)
+      s += fmt::format("  intermolecular force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m)\n",
+                       c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
+                       c.imf_roll_torque / units::uNm);
+    if (c.has_contact || c.has_imf)
+      s += fmt::format("  total force (air + contact + intermolecular) {:.5f} g\n", c.total_force() / units::gram_force);
     s += "  fly height at the points of interest:";
     for (double h : c.poi_fh) s += fmt::format(" {:.3f}", h * 1e9);
     s += fmt::format(" nm; minimum {:.3f} nm at ({:.4f}, {:.4f}) mm\n", c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);

@@ -27,6 +27,12 @@ struct DiskMotion {
 FilmField film_from_geometry(const GridGeometry& geometry, const Attitude& attitude, double length, double width,
                              double hm);
 
+/// Raises every control-volume and face film value below `floor` (normalized like the film, > 0) to it: H to
+/// floor, H^3 to floor^3. The rule for a slider touching the disk: the Reynolds film is the larger of the mean
+/// spacing and the floor, per control volume and per face (not pointwise inside them). Returns how many values
+/// were raised.
+std::size_t clamp_film(FilmField& film, double floor);
+
 /// Fills lambda_x / lambda_y of a problem on the grid (physical coordinates) from the disk motion:
 /// Lambda = 6 mu U L / (pa hm^2) at every face centre.
 void set_bearing_numbers(ReynoldsProblem& problem, const core::Grid2D& grid, const DiskMotion& motion,

@@ -7,7 +7,13 @@
 /// My = integral (p - pa)(y - yl) dA. A pitch torque T_p > 0 turns the leading edge up (pitch up) and a roll torque
 /// T_r > 0 raises the inner edge (roll up, CML Air static sign), so equilibrium is W = F, Mx = T_p, My = T_r.
 /// With suspension stiffness instead of static torques: T_p = k_p (psa - pitch), T_r = k_r (rsa - roll).
+///
+/// Loads other than the air bearing's (asperity contact, intermolecular and electrostatic forces) come from an
+/// optional ExtraLoadModel the caller sets (libsimulation builds it with libcontact; this library does not depend
+/// on it). With a model set the equilibrium is W + W_c + W_imf = F and likewise for the moments.
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,14 +41,43 @@ struct SteadyOptions {
   double step_angle = 0.2e-6;     ///< finite-difference step of pitch and roll [rad]
 };
 
-/// Air bearing loads at one attitude.
+/// Loads on the slider besides the air bearing's at one attitude, with the conventions of BearingLoads: forces
+/// positive away from the disk [N], moments about the load point [N m], moment_x = integral p (x - xl) dA,
+/// moment_y = integral p (y - yl) dA.
+struct ExtraLoads {
+  double contact_force = 0, contact_moment_x = 0, contact_moment_y = 0;  ///< asperity contact, force >= 0
+  double imf_force = 0, imf_moment_x = 0, imf_moment_y = 0;  ///< intermolecular + electrostatic, < 0 (attractive)
+                                                             ///< at normal spacings
+};
+
+/// The extra loads at an attitude; called once per Reynolds solve of the attitude iteration, on the solving thread.
+using ExtraLoadModel = std::function<ExtraLoads(const Attitude&, const SuspensionLoad&)>;
+
+/// How the air bearing treats a slider that touches the disk when an extra load model is set.
+struct ExtraLoadSettings {
+  /// true: attitudes with spacing <= 0 are allowed (the model carries load there, e.g. asperity contact);
+  /// false: they are rejected as without a model.
+  bool allows_contact = true;
+  /// Reynolds film floor [m], > 0, used when contact is allowed: every control-volume and face mean of h below
+  /// it is raised to it (mean h^3 to floor^3) before the Reynolds solve (clamp_film); the contact loads use the
+  /// true spacing. Default 0.1 nm, the clearance floor of libcontact's surface forces.
+  double film_floor = 0.1e-9;
+};
+
+/// Loads at one attitude: the air bearing's, and the extra loads (zero without a model).
 struct BearingLoads {
   bool ok = false;
   std::string message;
-  double force = 0, force_pos = 0, force_neg = 0;  ///< [N]
-  double moment_x = 0, moment_y = 0;               ///< about the load point [N m] (see the file comment)
-  double xc = 0, yc = 0;                           ///< centre of the total force [m]
+  double force = 0, force_pos = 0, force_neg = 0;  ///< air bearing force [N]
+  double moment_x = 0, moment_y = 0;               ///< air bearing moments about the load point [N m] (file comment)
+  double xc = 0, yc = 0;                           ///< centre of the air bearing force [m]
   double p_max = 0;                                ///< [Pa]
+  double contact_force = 0, contact_moment_x = 0, contact_moment_y = 0;  ///< asperity contact (ExtraLoads)
+  double imf_force = 0, imf_moment_x = 0, imf_moment_y = 0;              ///< intermolecular + electrostatic
+  std::size_t film_clamped = 0;  ///< film values raised to the floor for the Reynolds solve (ExtraLoadSettings)
+  double total_force() const { return force + contact_force + imf_force; }                ///< [N]
+  double total_moment_x() const { return moment_x + contact_moment_x + imf_moment_x; }    ///< [N m]
+  double total_moment_y() const { return moment_y + contact_moment_y + imf_moment_y; }    ///< [N m]
   SolveReport reynolds;
 };
 
@@ -60,7 +95,7 @@ struct SteadyReport {
   bool converged() const { return status == Status::Converged; }
 };
 
-/// 3 x 3 air bearing stiffness about the load point, CML units and signs: rows load [g], pitch moment Mx [uN m],
+/// 3 x 3 stiffness about the load point (air bearing plus the extra loads when a model is set), CML units and signs: rows load [g], pitch moment Mx [uN m],
 /// roll moment My [uN m]; columns per nm of spacing toward the disk (-d/dhm), per urad of pitch, per urad of roll,
 /// the angles turning the slider about the load point (the spacing there held).
 using Stiffness = std::array<std::array<double, 3>, 3>;
@@ -70,11 +105,16 @@ class SteadySolver {
  public:
   SteadySolver(const GridGeometry& grid, const SliderGeometry& slider, const DiskMotion& motion, const GasParams& gas,
                FlowFactor flow, ConvectionScheme scheme = ConvectionScheme::PowerLaw);
-  /// Solves the Reynolds equation at an attitude (warm-started from and updating `P`) and integrates the loads.
+  /// Sets (or, with an empty function, removes) the model of the loads besides the air bearing's.
+  void set_extra_loads(ExtraLoadModel model, ExtraLoadSettings settings = {});
+  /// Solves the Reynolds equation at an attitude (warm-started from and updating `P`) and integrates the loads,
+  /// adding the extra loads when a model is set.
   BearingLoads loads_at(const Attitude& attitude, const SuspensionLoad& load, std::vector<double>& P,
                         const SolverOptions& options) const;
   /// Newton iteration (finite-difference Jacobian, Broyden updates, damped steps that keep the slider off the
-  /// disk) from the initial attitude.
+  /// disk unless the extra load model allows contact) from the initial attitude; balances the total loads. With an
+  /// extra load model, a failed iteration is retried by continuation: the air bearing alone, then the extra loads
+  /// raised from 0 to 1 in adaptive steps (the report's message says so).
   SteadyReport solve(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& options) const;
   /// Stiffness by central differences around an attitude (6 Reynolds solves, warm-started from P).
   Stiffness stiffness(const Attitude& attitude, const SuspensionLoad& load, std::vector<double> P,
@@ -91,7 +131,13 @@ class SteadySolver {
   GasParams gas_;
   FlowFactor flow_;
   ConvectionScheme scheme_;
+  BearingLoads loads_scaled(const Attitude& attitude, const SuspensionLoad& load, std::vector<double>& P,
+                            const SolverOptions& options, double extra_scale) const;
+  SteadyReport solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& options,
+                           double extra_scale) const;
   double h_ref_ = 10e-9;
+  ExtraLoadModel extra_;
+  ExtraLoadSettings extra_settings_;
   mutable std::vector<double> last_P_;
 };
 

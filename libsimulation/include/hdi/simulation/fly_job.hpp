@@ -37,6 +37,16 @@ struct FlyCaseResult {
   double xc = 0, yc = 0;         ///< centre of the total force [m]
   double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
   double p_max = 0;              ///< peak pressure [Pa]
+  /// Asperity contact (run.dat icmodel > 0) and intermolecular + electrostatic force (use_imf = 1), with the
+  /// signs of the air bearing's: force positive away from the disk, torques about the load point as above.
+  bool has_contact = false, has_imf = false;  ///< which of them are switched on
+  double contact_force = 0, contact_pitch_torque = 0, contact_roll_torque = 0;  ///< [N], [N m]
+  double imf_force = 0, imf_pitch_torque = 0, imf_roll_torque = 0;              ///< [N], [N m]
+  double friction_force = 0;     ///< magnitude of the asperity friction force [N]
+  double real_contact_area = 0;  ///< [m^2]
+  double contact_p_max = 0;      ///< largest control-volume mean contact pressure [Pa]
+  /// Air bearing + contact + intermolecular force [N] (what balances the load in a fly-height run).
+  double total_force() const { return force + contact_force + imf_force; }
   std::vector<double> poi_fh;    ///< spacing at the points of interest [m]
   double min_fh = 0, min_x = 0, min_y = 0;  ///< smallest spacing over the slider (exact geometry) [m] and where
   bool solved_attitude = false;  ///< true for fly-height runs (isolv = 1)
