@@ -1,4 +1,4 @@
-// hdi fly: solve a CML case folder (rail.dat + run.dat) at a fixed attitude and write result.dat there.
+// hdi fly: solve a case (a CML folder with rail.dat + run.dat, a run.dat, or a TOML case) and write its results.
 #include <fmt/core.h>
 
 #include "commands.hpp"
@@ -12,18 +12,25 @@ Action add_fly_command(CLI::App& app) {
   auto direct = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "fly",
-      "Solve the air bearing of a CML case folder (rail.dat + run.dat): the flying attitude that carries the load\n"
-      "(run.dat isolv = 1) or the pressure at a fixed attitude (isolv = 0), for every radius/rpm/altitude run, and\n"
+      "Solve the air bearing of a case (a CML folder with rail.dat + run.dat, a run.dat, or a TOML case, see hdi\n"
+      "convert): the flying attitude that carries the load (isolv = 1) or the pressure at a fixed attitude (isolv 0)\n"
+      "for every radius/rpm/altitude run and sensitivity case, on the grid adapted to each run (iadpt = 1), and\n"
       "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat, a picture pressNN.svg per run (and\n"
       "pressNN.dat, cprssNN.dat, imfNN.dat with isave = 1) there. Asperity contact (icmodel) and intermolecular\n"
       "forces (use_imf) of run.dat's Partial Contact section enter the load balance.\n"
       "Run in the folder (like the reference solver) or give it.\n"
       "Examples: hdi fly examples/tfc3 --out out/fly\n"
+      "          hdi fly examples/tfc3/case.toml --out out/toml\n"
       "          hdi fly examples/tfc3 --fixed-attitude --attitude 6.8718 117.281 -2.175 --out out/fixed");
-  cmd->add_option("folder", opt->folder, "case folder holding rail.dat and run.dat")->capture_default_str();
+  cmd->add_option("case", opt->folder, "case folder holding rail.dat and run.dat, a run.dat, or a .toml case")
+      ->capture_default_str();
   cmd->add_option("-o,--out", opt->output_dir, "folder for the outputs (default: the case folder)");
   cmd->add_option("--rail", opt->rail_path, "rail.dat to use instead of <folder>/rail.dat");
-  cmd->add_option("--run", opt->run_path, "run.dat to use instead of <folder>/run.dat");
+  cmd->add_option("--run", opt->run_path, "run.dat or .toml case to use instead of <folder>/run.dat");
+  cmd->add_option("--adapt-passes", opt->adapt_passes,
+                  "with run.dat iadpt = 1: grid adaptations per run after the first solve (0: keep the initial grid)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10));
   cmd->add_flag("--fixed-attitude", opt->force_fixed_attitude, "solve at the attitude even if run.dat says isolv != 0");
   cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);

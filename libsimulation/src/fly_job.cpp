@@ -4,10 +4,13 @@
 #include <fmt/os.h>
 
 #include <cmath>
+#include <deque>
+#include <memory>
 #include <filesystem>
 #include <numbers>
 #include <optional>
 
+#include "hdi/airbearing/adaptive_steady.hpp"
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
@@ -16,7 +19,9 @@
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/units.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
+#include "hdi/simulation/sensitivity.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -70,6 +75,17 @@ ConvectionScheme scheme_for(int ischeme) {
   }
 }
 
+// The Adaptive Grid and Mesh Refinement blocks of run.dat.
+AdaptiveGridOptions adaptive_options_for(const RunFile& run) {
+  AdaptiveGridOptions o;
+  o.difmax_x = run.difmax_x, o.decay_x = run.decay_x, o.ipmax_x = run.ipmax_x;
+  o.adapt_mode_x = run.has_iadaptmode ? run.iadaptmode_x : 1;
+  o.difmax_y = run.difmax_y, o.decay_y = run.decay_y, o.ipmax_y = run.ipmax_y;
+  for (const auto& b : run.x_regions) o.x_bands.push_back({b.lower, b.upper, b.amount});
+  for (const auto& b : run.y_regions) o.y_bands.push_back({b.lower, b.upper, b.amount});
+  return o;
+}
+
 std::string row_label(const FlyCaseResult& c) {
   return fmt::format("{:>4} {:>12.5E} {:>10.4f} {:>9.1f} {:>10.1f}", c.index, c.radius, c.skew_deg, c.rpm, c.altitude);
 }
@@ -77,104 +93,137 @@ std::string row_label(const FlyCaseResult& c) {
 
 FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   FlyJobResult res;
-  const fs::path folder(opt.folder);
-  const std::string rail_path = opt.rail_path.empty() ? (folder / "rail.dat").string() : opt.rail_path;
-  const std::string run_path = opt.run_path.empty() ? (folder / "run.dat").string() : opt.run_path;
+  // Inputs: a folder holding rail.dat + run.dat (the reference's way), a run.dat, or a TOML case naming its rail.
+  fs::path folder(opt.folder);
+  CaseFile cf;
+  std::string run_path;
+  if (!opt.run_path.empty()) {
+    run_path = opt.run_path;
+    cf = read_case(run_path);
+  } else if (fs::is_regular_file(folder)) {
+    run_path = folder.string();
+    cf = read_case(run_path);
+    folder = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
+  } else {
+    if (!fs::is_directory(folder))
+      throw InputError(opt.folder, 0, "case", "no such folder or case file (give a folder holding rail.dat and "
+                                              "run.dat, a run.dat, or a .toml case)");
+    run_path = (folder / "run.dat").string();
+    cf.run = read_run_file(run_path);
+    cf.rail_path = (folder / "rail.dat").string();
+  }
+  const std::string rail_path = !opt.rail_path.empty() ? opt.rail_path
+                                : !cf.rail_path.empty() ? cf.rail_path
+                                                        : (folder / "rail.dat").string();
   const fs::path out = opt.output_dir.empty() ? folder : fs::path(opt.output_dir);
-  res.run = read_run_file(run_path);
+  res.run = cf.run;
   const auto& run = res.run;
   res.warnings = run.warnings;
   auto rail = read_rail_file(rail_path, {});
   for (auto& w : rail.warnings) res.warnings.push_back(w);
-  const auto& g = rail.geometry;
   const bool fly_height = opt.fly_height || (run.isolv == 1 && !opt.force_fixed_attitude);
   if (run.isolv == 2 && !opt.force_fixed_attitude && !opt.fly_height)
     throw InputError(run_path, 0, "isolv",
                      "isolv = 2 (geometry only): use `hdi geometry` for the geometry; set isolv to 0 (fixed attitude) "
                      "or 1 (fly height) to solve");
-  if (run.iadpt) res.warnings.push_back("iadpt = 1: the adaptive grid is not available yet; the initial grid is used");
+  const bool adaptive = run.iadpt != 0 && opt.adapt_passes > 0;
+  const AdaptiveGridOptions adapt_options = adaptive_options_for(run);
+  if (adaptive) {
+    auto problems = adapt_options.validate(rail.geometry.length, rail.geometry.width);
+    if (!problems.empty()) throw InputError(run_path, 0, "Adaptive Grid", problems.front());
+  }
   const ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
   if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
-  core::Grid2D grid;
+  core::Grid2D initial;
+  const auto& g0 = rail.geometry;
   if (run.ioldg) {
-    grid.x = core::read_grid_file((folder / "x.dat").string(), g.length);
-    grid.y = core::read_grid_file((folder / "y.dat").string(), g.length);
+    initial.x = core::read_grid_file((folder / "x.dat").string(), g0.length);
+    initial.y = core::read_grid_file((folder / "y.dat").string(), g0.length);
   } else {
-    grid.x = initial_grid("xnt/nxt/dxr", static_cast<std::size_t>(run.nx), g.length, run.xnt, run.nxt, run.dxr);
-    grid.y = initial_grid("ynt/nyt/dyr", static_cast<std::size_t>(run.ny), g.width, run.ynt, run.nyt, run.dyr);
+    initial.x = initial_grid("xnt/nxt/dxr", static_cast<std::size_t>(run.nx), g0.length, run.xnt, run.nxt, run.dxr);
+    initial.y = initial_grid("ynt/nyt/dyr", static_cast<std::size_t>(run.ny), g0.width, run.ynt, run.nyt, run.dyr);
   }
-  SurfaceModel surface(g);
-  const auto gg = build_grid_geometry(surface, grid);
-  // Asperity contact and intermolecular forces (run.dat Partial Contact, use_imf), when switched on.
-  std::optional<ContactLoads> contact;
-  if (contact_params.active()) contact.emplace(surface, grid, contact_params);
+  std::vector<SensitivityCase> variants;
+  try {
+    variants = sensitivity_cases(run, g0);
+  } catch (const ConfigError& e) {
+    throw InputError(run_path, 0, "Sensitivities", e.what());
+  }
   const bool allows_contact = contact_params.asperity;
   const Attitude att = opt.override_attitude ? opt.attitude : Attitude{run.hm, run.pitch, run.roll};
   std::error_code ec;
   fs::create_directories(out, ec);
 
-  // Spacing at the points of interest and the exact minimum spacing over the slider, at an attitude.
-  auto spacing_min = [&](FlyCaseResult& c, const Attitude& a) {
-    const auto m = surface.min_spacing(a);
-    c.min_fh = m.h, c.min_x = m.x, c.min_y = m.y;
-    c.poi_fh.clear();
-    for (const auto& p : g.points_of_interest) c.poi_fh.push_back(surface.spacing(a, p.x, p.y));
-  };
-
   // result.dat and result.csv are written row by row and flushed, so an interrupted job keeps its finished runs.
   auto dat = fmt::output_file((out / "result.dat").string());
-  dat.print("hdisim 0.1.0 {} solution; grid {} x {}; units as labelled\n",
-            fly_height ? "fly-height (isolv = 1)" : "fixed-attitude (isolv = 0)", grid.nx(), grid.ny());
+  dat.print("hdisim 0.1.0 {} solution; grid {} x {}{}; units as labelled\n",
+            fly_height ? "fly-height (isolv = 1)" : "fixed-attitude (isolv = 0)", initial.nx(), initial.ny(),
+            adaptive ? fmt::format(", adapted to each run ({} pass{})", opt.adapt_passes, opt.adapt_passes > 1 ? "es" : "")
+                     : std::string());
   // With contact or intermolecular forces switched on, two columns (their forces in g) come before the status;
   // without, the layout is unchanged.
+  const bool contact_on = contact_params.active();
   dat.print("{:>4} {:>12} {:>10} {:>9} {:>10} {:>13} {:>13} {:>13} {:>11} {:>11} {:>11} {:>12} {:>12} {:>13} {:>13} "
             "{:>11} {:>11}{}  {}\n",
             "run", "radius(m)", "skew(deg)", "rpm", "alt(m)", "hm(m)", "pitch(rad)", "roll(rad)", "force(g)", "pos(g)",
             "neg(g)", "xc(m)", "yc(m)", "ptorque(uNm)", "rtorque(uNm)", "minFH(nm)", "pmax(atm)",
-            contact ? fmt::format(" {:>11} {:>11}", "cforce(g)", "imf(g)") : std::string(), "status");
+            contact_on ? fmt::format(" {:>11} {:>11}", "cforce(g)", "imf(g)") : std::string(), "status");
   dat.flush();
   auto csv = fmt::output_file((out / "result.csv").string());
   csv.print("run,radius_m,skew_deg,rpm,altitude_m,hm_m,pitch_rad,roll_rad,force_N,force_pos_N,force_neg_N,xc_m,yc_m,"
             "pitch_torque_Nm,roll_torque_Nm,min_fh_m,min_x_m,min_y_m,p_max_Pa,iterations,residual,seconds,status,"
             "contact_force_N,contact_pitch_torque_Nm,contact_roll_torque_Nm,imf_force_N,imf_pitch_torque_Nm,"
-            "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N\n");
+            "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N,case\n");
   csv.flush();
+  std::string last_variant = "base";
   auto emit = [&](const FlyCaseResult& c) {
+    if (c.variant != last_variant) {  // a sensitivity case starts: a line names it (the rows keep their layout)
+      dat.print("sensitivity case: {}\n", c.variant);
+      last_variant = c.variant;
+    }
     dat.print("{} {:>13.5E} {:>13.5E} {:>13.5E} {:>11.5f} {:>11.5f} {:>11.5f} {:>12.5E} {:>12.5E} {:>13.5f} {:>13.5f} "
               "{:>11.4f} {:>11.5f}{}  {}\n",
               row_label(c), c.attitude.hm, c.attitude.pitch, c.attitude.roll, c.force / units::gram_force,
               c.force_pos / units::gram_force, c.force_neg / units::gram_force, c.xc, c.yc, c.pitch_torque / units::uNm,
               c.roll_torque / units::uNm, c.min_fh * 1e9, c.p_max / 101325.0,
-              contact ? fmt::format(" {:>11.5f} {:>11.5f}", c.contact_force / units::gram_force,
-                                    c.imf_force / units::gram_force)
-                      : std::string(),
+              contact_on ? fmt::format(" {:>11.5f} {:>11.5f}", c.contact_force / units::gram_force,
+                                       c.imf_force / units::gram_force)
+                         : std::string(),
               c.status);
     dat.flush();
     csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
               "{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{:.4g},\"{}\",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-              "{:.9g},{:.9g},{:.9g}\n",
+              "{:.9g},{:.9g},{:.9g},\"{}\"\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
               c.p_max, c.iterations, c.residual, c.seconds, c.status, c.contact_force, c.contact_pitch_torque,
               c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque, c.friction_force,
-              c.real_contact_area, c.contact_p_max, c.total_force());
+              c.real_contact_area, c.contact_p_max, c.total_force(), c.variant);
     csv.flush();
   };
   // pressNN.svg (a picture of (p - pa)/pa) for every converged run; pressNN.dat (P = p/pa at the nodes) when
-  // run.dat asks for the pressure files.
-  auto save_pressure = [&](const FlyCaseResult& c, const std::vector<double>& Pv) {
+  // run.dat asks for the pressure files; xNN.dat / yNN.dat when the run has its own adapted grid.
+  auto save_fields = [&](const FlyCaseResult& c, const SliderGeometry& g, const core::Grid2D& grid,
+                         const std::vector<double>& Pv) {
     const int index = c.index;
     {
       PressureSvgOptions so;
-      so.title = fmt::format("run {}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm; hm {:.3f} nm, pitch {:.2f} urad, "
-                             "roll {:.2f} urad; (p - pa)/pa",
-                             index, c.radius * 1e3, c.skew_deg, c.rpm, c.attitude.hm * 1e9, c.attitude.pitch * 1e6,
-                             c.attitude.roll * 1e6);
+      so.title = fmt::format("run {}{}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm; hm {:.3f} nm, pitch {:.2f} "
+                             "urad, roll {:.2f} urad; (p - pa)/pa",
+                             index, c.variant == "base" ? std::string() : " (" + c.variant + ")", c.radius * 1e3,
+                             c.skew_deg, c.rpm, c.attitude.hm * 1e9, c.attitude.pitch * 1e6, c.attitude.roll * 1e6);
       const auto name = (out / fmt::format("press{:02d}.svg", index)).string();
       auto f = fmt::output_file(name);
       f.print("{}", pressure_svg(g, grid, Pv, so));
       f.close();
       res.written.push_back(name);
+    }
+    if (c.adapted) {
+      for (int axis = 0; axis < 2; ++axis) {
+        const auto name = (out / fmt::format("{}{:02d}.dat", axis == 0 ? "x" : "y", index)).string();
+        core::write_grid_file(name, axis == 0 ? grid.x : grid.y, g.length);
+        res.written.push_back(name);
+      }
     }
     if (!run.isave) return;
     core::Field2D field(grid.nx(), grid.ny());
@@ -185,7 +234,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   };
   // The contact and surface-force loads of a finished run at its attitude; with isave, cprssNN.dat (asperity
   // contact) and imfNN.dat (intermolecular + electrostatic) in kgf/m^2 (the manual's kg/(m*m)), pressNN.dat's layout.
-  auto contact_results = [&](FlyCaseResult& c, const Attitude& a) {
+  auto contact_results = [&](FlyCaseResult& c, const SliderGeometry& g, const ContactLoads* contact, const Attitude& a) {
     if (!contact) return;
     const double xl = g.length / 2 + run.xf0, yl = g.width / 2 + run.yf0;
     const auto e = contact->evaluate(a, xl, yl, run.isave != 0);
@@ -204,123 +253,195 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     if (contact_params.asperity) write("cprss", e.contact_pressure);
     if (contact_params.surface_forces) write("imf", e.imf_pressure);
   };
+  auto fail = [&](FlyCaseResult& c, std::string why) {
+    c.status = std::move(why);
+    res.cases.push_back(c);
+    emit(c);
+  };
+  auto film_warning = [&](const FlyCaseResult& c, std::size_t clamped) {
+    if (clamped > 0)
+      res.warnings.push_back(fmt::format("run {}: the slider touches the disk; {} film values were raised to the "
+                                         "{:g} nm floor for the Reynolds solve",
+                                         c.index, clamped, ExtraLoadSettings{}.film_floor * 1e9));
+  };
+
   std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
   int index = 0;
-  std::vector<double> P;  // warm start across runs
-  for (std::size_t a = 0; a < alts.size(); ++a)
-    for (std::size_t q = 0; q < run.rpms.size(); ++q)
-      for (std::size_t r = 0; r < run.radii.size(); ++r) {
-        FlyCaseResult c;
-        c.index = ++index;
-        c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = alts[a];
-        c.attitude = att;
-        spacing_min(c, att);
-        const auto gas = gas_for(run, c.altitude, res.warnings);
-        if (!(c.min_fh > 0) && !allows_contact) {
-          c.status = fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at "
-                                 "x {:.4f} mm, y {:.4f} mm) and no contact model is active",
-                                 c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
-          res.cases.push_back(c);
-          emit(c);
-          continue;
-        }
-        DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
-        if (contact) contact->set_disk_motion(motion);
-        // film scale: |hm|, else the smallest spacing, else (in contact) 10 nm
-        const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh > 1e-10 ? c.min_fh : 10e-9;
-        ReynoldsProblem problem;
-        try {
-          problem = make_bearing_problem(gg, g, att, motion, gas, FlowModel::Continuum, href);
-        } catch (const ConfigError& e) {
-          c.status = fmt::format("failed: {}", e.what());
-          res.cases.push_back(c);
-          emit(c);
-          continue;
-        }
-        std::size_t clamped = 0;
-        if (allows_contact) clamped = clamp_film(problem.film, ExtraLoadSettings{}.film_floor / href);
-        problem.flow = flow_for(run);
-        problem.scheme = scheme_for(run.ischeme);
-        if (fly_height) {
-          SteadySolver solver(gg, g, motion, gas, problem.flow, problem.scheme);
-          if (contact) solver.set_extra_loads(contact->model(), contact->settings());
-          SuspensionLoad load;
-          load.force = run.f0 * units::kg_force;
-          load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
-          load.pitch_torque = run.xfs * units::uNm, load.roll_torque = run.yfs * units::uNm;
-          load.use_stiffness = run.usestiff != 0;
-          load.pitch_stiffness = run.skp, load.roll_stiffness = run.skr;
-          load.pitch_static = run.psa, load.roll_static = run.rsa;
-          SteadyOptions so;
-          so.load_tolerance = run.emax > 0 ? run.emax : 1e-4;
-          so.reynolds = opt.solver;
-          auto sr = solver.solve(att, load, so);
-          c.solved_attitude = true;
-          c.attitude = sr.attitude;
-          c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;
-          c.iterations = sr.cycles, c.seconds = sr.seconds, c.residual = sr.loads.reynolds.residual;
-          const Attitude solved = sr.attitude;
-          spacing_min(c, solved);
-          if (!sr.converged()) {
-            c.status = fmt::format("failed: attitude not found ({}; imbalance {:.2e})", sr.message, sr.imbalance);
+  core::Grid2D last_grid = initial;
+  const SliderGeometry* last_slider = &g0;
+  std::unique_ptr<SurfaceModel> last_surface;
+  for (const auto& variant : variants) {
+    const SliderGeometry& g = variant.slider;
+    auto surface = std::make_unique<SurfaceModel>(g);
+    // Spacing at the points of interest and the exact minimum spacing over the slider, at an attitude.
+    auto spacing_min = [&](FlyCaseResult& c, const Attitude& a) {
+      const auto m = surface->min_spacing(a);
+      c.min_fh = m.h, c.min_x = m.x, c.min_y = m.y;
+      c.poi_fh.clear();
+      for (const auto& p : g.points_of_interest) c.poi_fh.push_back(surface->spacing(a, p.x, p.y));
+    };
+    // Grids with their moments and contact models, kept alive while solvers refer to them.
+    std::deque<GridGeometry> geometries;
+    std::deque<ContactLoads> contacts;
+    auto geometry_for = [&](const core::Grid2D& grid) -> const GridGeometry& {
+      geometries.push_back(build_grid_geometry(*surface, grid));
+      return geometries.back();
+    };
+    auto contact_for = [&](const core::Grid2D& grid, const DiskMotion& motion) -> ContactLoads* {
+      if (!contact_params.active()) return nullptr;
+      contacts.emplace_back(*surface, grid, contact_params);
+      contacts.back().set_disk_motion(motion);
+      return &contacts.back();
+    };
+    const GridGeometry& base_geometry = geometry_for(initial);
+    SuspensionLoad load;
+    load.force = variant.f0 * units::kg_force;
+    load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
+    load.pitch_torque = variant.xfs * units::uNm, load.roll_torque = variant.yfs * units::uNm;
+    load.use_stiffness = run.usestiff != 0;
+    load.pitch_stiffness = run.skp, load.roll_stiffness = run.skr;
+    load.pitch_static = run.psa, load.roll_static = run.rsa;
+    std::vector<double> P;  // warm start across the runs of a fixed grid
+    for (std::size_t a = 0; a < alts.size(); ++a)
+      for (std::size_t q = 0; q < run.rpms.size(); ++q)
+        for (std::size_t r = 0; r < run.radii.size(); ++r) {
+          FlyCaseResult c;
+          c.index = ++index;
+          c.variant = variant.label();
+          c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = alts[a];
+          c.attitude = att;
+          spacing_min(c, att);
+          const auto gas = gas_for(run, c.altitude, res.warnings);
+          if (!(c.min_fh > 0) && !allows_contact) {
+            fail(c, fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at x {:.4f} "
+                                "mm, y {:.4f} mm) and no contact model is active",
+                                c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3));
+            continue;
+          }
+          const DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
+          const FlowFactor flow = flow_for(run);
+          const ConvectionScheme scheme = scheme_for(run.ischeme);
+          if (fly_height) {
+            SteadyOptions so;
+            so.load_tolerance = run.emax > 0 ? run.emax : 1e-4;
+            so.reynolds = opt.solver;
+            std::unique_ptr<SteadySolver> own;
+            const SteadySolver* solver = nullptr;
+            const ContactLoads* contact = nullptr;
+            SteadyReport sr;
+            const core::Grid2D* grid = &initial;
+            AdaptiveSteadyResult ar;
+            if (adaptive) {
+              AdaptiveSteadyOptions ao;
+              ao.passes = opt.adapt_passes;
+              ao.grid = adapt_options;
+              ar = solve_steady_adaptive(*surface, g, initial, motion, gas, flow, scheme, att, load, so, ao,
+                                         [&](SteadySolver& s) {
+                                           if (auto* cl = contact_for(s.grid().grid, motion))
+                                             s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
+                                         });
+              sr = ar.report;
+              solver = ar.solver.get();
+              grid = &ar.grid();
+              c.adapted = ar.passes.size() > 1;
+            } else {
+              own = std::make_unique<SteadySolver>(base_geometry, g, motion, gas, flow, scheme);
+              if (auto* cl = contact_for(initial, motion)) own->set_extra_loads(cl->model(), cl->settings()), contact = cl;
+              sr = own->solve(att, load, so);
+              solver = own.get();
+            }
+            c.solved_attitude = true;
+            c.attitude = sr.attitude;
+            c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;
+            c.iterations = sr.cycles, c.seconds = sr.seconds, c.residual = sr.loads.reynolds.residual;
+            const Attitude solved = sr.attitude;
+            spacing_min(c, solved);
+            if (!sr.converged()) {
+              fail(c, fmt::format("failed: attitude not found ({}; imbalance {:.2e})", sr.message, sr.imbalance));
+              continue;
+            }
+            c.ok = true;
+            c.status = "converged";
+            const auto& b = sr.loads;
+            c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
+            c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
+            contact_results(c, g, contact, solved);
+            film_warning(c, b.film_clamped);
+            std::vector<double> Ps = solver->last_pressure();
+            if (run.istiff) {
+              try {
+                c.stiffness = solver->stiffness(solved, load, Ps, so);
+                c.has_stiffness = true;
+              } catch (const NumericalError& e) {
+                res.warnings.push_back(fmt::format("run {}: stiffness not computed: {}", c.index, e.what()));
+              }
+            }
+            if (!adaptive) P = Ps;
+            save_fields(c, g, *grid, Ps);
+            last_grid = *grid;
             res.cases.push_back(c);
             emit(c);
             continue;
           }
-          c.ok = true;
-          c.status = "converged";
-          const auto& b = sr.loads;
-          c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
-          c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
-          contact_results(c, solved);
-          if (b.film_clamped > 0)
-            res.warnings.push_back(fmt::format("run {}: the slider touches the disk; {} film values were raised to "
-                                               "the {:g} nm floor for the Reynolds solve",
-                                               c.index, b.film_clamped, ExtraLoadSettings{}.film_floor * 1e9));
-          P = solver.last_pressure();
-          if (run.istiff) {
+          // Fixed attitude: solve on the initial grid; with iadpt, adapt to that solution and solve again.
+          const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh > 1e-10 ? c.min_fh : 10e-9;
+          const GridGeometry* geo = &base_geometry;
+          std::vector<double> Pf = adaptive ? std::vector<double>{} : P;
+          ReynoldsProblem problem;
+          SolveReport rep;
+          std::size_t clamped = 0;
+          bool ok = true;
+          for (int pass = 0; pass <= (adaptive ? opt.adapt_passes : 0); ++pass) {
+            if (pass > 0) {
+              geo = &geometry_for(adapt_grid(geo->grid, Pf, initial.nx(), initial.ny(), g, adapt_options));
+              Pf.clear();
+              c.adapted = true;
+            }
             try {
-              c.stiffness = solver.stiffness(solved, load, P, so);
-              c.has_stiffness = true;
-            } catch (const NumericalError& e) {
-              res.warnings.push_back(fmt::format("run {}: stiffness not computed: {}", c.index, e.what()));
+              problem = make_bearing_problem(*geo, g, att, motion, gas, FlowModel::Continuum, href);
+            } catch (const ConfigError& e) {
+              fail(c, fmt::format("failed: {}", e.what()));
+              ok = false;
+              break;
+            }
+            clamped = allows_contact ? clamp_film(problem.film, ExtraLoadSettings{}.film_floor / href) : 0;
+            problem.flow = flow;
+            problem.scheme = scheme;
+            rep = solve_reynolds(problem, Pf, opt.solver);
+            c.iterations += rep.iterations, c.seconds += rep.seconds;
+            c.residual = rep.residual;
+            if (!rep.converged()) {
+              fail(c, fmt::format("failed: the Reynolds solver {} (residual {:.2e}) {}", to_string(rep.status),
+                                  rep.residual, rep.message));
+              ok = false;
+              break;
             }
           }
-          save_pressure(c, P);
+          if (!ok) {
+            P.clear();
+            continue;
+          }
+          c.ok = true;
+          c.status = "converged";
+          ReynoldsOperator op(problem);
+          const auto f = pressure_forces(op, Pf);
+          const double s = gas.pressure * g.length * g.length;  // normalized area integrals to newtons
+          c.force = f.total * s, c.force_pos = f.positive * s, c.force_neg = f.negative * s;
+          c.xc = f.x_center * g.length, c.yc = f.y_center * g.length;
+          c.pitch_torque = f.moment_about(load.x / g.length, load.y / g.length, 0) * s * g.length;
+          c.roll_torque = f.moment_about(load.x / g.length, load.y / g.length, 1) * s * g.length;
+          c.p_max = f.p_max * gas.pressure;
+          contact_results(c, g, contact_for(geo->grid, motion), att);
+          film_warning(c, clamped);
+          if (!adaptive) P = Pf;
+          save_fields(c, g, geo->grid, Pf);
+          last_grid = geo->grid;
           res.cases.push_back(c);
           emit(c);
-          continue;
         }
-        auto rep = solve_reynolds(problem, P, opt.solver);
-        c.iterations = rep.iterations, c.residual = rep.residual, c.seconds = rep.seconds;
-        if (!rep.converged()) {
-          c.status = fmt::format("failed: the Reynolds solver {} (residual {:.2e}) {}", to_string(rep.status),
-                                 rep.residual, rep.message);
-          P.clear();
-          res.cases.push_back(c);
-          emit(c);
-          continue;
-        }
-        c.ok = true;
-        c.status = "converged";
-        ReynoldsOperator op(problem);
-        const auto f = pressure_forces(op, P);
-        const double s = gas.pressure * g.length * g.length;  // normalized area integrals to newtons
-        c.force = f.total * s, c.force_pos = f.positive * s, c.force_neg = f.negative * s;
-        c.xc = f.x_center * g.length, c.yc = f.y_center * g.length;
-        const double xl = g.length / 2 + run.xf0, yl = g.width / 2 + run.yf0;
-        c.pitch_torque = f.moment_about(xl / g.length, yl / g.length, 0) * s * g.length;
-        c.roll_torque = f.moment_about(xl / g.length, yl / g.length, 1) * s * g.length;
-        c.p_max = f.p_max * gas.pressure;
-        contact_results(c, att);
-        if (clamped > 0)
-          res.warnings.push_back(fmt::format("run {}: the slider touches the disk; {} film values were raised to the "
-                                             "{:g} nm floor for the Reynolds solve",
-                                             c.index, clamped, ExtraLoadSettings{}.film_floor * 1e9));
-        save_pressure(c, P);
-        res.cases.push_back(c);
-        emit(c);
-      }
+    last_slider = &g;
+    last_surface = std::move(surface);
+  }
 
   dat.print("fly heights at the points of interest (nm):\n");
   for (const auto& c : res.cases) {
@@ -328,7 +449,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
     dat.print("\n");
   }
-  if (contact) {
+  if (contact_on) {
     dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
               "contact area um^2, peak contact pressure atm):\n");
     dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
@@ -351,9 +472,11 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   dat.close();
   csv.close();
   // Field files
-  core::write_grid_file((out / "x.dat").string(), grid.x, g.length);
-  core::write_grid_file((out / "y.dat").string(), grid.y, g.length);
-  core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, grid));
+  // Field files of the last run's grid (the reference writes its final grid) and slider.
+  if (!last_surface) last_surface = std::make_unique<SurfaceModel>(g0);
+  core::write_grid_file((out / "x.dat").string(), last_grid.x, last_slider->length);
+  core::write_grid_file((out / "y.dat").string(), last_grid.y, last_slider->length);
+  core::write_matrix_file((out / "geom.dat").string(), sample_offset(*last_surface, last_grid));
   res.written.push_back((out / "x.dat").string());
   res.written.push_back((out / "y.dat").string());
   res.written.push_back((out / "geom.dat").string());
@@ -361,8 +484,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   res.written.push_back((out / "result.csv").string());
   {
     auto f = fmt::output_file((out / "result.json").string());
-    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"mode\": \"fixed attitude\",\n  \"grid\": [{}, {}],\n  \"runs\": [\n",
-            grid.nx(), grid.ny());
+    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"mode\": \"{}\",\n  \"grid\": [{}, {}],\n  \"adaptive\": {},\n"
+            "  \"runs\": [\n",
+            fly_height ? "fly height" : "fixed attitude", initial.nx(), initial.ny(), adaptive ? "true" : "false");
     for (std::size_t k = 0; k < res.cases.size(); ++k) {
       const auto& c = res.cases[k];
       f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
@@ -372,11 +496,11 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
               "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
               "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
-              "\"ok\": {}, \"status\": \"{}\"}}{}\n",
+              "\"case\": \"{}\", \"ok\": {}, \"status\": \"{}\"}}{}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.contact_force,
               c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
-              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.ok ? "true" : "false",
+              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.variant, c.ok ? "true" : "false",
               c.status, k + 1 < res.cases.size() ? "," : "");
     }
     f.print("  ]\n}}\n");

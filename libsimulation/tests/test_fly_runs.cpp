@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "hdi/airbearing/gas.hpp"
+#include "hdi/core/grid_io.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
 using namespace hdi::simulation;
@@ -22,6 +24,7 @@ RunFile coarse_tfc3() {
   auto run = read_run_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/run.dat");
   run.nx = run.ny = 65;
   run.istiff = 0;
+  run.iadpt = 0;
   return run;
 }
 }  // namespace
@@ -76,4 +79,71 @@ TEST_CASE("runs over radii and rpms come in the reference's order", "[simulation
   // fly height need not rise with it; only that the runs are distinct is asserted here)
   CHECK(res.cases[0].attitude.hm != res.cases[1].attitude.hm);
   CHECK(res.cases[0].attitude.hm != res.cases[2].attitude.hm);
+}
+
+TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its own load", "[simulation][fly][runs]") {
+  auto run = coarse_tfc3();
+  run.iadpt = 0;
+  run.loadinc = 0.1e-3;  // 0.1 g
+  auto dir = runs_case("sens", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 3);
+  const double want[3] = {0.8, 0.9, 0.7};
+  for (int k = 0; k < 3; ++k) {
+    const auto& c = res.cases[static_cast<std::size_t>(k)];
+    INFO(c.variant << ": " << c.status);
+    REQUIRE(c.ok);
+    CHECK(c.force / 9.80665e-3 == Approx(want[k]).epsilon(2e-4));
+  }
+  CHECK(res.cases[0].variant == "base");
+  CHECK(res.cases[1].variant.rfind("load +", 0) == 0);
+  CHECK(res.cases[2].variant.rfind("load -", 0) == 0);
+  // a heavier load pushes the slider closer to the disk
+  CHECK(res.cases[1].attitude.hm < res.cases[0].attitude.hm);
+  CHECK(res.cases[2].attitude.hm > res.cases[0].attitude.hm);
+}
+
+TEST_CASE("a TOML case and its run.dat give the same result", "[simulation][fly][runs]") {
+  auto run = coarse_tfc3();
+  auto dir = runs_case("toml", run);
+  write_case_toml((dir / "case.toml").string(), run);
+  FlyJobOptions a, b;
+  a.folder = dir.string();
+  a.output_dir = (dir / "from_dat").string();
+  b.folder = (dir / "case.toml").string();  // the case file itself; its rail.dat is beside it
+  b.output_dir = (dir / "from_toml").string();
+  auto ra = run_fly_job(a);
+  auto rb = run_fly_job(b);
+  REQUIRE(ra.cases.size() == 1);
+  REQUIRE(rb.cases.size() == 1);
+  REQUIRE(ra.cases[0].ok);
+  REQUIRE(rb.cases[0].ok);
+  CHECK(rb.cases[0].attitude.hm == Approx(ra.cases[0].attitude.hm).epsilon(1e-12));
+  CHECK(rb.cases[0].attitude.pitch == Approx(ra.cases[0].attitude.pitch).epsilon(1e-12));
+  CHECK(fs::exists(dir / "from_toml" / "result.dat"));
+}
+
+TEST_CASE("an adaptive run writes its own grid files and the final grid is graded", "[simulation][fly][runs]") {
+  auto run = coarse_tfc3();
+  run.iadpt = 1;
+  run.isave = 1;
+  auto dir = runs_case("adapt", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 1);
+  REQUIRE(res.cases[0].ok);
+  CHECK(res.cases[0].adapted);
+  CHECK(fs::exists(dir / "x01.dat"));
+  CHECK(fs::exists(dir / "y01.dat"));
+  CHECK(fs::exists(dir / "press01.dat"));
+  CHECK(fs::exists(dir / "press01.svg"));
+  // x.dat holds the final grid: node spacings vary (run.dat Max/Min 100)
+  const auto x = hdi::core::read_grid_file((dir / "x.dat").string(), 1.0);
+  double smallest = 1e9, largest = 0;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i)
+    smallest = std::min(smallest, x.spacing(i)), largest = std::max(largest, x.spacing(i));
+  CHECK(largest > 5 * smallest);
 }

@@ -119,6 +119,8 @@ class SteadySolver {
   /// Stiffness by central differences around an attitude (6 Reynolds solves, warm-started from P).
   Stiffness stiffness(const Attitude& attitude, const SuspensionLoad& load, std::vector<double> P,
                       const SteadyOptions& options) const;
+  /// The grid (with its moments) this solver works on.
+  const GridGeometry& grid() const { return grid_; }
   /// The pressure field of the last successful solve() (p / pa at the grid nodes).
   const std::vector<double>& last_pressure() const { return last_P_; }
   /// Smallest spacing over the grid nodes at an attitude [m].

@@ -13,7 +13,8 @@ namespace hdi::simulation {
 
 /// What to run.
 struct FlyJobOptions {
-  std::string folder = ".";        ///< case folder: reads rail.dat and run.dat there
+  std::string folder = ".";        ///< case folder (reads rail.dat and run.dat there), or a case file: a TOML
+                                   ///< case (which names its rail file) or a run.dat (rail.dat beside it)
   std::string rail_path;           ///< overrides folder/rail.dat
   std::string run_path;            ///< overrides folder/run.dat
   std::string output_dir;          ///< where outputs go (default: the folder, as the reference does)
@@ -22,11 +23,14 @@ struct FlyJobOptions {
   bool override_attitude = false;  ///< use `attitude` instead of run.dat's initial attitude
   airbearing::Attitude attitude;   ///< [m, rad, rad], CML Air static convention
   airbearing::SolverOptions solver;
+  int adapt_passes = 1;            ///< with run.dat iadpt = 1: grid adaptations per run after the first solve
 };
 
 /// One run (a radius/skew pair at one rpm and altitude).
 struct FlyCaseResult {
   int index = 0;
+  std::string variant = "base";  ///< the sensitivity case: "base" or e.g. "crown +2e-09" (sensitivity.hpp)
+  bool adapted = false;          ///< solved on a grid adapted to this run (xNN.dat / yNN.dat hold it)
   double radius = 0, skew_deg = 0, rpm = 0, altitude = 0;
   airbearing::Attitude attitude;
   bool ok = false;
