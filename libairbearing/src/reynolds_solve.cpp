@@ -302,7 +302,7 @@ class Multigrid {
       newton_direct(*L.op, L.P, L.f, r0, 1e-10, 12);
       return 0.0;
     }
-    smooth(l, opt_.pre_smooth, true);
+    smooth(l, opt_.pre_smooth + extra_smooth_, true);
     std::vector<double> R;
     L.op->residual(L.P, R, L.f);  // R = N(P) - f
     double rel = 0.0;
@@ -338,7 +338,7 @@ class Multigrid {
     std::vector<double> e(Pc0.size());
     for (std::size_t k = 0; k < e.size(); ++k) e[k] = C.P[k] - Pc0[k];
     prolong_add(l, e, false);
-    smooth(l, opt_.post_smooth, false);
+    smooth(l, opt_.post_smooth + extra_smooth_, false);
     return rel;
   }
 
@@ -369,6 +369,7 @@ class Multigrid {
     if (rep.history.empty() || rep.history.back() != rel) rep.history.push_back(rel);
     rep.residual = rel;
     if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+    std::size_t stall_base = 1;
     while (rep.status != SolveReport::Status::Converged) {
       if (rep.iterations >= opt_.max_iterations) {
         rel = F.op->residual_norm(F.P) / scale;
@@ -387,9 +388,17 @@ class Multigrid {
         break;
       }
       if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+      // A cycle that gains less than a factor 2 gets more smoothing from then on (up to 3 more sweeps each side):
+      // on some fine grids one sweep is not enough and V(1,1) would stall where V(2,2) converges.
+      const std::size_t hn = rep.history.size();
+      if (hn >= 2 && rep.history[hn - 1] > 0.5 * rep.history[hn - 2] && extra_smooth_ < 3) {
+        ++extra_smooth_;
+        if (rep.message.empty()) rep.message = "smoothing raised";
+        stall_base = hn;  // judge stagnation afresh with the stronger cycle
+      }
       // Stagnation: less than a factor 2 gained over the last 6 cycles (or worse than the start).
       const std::size_t h = rep.history.size();
-      if (rep.status != SolveReport::Status::Converged && h > 7 &&
+      if (rep.status != SolveReport::Status::Converged && h > stall_base + 6 &&
           (rep.history[h - 1] > 0.5 * rep.history[h - 7] || rep.history[h - 1] > 10 * rep.history.front())) {
         rep.status = SolveReport::Status::Diverged;
         rep.message = fmt::format("multigrid stalled at a relative residual of {:.2e}", rel);
@@ -403,6 +412,7 @@ class Multigrid {
  private:
   SolverOptions opt_;
   std::vector<Level> levels_;
+  int extra_smooth_ = 0;  // sweeps added to pre_smooth and post_smooth after a weak cycle
 };
 }  // namespace
 
