@@ -19,6 +19,15 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
   }
   AdaptiveSteadyResult out;
   core::Grid2D grid = initial;
+  if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) {
+    auto every_other = [](const core::Grid1D& g) {
+      std::vector<double> v;
+      for (std::size_t i = 0; i < g.size(); i += 2) v.push_back(g[i]);
+      if (v.back() != g.back()) v.push_back(g.back());
+      return core::Grid1D(v);
+    };
+    grid = {every_other(initial.x), every_other(initial.y)};
+  }
   Attitude attitude = start;
   int solves = 0, cycles = 0;
   double seconds = 0;

@@ -13,6 +13,9 @@ namespace hdi::airbearing {
 /// Controls of the adaptive passes.
 struct AdaptiveSteadyOptions {
   int passes = 1;               ///< grid adaptations after the first solve (0: the initial grid only)
+  /// With passes > 0, the first solve (which only has to give an attitude and a pressure field to adapt to) runs
+  /// on every other node of the initial grid when this is true: about a quarter of the cost.
+  bool coarse_first_pass = true;
   AdaptiveGridOptions grid;     ///< how each new grid is made (same node counts as the initial grid)
 };
 
