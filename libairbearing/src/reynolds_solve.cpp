@@ -388,10 +388,10 @@ class Multigrid {
         break;
       }
       if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
-      // A cycle that gains less than a factor 2 gets more smoothing from then on (up to 3 more sweeps each side):
+      // A cycle (not the first after the FMG pass) that gains less than a factor 2 gets more smoothing from then on (up to 3 more sweeps each side):
       // on some fine grids one sweep is not enough and V(1,1) would stall where V(2,2) converges.
       const std::size_t hn = rep.history.size();
-      if (hn >= 2 && rep.history[hn - 1] > 0.5 * rep.history[hn - 2] && extra_smooth_ < 3) {
+      if (hn >= 3 && rep.history[hn - 1] > 0.5 * rep.history[hn - 2] && extra_smooth_ < 3) {
         ++extra_smooth_;
         if (rep.message.empty()) rep.message = "smoothing raised";
         stall_base = hn;  // judge stagnation afresh with the stronger cycle
