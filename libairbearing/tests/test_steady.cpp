@@ -158,3 +158,26 @@ TEST_CASE("clamp_film raises cell and face films below the floor and reports how
   CHECK(film.north_h3[0] == Approx(1e-3));
   CHECK_THROWS_AS(clamp_film(film, 0.0), hdi::ConfigError);
 }
+
+TEST_CASE("with suspension stiffness the torques follow the static attitudes (PSA and RSA)", "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  auto load = f.load();
+  load.use_stiffness = true;
+  load.pitch_stiffness = 2e-5, load.roll_stiffness = 2e-5;  // N m / rad, a typical gimbal
+  load.pitch_static = 2e-3, load.roll_static = 0.1e-3;      // PSA 2 mrad, RSA 0.1 mrad
+  load.pitch_torque = 5e-6;                                  // ignored in stiffness mode
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  auto rep = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  INFO(rep.message);
+  REQUIRE(rep.converged());
+  const auto& a = rep.attitude;
+  // equilibrium: Mx = k_p (PSA - pitch), My = k_r (RSA - roll), within the load tolerance (F L)
+  const double tol = 2e-5 * load.force * f.g.length;
+  CHECK(std::abs(rep.loads.moment_x - load.pitch_stiffness * (load.pitch_static - a.pitch)) < tol);
+  CHECK(std::abs(rep.loads.moment_y - load.roll_stiffness * (load.roll_static - a.roll)) < tol);
+  // the static roll makes the slider roll up (inner edge higher) although the slider is symmetric
+  CHECK(a.roll > 0);
+  CHECK(rep.loads.force == Approx(load.force).epsilon(2e-5));
+}
