@@ -37,7 +37,9 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     auto solver = std::make_unique<SteadySolver>(*geometry, slider, motion, gas, flow, scheme);
     if (configure) configure(*solver);
-    auto rep = solver->solve(attitude, load, steady);
+    SteadyOptions so = steady;
+    if (pass > 0 && !out.passes.back().jacobian.empty()) so.initial_jacobian = out.passes.back().jacobian;
+    auto rep = solver->solve(attitude, load, so);
     solves += rep.reynolds_solves, cycles += rep.cycles, seconds += rep.seconds;
     out.passes.push_back(rep);
     out.report = rep;

@@ -180,6 +180,12 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   Eigen::Vector3d r = imbalance(base, load, to_att(q), L);
   Eigen::Matrix3d J;
   bool have_J = false;
+  if (opt.initial_jacobian.size() == 9) {
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) J(i, k) = opt.initial_jacobian[static_cast<std::size_t>(3 * i + k)];
+    have_J = J.allFinite() && std::abs(J.determinant()) > 0;
+  }
+  bool borrowed = have_J;  // a handed-over Jacobian gets one full step to prove itself, then finite differences
   const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
   int refreshes = 0;
   for (int it = 0;; ++it) {
@@ -235,6 +241,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     double lambda = limit;
     bool accepted = false;
     for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
+      if (borrowed && ls > 0) break;
       Eigen::Vector3d qn = q + lambda * dq;
       std::vector<double> Pn = P;
       BearingLoads bn;
@@ -249,6 +256,11 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
         break;
       }
     }
+    if (!accepted && borrowed) {  // the handed-over Jacobian did not serve: finite differences, no refresh counted
+      borrowed = have_J = false;
+      continue;
+    }
+    borrowed = false;
     if (!accepted) {  // a fresh finite-difference Jacobian, at most three times, before giving up
       have_J = false;
       if (++refreshes > 3) {
@@ -260,6 +272,11 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   }
   rep.attitude = to_att(q);
   rep.loads = base;
+  if (have_J) {
+    rep.jacobian.resize(9);
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) rep.jacobian[static_cast<std::size_t>(3 * i + k)] = J(i, k);
+  }
   last_P_ = P;
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;

@@ -181,3 +181,32 @@ TEST_CASE("with suspension stiffness the torques follow the static attitudes (PS
   CHECK(a.roll > 0);
   CHECK(rep.loads.force == Approx(load.force).epsilon(2e-5));
 }
+
+TEST_CASE("a handed-over Jacobian saves solves and a wrong one is replaced", "[airbearing][steady]") {
+  Fixture f;
+  auto solver = f.solver();
+  auto load = f.load();
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  const auto first = solver.solve({20e-9, 100e-6, 0.0}, load, opt);
+  REQUIRE(first.converged());
+  REQUIRE(first.jacobian.size() == 9);
+  const Attitude near{first.attitude.hm * 1.05, first.attitude.pitch * 1.05, 0.0};
+  const auto plain = solver.solve(near, load, opt);
+  SteadyOptions with = opt;
+  with.initial_jacobian = first.jacobian;
+  const auto reused = solver.solve(near, load, with);
+  REQUIRE(plain.converged());
+  REQUIRE(reused.converged());
+  CHECK(reused.attitude.hm == Approx(plain.attitude.hm).epsilon(1e-4));
+  CHECK(reused.attitude.pitch == Approx(plain.attitude.pitch).epsilon(1e-4));
+  CHECK(reused.reynolds_solves < plain.reynolds_solves);
+  // a Jacobian of the wrong sign cannot reduce the imbalance: finite differences take over and the solve converges
+  SteadyOptions wrong = opt;
+  wrong.initial_jacobian = first.jacobian;
+  for (double& v : wrong.initial_jacobian) v = -v;
+  const auto recovered = solver.solve(near, load, wrong);
+  INFO(recovered.message);
+  REQUIRE(recovered.converged());
+  CHECK(recovered.attitude.hm == Approx(plain.attitude.hm).epsilon(1e-4));
+}

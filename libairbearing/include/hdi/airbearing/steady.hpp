@@ -39,6 +39,9 @@ struct SteadyOptions {
   SolverOptions reynolds;         ///< each Reynolds solve
   double step_hm = 0.02e-9;       ///< finite-difference step of hm [m]
   double step_angle = 0.2e-6;     ///< finite-difference step of pitch and roll [rad]
+  /// A Jacobian to start from instead of finite differences (SteadyReport::jacobian of a neighbouring solve, e.g.
+  /// the same slider on a coarser grid); empty: finite differences. A start that fails is refreshed as usual.
+  std::vector<double> initial_jacobian;
 };
 
 /// Loads on the slider besides the air bearing's at one attitude, with the conventions of BearingLoads: forces
@@ -92,6 +95,9 @@ struct SteadyReport {
   std::vector<double> history;        ///< imbalance after each update
   double seconds = 0;
   std::string message;
+  /// The last Jacobian of the imbalance (9 values, row major, in the solver's scaled unknowns nm / urad / urad);
+  /// hand it to SteadyOptions::initial_jacobian of a neighbouring solve.
+  std::vector<double> jacobian;
   bool converged() const { return status == Status::Converged; }
 };
 
