@@ -19,18 +19,39 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
   }
   AdaptiveSteadyResult out;
   core::Grid2D grid = initial;
-  if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) {
-    auto every_other = [](const core::Grid1D& g) {
-      std::vector<double> v;
-      for (std::size_t i = 0; i < g.size(); i += 2) v.push_back(g[i]);
-      if (v.back() != g.back()) v.push_back(g.back());
-      return core::Grid1D(v);
-    };
-    grid = {every_other(initial.x), every_other(initial.y)};
-  }
+  auto every_other = [](const core::Grid1D& g) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < g.size(); i += 2) v.push_back(g[i]);
+    if (v.back() != g.back()) v.push_back(g.back());
+    return core::Grid1D(v);
+  };
+  auto halve = [&](const core::Grid2D& g) { return core::Grid2D{every_other(g.x), every_other(g.y)}; };
+  if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) grid = halve(initial);
   Attitude attitude = start;
   int solves = 0, cycles = 0;
   double seconds = 0;
+  std::vector<double> jacobian;  // handed from each solve to the next
+  // Nested start: the attitude (and its Jacobian) from ever coarser copies of the first grid, down to ~65 nodes a
+  // side, so that the first real solve starts next to its answer. A failed coarse solve is simply skipped.
+  if (options.passes > 0 && options.coarse_first_pass) {
+    std::vector<core::Grid2D> chain;
+    for (core::Grid2D g = grid; g.nx() >= 129 && g.ny() >= 129;) {
+      g = halve(g);
+      chain.insert(chain.begin(), g);
+    }
+    for (const auto& g : chain) {
+      const auto t0 = Clock::now();
+      GridGeometry geometry = build_grid_geometry(surface, g);
+      out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      SteadySolver solver(geometry, slider, motion, gas, flow, scheme);
+      if (configure) configure(solver);
+      SteadyOptions so = steady;
+      so.initial_jacobian = jacobian;
+      const auto rep = solver.solve(attitude, load, so);
+      solves += rep.reynolds_solves, cycles += rep.cycles, seconds += rep.seconds;
+      if (rep.converged()) attitude = rep.attitude, jacobian = rep.jacobian;
+    }
+  }
   for (int pass = 0;; ++pass) {
     const auto t0 = Clock::now();
     auto geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid));
@@ -38,8 +59,9 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     auto solver = std::make_unique<SteadySolver>(*geometry, slider, motion, gas, flow, scheme);
     if (configure) configure(*solver);
     SteadyOptions so = steady;
-    if (pass > 0 && !out.passes.back().jacobian.empty()) so.initial_jacobian = out.passes.back().jacobian;
+    so.initial_jacobian = jacobian;
     auto rep = solver->solve(attitude, load, so);
+    jacobian = rep.jacobian;
     solves += rep.reynolds_solves, cycles += rep.cycles, seconds += rep.seconds;
     out.passes.push_back(rep);
     out.report = rep;
