@@ -513,8 +513,9 @@ std::string FlyJobResult::report() const {
   std::string s;
   for (const auto& w : warnings) s += fmt::format("warning: {}\n", w);
   for (const auto& c : cases) {
-    s += fmt::format("run {}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m\n", c.index,
-                     c.radius * 1e3, c.skew_deg, c.rpm, c.altitude);
+    s += fmt::format("run {}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m{}\n", c.index,
+                     c.radius * 1e3, c.skew_deg, c.rpm, c.altitude,
+                     c.variant == "base" ? std::string() : "; sensitivity case " + c.variant);
     s += fmt::format("  attitude hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad: {}\n", c.attitude.hm * 1e9,
                      c.attitude.pitch * 1e6, c.attitude.roll * 1e6, c.status);
     if (!c.ok) continue;
