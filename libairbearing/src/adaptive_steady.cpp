@@ -31,6 +31,26 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
   int solves = 0, cycles = 0;
   double seconds = 0;
   std::vector<double> jacobian;  // handed from each solve to the next
+  // One attitude solve on a grid, from the current attitude and Jacobian; the grid's moments and its solver are
+  // returned (the solver refers to the moments).
+  struct Step {
+    std::unique_ptr<GridGeometry> geometry;
+    std::unique_ptr<SteadySolver> solver;
+    SteadyReport report;
+  };
+  auto solve_on = [&](const core::Grid2D& g) {
+    Step st;
+    const auto t0 = Clock::now();
+    st.geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, g));
+    out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    st.solver = std::make_unique<SteadySolver>(*st.geometry, slider, motion, gas, flow, scheme);
+    if (configure) configure(*st.solver);
+    SteadyOptions so = steady;
+    so.initial_jacobian = jacobian;
+    st.report = st.solver->solve(attitude, load, so);
+    solves += st.report.reynolds_solves, cycles += st.report.cycles, seconds += st.report.seconds;
+    return st;
+  };
   // Nested start: the attitude (and its Jacobian) from ever coarser copies of the first grid, down to ~65 nodes a
   // side, so that the first real solve starts next to its answer. A failed coarse solve is simply skipped.
   if (options.passes > 0 && options.coarse_first_pass) {
@@ -40,36 +60,21 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
       chain.insert(chain.begin(), g);
     }
     for (const auto& g : chain) {
-      const auto t0 = Clock::now();
-      GridGeometry geometry = build_grid_geometry(surface, g);
-      out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      SteadySolver solver(geometry, slider, motion, gas, flow, scheme);
-      if (configure) configure(solver);
-      SteadyOptions so = steady;
-      so.initial_jacobian = jacobian;
-      const auto rep = solver.solve(attitude, load, so);
-      solves += rep.reynolds_solves, cycles += rep.cycles, seconds += rep.seconds;
-      if (rep.converged()) attitude = rep.attitude, jacobian = rep.jacobian;
+      const auto st = solve_on(g);
+      if (st.report.converged()) attitude = st.report.attitude, jacobian = st.report.jacobian;
     }
   }
   for (int pass = 0;; ++pass) {
-    const auto t0 = Clock::now();
-    auto geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid));
-    out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    auto solver = std::make_unique<SteadySolver>(*geometry, slider, motion, gas, flow, scheme);
-    if (configure) configure(*solver);
-    SteadyOptions so = steady;
-    so.initial_jacobian = jacobian;
-    auto rep = solver->solve(attitude, load, so);
+    auto st = solve_on(grid);
+    const auto& rep = st.report;
     jacobian = rep.jacobian;
-    solves += rep.reynolds_solves, cycles += rep.cycles, seconds += rep.seconds;
     out.passes.push_back(rep);
     out.report = rep;
     out.report.reynolds_solves = solves, out.report.cycles = cycles, out.report.seconds = seconds;
-    out.geometry = std::move(geometry);
-    out.solver = std::move(solver);
-    if (!rep.converged() || pass >= options.passes) break;
-    attitude = rep.attitude;  // the next grid starts from the attitude found
+    out.geometry = std::move(st.geometry);
+    out.solver = std::move(st.solver);
+    if (!out.report.converged() || pass >= options.passes) break;
+    attitude = out.report.attitude;  // the next grid starts from the attitude found
     const auto t1 = Clock::now();
     grid = adapt_grid(out.geometry->grid, out.solver->last_pressure(), initial.nx(), initial.ny(), slider, options.grid);
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();

@@ -280,20 +280,25 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
       c.poi_fh.clear();
       for (const auto& p : g.points_of_interest) c.poi_fh.push_back(surface->spacing(a, p.x, p.y));
     };
-    // Grids with their moments and contact models, kept alive while solvers refer to them.
-    std::deque<GridGeometry> geometries;
-    std::deque<ContactLoads> contacts;
+    // The initial grid's moments and contact model serve every run of this slider; adapted grids get their own,
+    // kept alive (per run) while solvers refer to them.
+    const GridGeometry base_geometry = build_grid_geometry(*surface, initial);
+    std::optional<ContactLoads> base_contact;
+    if (contact_params.active()) base_contact.emplace(*surface, initial, contact_params);
+    std::deque<GridGeometry> run_geometries;
+    std::deque<ContactLoads> run_contacts;
     auto geometry_for = [&](const core::Grid2D& grid) -> const GridGeometry& {
-      geometries.push_back(build_grid_geometry(*surface, grid));
-      return geometries.back();
+      run_geometries.push_back(build_grid_geometry(*surface, grid));
+      return run_geometries.back();
     };
     auto contact_for = [&](const core::Grid2D& grid, const DiskMotion& motion) -> ContactLoads* {
       if (!contact_params.active()) return nullptr;
-      contacts.emplace_back(*surface, grid, contact_params);
-      contacts.back().set_disk_motion(motion);
-      return &contacts.back();
+      ContactLoads* cl = &*base_contact;
+      if (grid.x.nodes() != initial.x.nodes() || grid.y.nodes() != initial.y.nodes())
+        cl = &run_contacts.emplace_back(*surface, grid, contact_params);
+      cl->set_disk_motion(motion);
+      return cl;
     };
-    const GridGeometry& base_geometry = geometry_for(initial);
     SuspensionLoad load;
     load.force = variant.f0 * units::kg_force;
     load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
@@ -305,6 +310,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     for (std::size_t a = 0; a < alts.size(); ++a)
       for (std::size_t q = 0; q < run.rpms.size(); ++q)
         for (std::size_t r = 0; r < run.radii.size(); ++r) {
+          run_geometries.clear(), run_contacts.clear();  // the previous run's adapted grids are done with
           FlyCaseResult c;
           c.index = ++index;
           c.variant = variant.label();

@@ -11,6 +11,8 @@
 #include "hdi/simulation/contact_loads.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
+#include "case_folder.hpp"
+
 using namespace hdi;
 using namespace hdi::simulation;
 using airbearing::Attitude;
@@ -18,7 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double gram = 9.80665e-3;
-std::string src(const std::string& rel) { return std::string(HDI_SOURCE_DIR) + "/" + rel; }
+using hdi::test::src;
+using hdi::test::tfc3_case;
 
 // A flat slider (no rails, no recess) on a grid that is not uniform in x.
 struct FlatSlider {
@@ -44,16 +47,6 @@ ContactLoadParams gw(double sigma) {
   return p;
 }
 
-fs::path tfc3_case(const std::string& name, int n) {
-  fs::path dir = fs::temp_directory_path() / ("hdisim_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy_file(src("examples/tfc3/rail.dat"), dir / "rail.dat");
-  auto run = read_run_file(src("examples/tfc3/run.dat"));
-  run.nx = run.ny = n;
-  write_run_file((dir / "run.dat").string(), run);
-  return dir;
-}
 }  // namespace
 
 TEST_CASE("the intermolecular force at a uniform spacing is the slider area times the libcontact pressure",

@@ -6,22 +6,14 @@
 #include "hdi/core/error.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
+#include "case_folder.hpp"
+
 using namespace hdi::simulation;
 namespace fs = std::filesystem;
 
 namespace {
-std::string src(const std::string& rel) { return std::string(HDI_SOURCE_DIR) + "/" + rel; }
-// A copy of the tfc3 case with a coarser grid (fast), in a fresh folder.
-fs::path tfc3_case(const std::string& name, int n = 97) {
-  fs::path dir = fs::temp_directory_path() / ("hdisim_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy_file(src("examples/tfc3/rail.dat"), dir / "rail.dat");
-  auto run = read_run_file(src("examples/tfc3/run.dat"));
-  run.nx = run.ny = n;
-  write_run_file((dir / "run.dat").string(), run);
-  return dir;
-}
+using hdi::test::src;
+fs::path tfc3_case(const std::string& name, int n = 97) { return hdi::test::tfc3_case(name, n); }
 }  // namespace
 
 TEST_CASE("fixed-attitude fly reproduces the reference fly heights at the points of interest", "[simulation][fly]") {

@@ -7,21 +7,16 @@
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
+#include "case_folder.hpp"
+
 using namespace hdi::simulation;
 namespace fs = std::filesystem;
 using Catch::Detail::Approx;
 
 namespace {
-fs::path runs_case(const std::string& name, const RunFile& tweak_from) {
-  fs::path dir = fs::temp_directory_path() / ("hdisim_runs_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat", dir / "rail.dat");
-  write_run_file((dir / "run.dat").string(), tweak_from);
-  return dir;
-}
+fs::path runs_case(const std::string& name, const RunFile& run) { return hdi::test::case_folder("runs_" + name, run); }
 RunFile coarse_tfc3() {
-  auto run = read_run_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/run.dat");
+  auto run = read_run_file(hdi::test::src("examples/tfc3/run.dat"));
   run.nx = run.ny = 65;
   run.istiff = 0;
   run.iadpt = 0;
