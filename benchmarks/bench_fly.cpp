@@ -1,5 +1,6 @@
 // Benchmark: the steady flying attitude of tfc3 (../shared/cases/tfc3 conditions) on uniform and adaptive grids.
-//   bench_fly [--passes K] [grid sizes...]   (default 129 193 257 385 513; K adaptive passes, default 1 and 2)
+//   bench_fly [--passes K] [--pivot UM] [grid sizes...]   (default 129 193 257 385 513; K adaptive passes, default
+//   0, 1 and 2; UM the air drag moment arm in um, default the slider thickness, 0 for a planar balance)
 // Prints per grid and kind: hm, pitch, roll, FH at the first point of interest, geometry and solve times,
 // attitude updates, Reynolds solves, V-cycles, peak memory. Reference (CML Quick4): grid-converged hm 7.00 nm,
 // pitch 123.6 urad, roll -6.1 urad; 193^2 adaptive 6.8718 nm / 117.281 / -2.175.
@@ -19,8 +20,10 @@ using namespace hdi::airbearing;
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
   std::vector<int> pass_counts;
+  double pivot_um = -1;  // load point height above the ABS (drag moment arm); negative: the slider thickness
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--passes" && i + 1 < argc) pass_counts.push_back(std::atoi(argv[++i]));
+    else if (std::string(argv[i]) == "--pivot" && i + 1 < argc) pivot_um = std::atof(argv[++i]);
     else sizes.push_back(std::strtoul(argv[i], nullptr, 10));
   }
   if (sizes.empty()) sizes = {129, 193, 257, 385, 513};
@@ -33,8 +36,12 @@ int main(int argc, char** argv) {
   load.force = 0.8 * 9.80665e-3;
   load.x = g.length / 2 + 63e-6, load.y = g.width / 2;
   load.pitch_torque = 0.32e-6;
+  load.pivot_height = pivot_um < 0 ? -1.0 : pivot_um * 1e-6;
   fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4; adaptive: run.dat's Max/Min 100 / 40,\n"
-             "decay 50, from the uniform grid of the same size (passes = adaptations after the first solve)\n");
+             "decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"
+             "air drag moment arm (pivot height) {}\n",
+             pivot_um < 0 ? fmt::format("{:.0f} um (the slider thickness)", g.thickness * 1e6)
+                          : fmt::format("{:g} um", pivot_um));
   fmt::print("{:>6} {:>8} {:>9} {:>10} {:>9} {:>9} | {:>7} {:>7} | {:>6} {:>7} | {:>8}\n", "grid", "kind", "hm nm",
              "pitch ur", "roll ur", "FH1 nm", "geom s", "solve s", "solves", "cycles", "peak MB");
   for (auto n : sizes)

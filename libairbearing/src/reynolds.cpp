@@ -411,6 +411,20 @@ PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<dou
   return f;
 }
 
+namespace {
+// Shear the slider exerts on the film at the faces (the reference's CShear / PShear sign): Couette
+// -Lambda / (6 H (1 + 2 Kn)), Kn the local Knudsen number at the face's mean pressure (0 for the continuum flow
+// model), and Poiseuille (H / 2) dP/ds.
+struct FaceShear {
+  double couette, poiseuille;
+};
+inline FaceShear face_shear(const ReynoldsProblem& p, double lambda, double h, double Pa, double Pb, double ds) {
+  const double Pm = std::max(0.5 * (Pa + Pb), 1e-12);
+  const double kn = p.flow.model() == FlowModel::Continuum ? 0.0 : 0.5 * 1.7724538509055160 / (p.D0 * Pm * h);
+  return {-lambda / (6 * h * (1 + 2 * kn)), 0.5 * h * (Pb - Pa) / ds};
+}
+}  // namespace
+
 FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P) {
   const auto& p = op.problem();
   const std::size_t nx = op.nx(), ny = op.ny();
@@ -418,26 +432,43 @@ FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P)
   FlowFields f;
   f.east_flow.resize((nx - 1) * ny), f.couette_x.resize((nx - 1) * ny), f.poiseuille_x.resize((nx - 1) * ny);
   f.north_flow.resize(nx * (ny - 1)), f.couette_y.resize(nx * (ny - 1)), f.poiseuille_y.resize(nx * (ny - 1));
-  auto kn = [&](double Pm, double h) { return 0.5 * 1.7724538509055160 / (p.D0 * std::max(Pm, 1e-12) * h); };
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i + 1 < nx; ++i) {
       const std::size_t k = i + (nx - 1) * j, a = i + nx * j, b = a + 1;
-      const double h = p.film.east_h[k], Pm = 0.5 * (P[a] + P[b]);
+      const auto s = face_shear(p, p.lambda_x[k], p.film.east_h[k], P[a], P[b], p.grid.x.spacing(i));
       f.east_flow[k] = op.east_flux(P, i, j).J;
-      f.couette_x[k] = -p.lambda_x[k] / (6 * h * (1 + 2 * kn(Pm, h)));
-      f.poiseuille_x[k] = 0.5 * h * (P[b] - P[a]) / p.grid.x.spacing(i);
-      f.shear_force_x += (f.couette_x[k] + f.poiseuille_x[k]) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
+      f.couette_x[k] = s.couette, f.poiseuille_x[k] = s.poiseuille;
+      f.shear_force_x += (s.couette + s.poiseuille) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
     }
   for (std::size_t j = 0; j + 1 < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t k = i + nx * j, a = k, b = k + nx;
-      const double h = p.film.north_h[k], Pm = 0.5 * (P[a] + P[b]);
+      const auto s = face_shear(p, p.lambda_y[k], p.film.north_h[k], P[a], P[b], p.grid.y.spacing(j));
       f.north_flow[k] = op.north_flux(P, i, j).J;
-      f.couette_y[k] = -p.lambda_y[k] / (6 * h * (1 + 2 * kn(Pm, h)));
-      f.poiseuille_y[k] = 0.5 * h * (P[b] - P[a]) / p.grid.y.spacing(j);
-      f.shear_force_y += (f.couette_y[k] + f.poiseuille_y[k]) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
+      f.couette_y[k] = s.couette, f.poiseuille_y[k] = s.poiseuille;
+      f.shear_force_y += (s.couette + s.poiseuille) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
     }
   return f;
+}
+
+SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P) {
+  const auto& p = op.problem();
+  const std::size_t nx = op.nx(), ny = op.ny();
+  const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();
+  SliderDrag d;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const std::size_t k = i + (nx - 1) * j, a = i + nx * j;
+      const auto s = face_shear(p, p.lambda_x[k], p.film.east_h[k], P[a], P[a + 1], p.grid.x.spacing(i));
+      d.x -= (s.couette + s.poiseuille) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
+    }
+  for (std::size_t j = 0; j + 1 < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t k = i + nx * j;
+      const auto s = face_shear(p, p.lambda_y[k], p.film.north_h[k], P[k], P[k + nx], p.grid.y.spacing(j));
+      d.y -= (s.couette + s.poiseuille) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
+    }
+  return d;
 }
 
 }  // namespace hdi::airbearing

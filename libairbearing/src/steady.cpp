@@ -73,6 +73,10 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
   out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
   out.xc = f.x_center * L, out.yc = f.y_center * L;
   out.p_max = f.p_max * gas_.pressure;
+  const auto drag = slider_drag(op, P);
+  const double z0 = load.pivot_height < 0 ? slider_.thickness : load.pivot_height;
+  out.drag_x = drag.x * gas_.pressure * h_ref_ * L, out.drag_y = drag.y * gas_.pressure * h_ref_ * L;
+  out.shear_moment_x = z0 * out.drag_x, out.shear_moment_y = z0 * out.drag_y;
   if (extra_) {
     const ExtraLoads e = extra_(att, load);
     const double k = extra_scale;
@@ -153,6 +157,10 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   SteadyReport rep;
   if (!(load.force > 0)) {
     rep.message = fmt::format("the suspension load must be > 0 N, got {:g}", load.force);
+    return rep;
+  }
+  if (!std::isfinite(load.pivot_height)) {
+    rep.message = fmt::format("the pivot height must be finite, got {:g}", load.pivot_height);
     return rep;
   }
   const double L = slider_.length;

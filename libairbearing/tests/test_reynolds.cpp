@@ -497,3 +497,44 @@ TEST_CASE("plane Couette shear and flow match the closed forms between parallel 
   // interior east faces carry Lambda P H = 12 per unit width (ds = 0.1 there)
   CHECK(f.east_flow[3 + 10 * 2] == Approx(12.0 * 0.1).epsilon(1e-9));
 }
+
+TEST_CASE("slider drag: Couette mu U / (h + 2 lambda) and Poiseuille -(h / 2) dp/dx between parallel plates",
+          "[airbearing][reynolds]") {
+  // Normalized (units pa hm L): Couette Lambda / (6 H (1 + 2 Kn)) per unit area, Kn = (sqrt(pi) / 2) / (D0 P H);
+  // Poiseuille -(H / 2) dP/dX. Bearing 1 x 0.5, H = 2, Lambda_x = 12, Lambda_y = 3, on a given pressure field.
+  ReynoldsProblem p;
+  p.grid = {hdi::core::make_uniform_grid(0, 1, 11), hdi::core::make_uniform_grid(0, 0.5, 6)};
+  Field2D h(11, 6, 2.0);
+  p.film = film_from_nodes(p.grid, h);
+  p.set_uniform_bearing_number(12.0, 3.0);
+  const double A = 0.5;
+  SECTION("continuum, uniform pressure: mu U A / h") {
+    p.flow = FlowFactor(FlowModel::Continuum);
+    ReynoldsOperator op(p);
+    const auto d = slider_drag(op, std::vector<double>(66, 1.0));
+    CHECK(d.x == Approx(12.0 / (6 * 2.0) * A).epsilon(1e-12));
+    CHECK(d.y == Approx(3.0 / (6 * 2.0) * A).epsilon(1e-12));
+  }
+  SECTION("first-order slip, Kn = 1 at P = 1: the drag falls by 1 + 2 Kn = 3") {
+    p.flow = FlowFactor(FlowModel::FirstOrderSlip);
+    p.D0 = 0.5 * std::sqrt(std::acos(-1.0)) / 2.0;  // Kn = 1 at P = 1, H = 2
+    ReynoldsOperator op(p);
+    const auto d = slider_drag(op, std::vector<double>(66, 1.0));
+    CHECK(d.x == Approx(12.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
+    CHECK(d.y == Approx(3.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
+  }
+  SECTION("continuum, linear pressure P = 1 + 0.5 X + 2 Y: the pressure gradient's share") {
+    p.flow = FlowFactor(FlowModel::Continuum);
+    ReynoldsOperator op(p);
+    std::vector<double> P(66);
+    for (std::size_t j = 0; j < 6; ++j)
+      for (std::size_t i = 0; i < 11; ++i) P[i + 11 * j] = 1 + 0.5 * p.grid.x[i] + 2 * p.grid.y[j];
+    const auto d = slider_drag(op, P);
+    CHECK(d.x == Approx((12.0 / 12.0 - 0.5 * 2.0 * 0.5) * A).epsilon(1e-12));
+    CHECK(d.y == Approx((3.0 / 12.0 - 0.5 * 2.0 * 2.0) * A).epsilon(1e-12));
+    // the same face values as flow_fields with the reference's opposite sign
+    const auto f = flow_fields(op, P);
+    CHECK(d.x == Approx(-f.shear_force_x).epsilon(1e-12));
+    CHECK(d.y == Approx(-f.shear_force_y).epsilon(1e-12));
+  }
+}

@@ -22,9 +22,11 @@ struct Fixture {
     surface = std::make_unique<SurfaceModel>(g);
     gg = build_grid_geometry(*surface, {hdi::core::make_uniform_grid(0, L, 65), hdi::core::make_uniform_grid(0, W, 49)});
   }
-  /// 1 g near the pads' natural centre of pressure, no torques.
+  /// 1 g near the pads' natural centre of pressure, no torques; a planar balance (the load point in the ABS plane,
+  /// no drag moment) unless a test raises it.
   SuspensionLoad load() const {
     SuspensionLoad l;
+    l.pivot_height = 0;
     l.force = 1.0 * 9.80665e-3;
     l.x = 0.62e-3, l.y = g.width / 2;
     return l;
@@ -209,4 +211,42 @@ TEST_CASE("a handed-over Jacobian saves solves and a wrong one is replaced", "[a
   INFO(recovered.message);
   REQUIRE(recovered.converged());
   CHECK(recovered.attitude.hm == Approx(plain.attitude.hm).epsilon(1e-4));
+}
+
+TEST_CASE("the air drag about a raised load point acts as a pitch-down torque of pivot height times drag",
+          "[airbearing][steady]") {
+  // Statics: the film's shear D along the disk motion acts in the ABS, z0 below the load point, so about that point it
+  // is a moment z0 D in the sense of the aft pressure's (nose down). The same attitude must then come from a planar
+  // balance (z0 = 0) with the static torque lowered by z0 D.
+  Fixture f;
+  auto solver = f.solver();
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-6;
+  auto planar = f.load();
+  auto raised = f.load();
+  raised.pivot_height = 0.3e-3;
+  auto rp = solver.solve({20e-9, 100e-6, 0.0}, planar, opt);
+  auto rr = solver.solve({20e-9, 100e-6, 0.0}, raised, opt);
+  REQUIRE(rp.converged());
+  REQUIRE(rr.converged());
+  const auto& b = rr.loads;
+  CHECK(b.drag_x > 0);                                          // the disk drags the slider toward the trailing edge
+  CHECK(std::abs(b.drag_y) < 1e-6 * b.drag_x);                  // zero skew, symmetric slider
+  CHECK(b.shear_moment_x == Approx(0.3e-3 * b.drag_x).epsilon(1e-12));
+  CHECK(b.moment_x + b.shear_moment_x == Approx(0.0).margin(2e-6 * planar.force * f.g.length));
+  CHECK(rr.attitude.pitch < rp.attitude.pitch);                 // nose down
+  auto equivalent = planar;
+  equivalent.pitch_torque = -0.3e-3 * b.drag_x;
+  auto re = solver.solve({20e-9, 100e-6, 0.0}, equivalent, opt);
+  REQUIRE(re.converged());
+  CHECK(re.attitude.hm == Approx(rr.attitude.hm).epsilon(1e-4));
+  CHECK(re.attitude.pitch == Approx(rr.attitude.pitch).epsilon(1e-4));
+  // the drag lies between the Couette drags of the whole slider at its largest and at its smallest spacing
+  // (rarefied: mu U / (h + 2 lambda), the mean free path lambda0 pa / p between its values at half the ambient and at
+  // the peak pressure); the Poiseuille part is small beside it
+  const GasParams gas{};
+  const double muU = gas.viscosity * 10.0, A = f.g.length * f.g.width;
+  const double hmin = solver.min_spacing(rr.attitude), hmax = hmin + 2e-6 + rr.attitude.pitch * f.g.length;
+  CHECK(b.drag_x > muU * A / (hmax + 4 * gas.mean_free_path));
+  CHECK(b.drag_x < muU * A / (hmin + 2 * gas.mean_free_path * gas.pressure / b.p_max));
 }

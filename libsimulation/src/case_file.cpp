@@ -775,6 +775,11 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
     s.number("load_error", f.emax);
     s.quantity("pitch_stiffness", "N*m/rad", f.skp);
     s.quantity("roll_stiffness", "N*m/rad", f.skr);
+    if (const toml::node* n = s.get("pivot_height")) {
+      f.pivot_height = s.quantity_of(*n, "pivot_height", "m");
+      if (f.pivot_height < 0)
+        throw s.error(*n, "pivot_height", "expected a length >= 0 (the load point's height above the ABS)");
+    }
     s.finish();
   }
   {
@@ -952,6 +957,8 @@ std::string format_case_toml(const CaseFile& c) {
   w.line("load_error", Writer::number(f.emax, "emax"), "emax");
   w.line("pitch_stiffness", Q(f.skp, "N*m/rad", "uN*m/rad", "skp"), "skp");
   w.line("roll_stiffness", Q(f.skr, "N*m/rad", "uN*m/rad", "skr"), "skr");
+  if (f.pivot_height >= 0)
+    w.line("pivot_height", Q(f.pivot_height, "m", "um", "pivot_height"), "hdisim: drag moment arm (default: thickness)");
   w.table("grid");
   w.line("symmetric_in_width", Writer::flag(f.isymm), "isymm");
   for (int dir = 0; dir < 2; ++dir) {

@@ -173,7 +173,8 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   csv.print("run,radius_m,skew_deg,rpm,altitude_m,hm_m,pitch_rad,roll_rad,force_N,force_pos_N,force_neg_N,xc_m,yc_m,"
             "pitch_torque_Nm,roll_torque_Nm,min_fh_m,min_x_m,min_y_m,p_max_Pa,iterations,residual,seconds,status,"
             "contact_force_N,contact_pitch_torque_Nm,contact_roll_torque_Nm,imf_force_N,imf_pitch_torque_Nm,"
-            "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N,case\n");
+            "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N,drag_x_N,drag_y_N,"
+            "shear_pitch_torque_Nm,shear_roll_torque_Nm,case\n");
   csv.flush();
   std::string last_variant = "base";
   auto emit = [&](const FlyCaseResult& c) {
@@ -193,12 +194,13 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     dat.flush();
     csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
               "{:.9g},{:.9g},{:.9g},{:.9g},{},{:.3g},{:.4g},\"{}\",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-              "{:.9g},{:.9g},{:.9g},\"{}\"\n",
+              "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},\"{}\"\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
               c.p_max, c.iterations, c.residual, c.seconds, c.status, c.contact_force, c.contact_pitch_torque,
               c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque, c.friction_force,
-              c.real_contact_area, c.contact_p_max, c.total_force(), c.variant);
+              c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y, c.shear_pitch_torque,
+              c.shear_roll_torque, c.variant);
     csv.flush();
   };
   // pressNN.svg (a picture of (p - pa)/pa) for every converged run; pressNN.dat (P = p/pa at the nodes) when
@@ -306,6 +308,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     load.use_stiffness = run.usestiff != 0;
     load.pitch_stiffness = run.skp, load.roll_stiffness = run.skr;
     load.pitch_static = run.psa, load.roll_static = run.rsa;
+    load.pivot_height = run.pivot_height >= 0 ? run.pivot_height : g.thickness;
     std::vector<double> P;  // warm start across the runs of a fixed grid
     for (std::size_t a = 0; a < alts.size(); ++a)
       for (std::size_t q = 0; q < run.rpms.size(); ++q)
@@ -371,6 +374,8 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
             const auto& b = sr.loads;
             c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
             c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
+            c.drag_x = b.drag_x, c.drag_y = b.drag_y;
+            c.shear_pitch_torque = b.shear_moment_x, c.shear_roll_torque = b.shear_moment_y;
             contact_results(c, g, contact, solved);
             film_warning(c, b.film_clamped);
             std::vector<double> Ps = solver->last_pressure();
@@ -437,6 +442,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           c.pitch_torque = f.moment_about(load.x / g.length, load.y / g.length, 0) * s * g.length;
           c.roll_torque = f.moment_about(load.x / g.length, load.y / g.length, 1) * s * g.length;
           c.p_max = f.p_max * gas.pressure;
+          const auto drag = slider_drag(op, Pf);
+          c.drag_x = drag.x * gas.pressure * href * g.length, c.drag_y = drag.y * gas.pressure * href * g.length;
+          c.shear_pitch_torque = load.pivot_height * c.drag_x, c.shear_roll_torque = load.pivot_height * c.drag_y;
           contact_results(c, g, contact_for(geo->grid, motion), att);
           film_warning(c, clamped);
           if (!adaptive) P = Pf;
@@ -502,11 +510,14 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
               "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
               "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
+              "\"drag_x_N\": {:.9g}, \"drag_y_N\": {:.9g}, \"shear_pitch_torque_Nm\": {:.9g}, "
+              "\"shear_roll_torque_Nm\": {:.9g}, "
               "\"case\": \"{}\", \"ok\": {}, \"status\": \"{}\"}}{}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.contact_force,
               c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
-              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.variant, c.ok ? "true" : "false",
+              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y,
+              c.shear_pitch_torque, c.shear_roll_torque, c.variant, c.ok ? "true" : "false",
               c.status, k + 1 < res.cases.size() ? "," : "");
     }
     f.print("  ]\n}}\n");
@@ -530,6 +541,10 @@ std::string FlyJobResult::report() const {
                      c.xc * 1e3, c.yc * 1e3);
     s += fmt::format("  torques about the load point: pitch {:.5f} uN m, roll {:.5f} uN m; peak pressure {:.3f} atm\n",
                      c.pitch_torque / units::uNm, c.roll_torque / units::uNm, c.p_max / 101325.0);
+    s += fmt::format("  air drag ({:.4f}, {:.4f}) mN; its torques about the load point: pitch {:.5f} uN m, roll {:.5f} "
+                     "uN m\n",
+                     c.drag_x * 1e3, c.drag_y * 1e3, c.shear_pitch_torque / units::uNm,
+                     c.shear_roll_torque / units::uNm);
     if (c.has_contact)
       s += fmt::format("  asperity contact force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m), friction {:.5f} g, "
                        "real area {:.4f} um2, peak contact pressure {:.4g} atm\n",

@@ -442,3 +442,15 @@ TEST_CASE("Latin-1 text of a run.dat becomes UTF-8 in the TOML", "[simulation][c
   CHECK(c.run.comments == "load 0.8 g \xC2\xB1 5 %\nline \"two\" with ''' quotes");
   CHECK(c.run.header2 == "x\xC2\xB5y");
 }
+
+TEST_CASE("the pivot height (hdisim extension) reads with units, round-trips, and must not be negative",
+          "[simulation][case]") {
+  CHECK(parse_case_toml("case.toml", kMinimal).run.pivot_height < 0);  // absent: the slider thickness
+  const auto run = parse_case_toml("case.toml", with_entry("load", "pivot_height = \"0.23 mm\"")).run;
+  CHECK(run.pivot_height == 0.23e-3);
+  CHECK(parse_case_toml("again.toml", format_case_toml(run)).run.pivot_height == Approx(0.23e-3).epsilon(1e-12));
+  const auto e = error_of(with_entry("load", "pivot_height = \"-1 um\""));
+  CHECK(e.line() == kMinimalLines + 3);
+  CHECK(e.field() == "load.pivot_height");
+  CHECK(contains(e.problem(), ">= 0"));
+}

@@ -204,7 +204,7 @@ TEST_CASE("a tfc3 fly-height run with GW contact and intermolecular forces balan
   CHECK(c.contact_force > 0);
   CHECK(c.imf_force < 0);
   CHECK(c.total_force() == Approx(3.0 * gram).epsilon(1.5e-4));  // emax 1e-4
-  CHECK(c.pitch_torque + c.contact_pitch_torque + c.imf_pitch_torque ==
+  CHECK(c.pitch_torque + c.shear_pitch_torque + c.contact_pitch_torque + c.imf_pitch_torque ==
         Approx(0.32e-6).margin(1.5e-4 * 3.0 * gram * 0.85e-3));
   // cprss01.dat holds kgf/m^2 per node: integrated over the control volumes it gives the contact force
   REQUIRE(fs::exists(dir / "cprss01.dat"));

@@ -156,7 +156,8 @@ struct PressureForces {
 PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P);
 
 /// Mass flow and shear of a solution, normalized. Shear on the slider surface in units of pa hm / L:
-/// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every flow model) and Poiseuille
+/// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every rarefied flow model: it joins the continuum
+/// mu U / h and the free-molecular limit p U / sqrt(2 pi R T); Kn = 0 for the continuum model) and Poiseuille
 /// (H / 2) dP/dX, at the face centres between nodes (the reference's CShear / PShear placement).
 struct FlowFields {
   std::vector<double> east_flow, north_flow;            ///< P H mass flow through each face (flux J)
@@ -165,5 +166,14 @@ struct FlowFields {
   double shear_force_x = 0, shear_force_y = 0;          ///< integrals of the total shear over the bearing
 };
 FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P);
+
+/// Air drag on the slider, normalized (units pa hm L): the integral over the bearing of the shear the film exerts
+/// on the slider surface, Lambda / (6 H (1 + 2 Kn)) - (H / 2) grad P per component, positive along +X / +Y (the
+/// disk drags the slider along with it). The same face values as FlowFields with the opposite sign (FlowFields
+/// keeps the reference's CShear / PShear sign), without building the fields.
+struct SliderDrag {
+  double x = 0, y = 0;
+};
+SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P);
 
 }  // namespace hdi::airbearing

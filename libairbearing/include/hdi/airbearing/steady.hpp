@@ -8,6 +8,11 @@
 /// T_r > 0 raises the inner edge (roll up, CML Air static sign), so equilibrium is W = F, Mx = T_p, My = T_r.
 /// With suspension stiffness instead of static torques: T_p = k_p (psa - pitch), T_r = k_r (rsa - roll).
 ///
+/// The air drag (shear of the film on the slider, D along the disk motion) acts in the ABS plane, a height z0 below
+/// the load point (SuspensionLoad::pivot_height, the slider thickness by default); about the load point it adds
+/// z0 D_x to Mx and z0 D_y to My (the pitch-down and roll-down senses of the pressure moments), so the balance is
+/// Mx + z0 D_x = T_p, My + z0 D_y = T_r. On tfc3 this moment is 0.26 uN m, comparable to the static pitch torque.
+///
 /// Loads other than the air bearing's (asperity contact, intermolecular and electrostatic forces) come from an
 /// optional ExtraLoadModel the caller sets (libsimulation builds it with libcontact; this library does not depend
 /// on it). With a model set the equilibrium is W + W_c + W_imf = F and likewise for the moments.
@@ -30,6 +35,10 @@ struct SuspensionLoad {
   bool use_stiffness = false; ///< torques from stiffness and static attitudes instead of the static torques
   double pitch_stiffness = 0.0, roll_stiffness = 0.0;  ///< [N m / rad]
   double pitch_static = 0.0, roll_static = 0.0;        ///< PSA, RSA [rad]
+  /// Height of the load point above the air bearing surface [m], the arm of the air drag's moments about it: the
+  /// suspension holds the slider at its back, so the drag along the disk motion at the ABS turns the slider's
+  /// nose down (and rolls it). Negative (the default): the slider thickness. 0: a planar balance without them.
+  double pivot_height = -1.0;
 };
 
 /// Controls of the attitude iteration.
@@ -75,12 +84,14 @@ struct BearingLoads {
   double moment_x = 0, moment_y = 0;               ///< air bearing moments about the load point [N m] (file comment)
   double xc = 0, yc = 0;                           ///< centre of the air bearing force [m]
   double p_max = 0;                                ///< [Pa]
+  double drag_x = 0, drag_y = 0;                   ///< air drag on the slider [N], along +x / +y
+  double shear_moment_x = 0, shear_moment_y = 0;   ///< its moments about the load point, z0 D_x, z0 D_y [N m]
   double contact_force = 0, contact_moment_x = 0, contact_moment_y = 0;  ///< asperity contact (ExtraLoads)
   double imf_force = 0, imf_moment_x = 0, imf_moment_y = 0;              ///< intermolecular + electrostatic
   std::size_t film_clamped = 0;  ///< film values raised to the floor for the Reynolds solve (ExtraLoadSettings)
   double total_force() const { return force + contact_force + imf_force; }                ///< [N]
-  double total_moment_x() const { return moment_x + contact_moment_x + imf_moment_x; }    ///< [N m]
-  double total_moment_y() const { return moment_y + contact_moment_y + imf_moment_y; }    ///< [N m]
+  double total_moment_x() const { return moment_x + shear_moment_x + contact_moment_x + imf_moment_x; }  ///< [N m]
+  double total_moment_y() const { return moment_y + shear_moment_y + contact_moment_y + imf_moment_y; }  ///< [N m]
   SolveReport reynolds;
 };
 

@@ -41,6 +41,11 @@ struct FlyCaseResult {
   double xc = 0, yc = 0;         ///< centre of the total force [m]
   double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
   double p_max = 0;              ///< peak pressure [Pa]
+  /// Air drag on the slider [N] (shear of the film, along +x / +y) and its torques about the load point through
+  /// the pivot height (SuspensionLoad::pivot_height), in the senses of pitch_torque / roll_torque; a fly-height
+  /// run balances pitch_torque + shear_pitch_torque (+ contact, intermolecular) against the static torque.
+  double drag_x = 0, drag_y = 0;
+  double shear_pitch_torque = 0, shear_roll_torque = 0;  ///< [N m]
   /// Asperity contact (run.dat icmodel > 0) and intermolecular + electrostatic force (use_imf = 1), with the
   /// signs of the air bearing's: force positive away from the disk, torques about the load point as above.
   bool has_contact = false, has_imf = false;  ///< which of them are switched on

@@ -37,6 +37,9 @@ struct RunFile {
   int usestiff = 0;
   double xfs = 0, yfs = 0;          ///< pitch and roll torques [uN m]
   double emax = 1e-3, skp = 0, skr = 0;  ///< load error, pitch and roll stiffness [N m / rad]
+  /// Height of the load point above the ABS [m], the arm of the air drag's pitch and roll moments; negative: the
+  /// slider thickness of rail.dat. An hdisim extension (TOML [load] pivot_height); run.dat cannot hold it.
+  double pivot_height = -1;
   // Grid control
   int nx = 0, ny = 0, nsx = 1, nsy = 1, isymm = 0;
   std::vector<double> xnt, ynt;  ///< control points i = 2..ns [m]
