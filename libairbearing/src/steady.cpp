@@ -194,13 +194,16 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     have_J = J.allFinite() && std::abs(J.determinant()) > 0;
   }
   bool borrowed = have_J;  // a handed-over Jacobian gets one full step to prove itself, then finite differences
+  bool fresh = false;      // J is a finite-difference Jacobian at q (no Broyden update since)
   const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
   int refreshes = 0;
   for (int it = 0;; ++it) {
     rep.imbalance = r.cwiseAbs().maxCoeff();
     rep.history.push_back(rep.imbalance);
     rep.iterations = it;
-    if (rep.imbalance <= opt.load_tolerance) {
+    // With loose Reynolds solves, go on to half the tolerance before the tight confirmation, so that the solve error
+    // cannot push a just-converged imbalance back over it (one more update at the tight tolerance).
+    if (rep.imbalance <= (reynolds.tolerance > tight ? 0.5 : 1.0) * opt.load_tolerance) {
       if (reynolds.tolerance > tight) {  // confirm with a tight solve
         reynolds.tolerance = tight;
         if (!eval(q, P, base)) {
@@ -239,7 +242,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
         }
         J.col(k) = (imbalance(bk, load, to_att(qk), L) - r) / (qk[k] - q[k]);
       }
-      have_J = true;
+      have_J = fresh = true;
     }
     Eigen::Vector3d dq = J.fullPivLu().solve(-r);
     // Damping: at most half the spacing per update and 100 urad in the angles; backtrack until the imbalance falls.
@@ -248,8 +251,10 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     limit = std::min(limit, 100.0 / std::max(std::max(std::abs(dq[1]), std::abs(dq[2])), 1e-300));
     double lambda = limit;
     bool accepted = false;
+    // A Broyden-updated Jacobian that needs more than two halvings is refreshed rather than followed further.
     for (int ls = 0; ls < 12; ++ls, lambda *= 0.5) {
       if (borrowed && ls > 0) break;
+      if (!fresh && ls > 2) break;
       Eigen::Vector3d qn = q + lambda * dq;
       std::vector<double> Pn = P;
       BearingLoads bn;
@@ -260,7 +265,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
         const Eigen::Vector3d s = qn - q, y = rn - r;
         J += (y - J * s) * s.transpose() / s.squaredNorm();
         q = qn, r = rn, P.swap(Pn), base = bn;
-        accepted = true;
+        accepted = true, fresh = false;
         break;
       }
     }
@@ -269,8 +274,12 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       continue;
     }
     borrowed = false;
-    if (!accepted) {  // a fresh finite-difference Jacobian, at most three times, before giving up
+    if (!accepted && !fresh) {  // an updated Jacobian did not serve: finite differences, no refresh counted
       have_J = false;
+      continue;
+    }
+    if (!accepted) {  // a fresh finite-difference Jacobian, at most three times, before giving up
+      have_J = fresh = false;
       if (++refreshes > 3) {
         rep.status = SteadyReport::Status::Failed;
         rep.message = "the attitude iteration cannot reduce the load imbalance (a load the bearing cannot carry?)";
