@@ -60,6 +60,11 @@ Action add_convert_command(CLI::App& app) {
     } else {
       simulation::write_run_file(opt->output, c.run);
       fmt::print("wrote {} (run.dat)\n", opt->output);
+      if (c.run.pivot_height >= 0)
+        fmt::print(stderr,
+                   "hdi: warning: {}: [load] pivot_height = {:g} um is an hdisim setting a run.dat cannot hold; "
+                   "flown from the run.dat, the load point is at the slider thickness\n",
+                   opt->input, c.run.pivot_height * 1e6);
       // A run.dat cannot name its rail file: the CML tools read rail.dat beside it.
       const fs::path beside = fs::absolute(fs::path(opt->output)).parent_path() / "rail.dat";
       if (fs::absolute(c.rail_path).lexically_normal() != beside.lexically_normal())

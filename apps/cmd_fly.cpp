@@ -35,8 +35,10 @@ Action add_fly_command(CLI::App& app) {
   cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
-  cmd->add_option("--tolerance", opt->solver.tolerance, "relative residual of the Reynolds solve")->capture_default_str();
-  return [opt, att, direct]() {
+  auto* tol = cmd->add_option("--tolerance", opt->solver.tolerance,
+                               "relative residual of the Reynolds solve (default: run.dat's akmax)");
+  return [opt, att, direct, tol]() {
+    if (tol->count() > 0) opt->tolerance_from_run = false;
     if (att->size() == 3) {
       opt->override_attitude = true;
       opt->attitude = {(*att)[0] * 1e-9, (*att)[1] * 1e-6, (*att)[2] * 1e-6};

@@ -75,6 +75,21 @@ ConvectionScheme scheme_for(int ischeme) {
   }
 }
 
+// The Reynolds solver controls of a run: the job's, with run.dat's akmax as the relative residual to reach when the
+// job takes it from the file and it is usable (warned once otherwise).
+SolverOptions solver_for(const RunFile& run, const FlyJobOptions& opt, std::vector<std::string>* warnings) {
+  SolverOptions s = opt.solver;
+  if (!opt.tolerance_from_run) return s;
+  if (run.akmax > 0 && run.akmax <= 1e-3) {
+    s.tolerance = run.akmax;
+  } else if (warnings) {
+    warnings->push_back(fmt::format("run.dat akmax = {:g} is not a usable Reynolds residual (expected a value in (0, "
+                                    "1e-3]); the solver uses {:g}",
+                                    run.akmax, s.tolerance));
+  }
+  return s;
+}
+
 // The Adaptive Grid and Mesh Refinement blocks of run.dat.
 AdaptiveGridOptions adaptive_options_for(const RunFile& run) {
   AdaptiveGridOptions o;
@@ -330,10 +345,11 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           const DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
           const FlowFactor flow = flow_for(run);
           const ConvectionScheme scheme = scheme_for(run.ischeme);
+          const SolverOptions solver_opts = solver_for(run, opt, c.index == 1 ? &res.warnings : nullptr);
           if (fly_height) {
             SteadyOptions so;
             so.load_tolerance = run.emax > 0 ? run.emax : 1e-4;
-            so.reynolds = opt.solver;
+            so.reynolds = solver_opts;
             std::unique_ptr<SteadySolver> own;
             const SteadySolver* solver = nullptr;
             const ContactLoads* contact = nullptr;
@@ -418,7 +434,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
             clamped = allows_contact ? clamp_film(problem.film, ExtraLoadSettings{}.film_floor / href) : 0;
             problem.flow = flow;
             problem.scheme = scheme;
-            rep = solve_reynolds(problem, Pf, opt.solver);
+            rep = solve_reynolds(problem, Pf, solver_opts);
             c.iterations += rep.iterations, c.seconds += rep.seconds;
             c.residual = rep.residual;
             if (!rep.converged()) {

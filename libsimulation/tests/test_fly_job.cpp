@@ -103,3 +103,33 @@ TEST_CASE("a fly-height run balances the load and the pitch torque of run.dat", 
   CHECK(c.has_stiffness);
   for (int i = 0; i < 3; ++i) CHECK(c.stiffness[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] > 0);
 }
+
+TEST_CASE("run.dat's akmax is the Reynolds residual to reach; an unusable one is warned about; --tolerance wins",
+          "[simulation][fly]") {
+  auto run = read_run_file(hdi::test::src("examples/tfc3/run.dat"));
+  run.nx = run.ny = 65;
+  run.isolv = 0, run.iadpt = 0;
+  run.hm = 6.8718e-9, run.pitch = 117.281e-6, run.roll = -2.175e-6;
+  auto solve = [&](double akmax, bool from_run) {
+    run.akmax = akmax;
+    FlyJobOptions opt;
+    opt.folder = hdi::test::case_folder("akmax", run).string();
+    opt.tolerance_from_run = from_run;
+    return run_fly_job(opt);
+  };
+  const auto loose = solve(1e-4, true), tight = solve(1e-10, true), odd = solve(0.5, true), cli = solve(1e-4, false);
+  REQUIRE(loose.cases.at(0).ok);
+  REQUIRE(tight.cases.at(0).ok);
+  CHECK(loose.cases[0].residual <= 1e-4);
+  CHECK(loose.cases[0].residual > 1e-10);
+  CHECK(tight.cases[0].residual <= 1e-10);
+  CHECK(loose.cases[0].iterations < tight.cases[0].iterations);
+  // 0.5 is not a residual: the default 1e-8 is used, and said
+  REQUIRE(odd.cases.at(0).ok);
+  CHECK(odd.cases[0].residual <= 1e-8);
+  bool warned = false;
+  for (const auto& w : odd.warnings) warned = warned || w.find("akmax = 0.5") != std::string::npos;
+  CHECK(warned);
+  // the job's own tolerance (hdi fly --tolerance) instead of the file's
+  CHECK(cli.cases.at(0).residual <= 1e-8);
+}

@@ -23,6 +23,10 @@ struct FlyJobOptions {
   bool override_attitude = false;  ///< use `attitude` instead of run.dat's initial attitude
   airbearing::Attitude attitude;   ///< [m, rad, rad], CML Air static convention
   airbearing::SolverOptions solver;
+  /// true: the Reynolds tolerance is run.dat's akmax ("normalized residual for Reynolds equation", CML Air manual
+  /// 3.1.3.1.5) when it lies in (0, 1e-3], else solver.tolerance with a warning; false: solver.tolerance always
+  /// (`hdi fly --tolerance`).
+  bool tolerance_from_run = true;
   int adapt_passes = 1;            ///< with run.dat iadpt = 1: grid adaptations per run after the first solve
 };
 
