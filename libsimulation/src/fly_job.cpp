@@ -147,7 +147,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     auto problems = adapt_options.validate(rail.geometry.length, rail.geometry.width);
     if (!problems.empty()) throw InputError(run_path, 0, "Adaptive Grid", problems.front());
   }
-  const ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
+  ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
+  // Asperity friction acts in the ABS like the air drag: the same arm, the load point's height above it.
+  contact_params.friction_arm = run.pivot_height >= 0 ? run.pivot_height : rail.geometry.thickness;
   if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
   core::Grid2D initial;
   const auto& g0 = rail.geometry;

@@ -8,6 +8,7 @@
 #include "hdi/contact/surface_forces.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
@@ -246,4 +247,35 @@ TEST_CASE("a fixed attitude into the disk is solved with GW contact and a clampe
   bool warned = false;
   for (const auto& w : res.warnings) warned = warned || w.find("0.1 nm floor") != std::string::npos;
   CHECK(warned);
+}
+
+TEST_CASE("asperity friction and air drag turn about the load point through the pivot height", "[simulation][contact][fly]") {
+  // The same contact attitude with the load point on the slider's back (default: the thickness, 0.23 mm) and in the
+  // ABS plane (TOML pivot_height 0): the pitch torques differ by 0.23 mm times the drag and the friction along x.
+  auto dir = tfc3_case("pivot", 33);
+  auto run = read_run_file((dir / "run.dat").string());
+  run.icmodel = 1, run.stdasp = 1e-9, run.dnsasp = 1e12, run.rdsasp = 1e-6, run.eyoung = 1e11, run.yldstr = 1e10;
+  run.isolv = 0;
+  run.hm = -0.5e-9, run.pitch = 100e-6, run.roll = 0;
+  write_run_file((dir / "run.dat").string(), run);
+  run.pivot_height = 0;
+  write_case_toml((dir / "planar.toml").string(), CaseFile{run, "rail.dat", (dir / "rail.dat").string()});
+  auto fly = [&](const fs::path& where, const std::string& out) {
+    FlyJobOptions opt;
+    opt.folder = where.string();
+    opt.output_dir = (dir / out).string();
+    return run_fly_job(opt);
+  };
+  const auto back = fly(dir, "back"), planar = fly(dir / "planar.toml", "planar");
+  REQUIRE(back.cases.at(0).ok);
+  REQUIRE(planar.cases.at(0).ok);
+  const auto &b = back.cases[0], &p = planar.cases[0];
+  CHECK(b.force == Approx(p.force).epsilon(1e-9));  // the pressure does not depend on the pivot
+  CHECK(p.shear_pitch_torque == 0.0);
+  CHECK(b.shear_pitch_torque == Approx(0.23e-3 * b.drag_x).epsilon(1e-9));
+  REQUIRE(b.friction_force > 0);
+  // friction along the local disk velocity, skewed by 5.5 deg and a little across the slider: cos between 0.98 and 1
+  const double friction_x = (b.contact_pitch_torque - p.contact_pitch_torque) / 0.23e-3;
+  CHECK(friction_x / b.friction_force > 0.98);
+  CHECK(friction_x / b.friction_force < 1.0 + 1e-9);
 }

@@ -39,7 +39,8 @@ struct ContactLoadParams {
   int samples = 3;
   /// Height of the load point above the contact plane [m], >= 0: the moment arm of the asperity friction
   /// (mu times the contact force along the local disk velocity), added to the pitch and roll moments as
-  /// libcontact defines it. 0 (default): friction is reported but does not enter the moment balance.
+  /// libcontact defines it. 0 (default): friction is reported but does not enter the moment balance. The fly job
+  /// sets it to the pivot height (the slider thickness unless the TOML case says otherwise), the air drag's arm.
   double friction_arm = 0.0;
   /// true when anything is switched on.
   bool active() const { return asperity || surface_forces; }
