@@ -137,10 +137,6 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   auto rail = read_rail_file(rail_path, {});
   for (auto& w : rail.warnings) res.warnings.push_back(w);
   const bool fly_height = opt.fly_height || (run.isolv == 1 && !opt.force_fixed_attitude);
-  if (run.isolv == 2 && !opt.force_fixed_attitude && !opt.fly_height)
-    throw InputError(run_path, 0, "isolv",
-                     "isolv = 2 (geometry only): use `hdi geometry` for the geometry; set isolv to 0 (fixed attitude) "
-                     "or 1 (fly height) to solve");
   const bool adaptive = run.iadpt != 0 && opt.adapt_passes > 0;
   const AdaptiveGridOptions adapt_options = adaptive_options_for(run);
   if (adaptive) {
@@ -170,6 +166,31 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   const Attitude att = opt.override_attitude ? opt.attitude : Attitude{run.hm, run.pitch, run.roll};
   std::error_code ec;
   fs::create_directories(out, ec);
+  if (ec) throw InputError(out.string(), 0, "", fmt::format("cannot create the output folder: {}", ec.message()));
+  if (run.isolv == 2 && !opt.force_fixed_attitude && !opt.fly_height) {
+    // Geometry only (CML Air manual 4.2: x.dat, y.dat and geom.dat over the grid), plus the picture of the rails
+    // and, in result.dat, the spacing at the points of interest and the smallest one at the initial attitude.
+    const SurfaceModel surface(g0);
+    core::write_grid_file((out / "x.dat").string(), initial.x, g0.length);
+    core::write_grid_file((out / "y.dat").string(), initial.y, g0.length);
+    core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, initial));
+    {
+      auto svg = fmt::output_file((out / "rails.svg").string());
+      svg.print("{}", rails_svg(surface));
+    }
+    const auto m = surface.min_spacing(att);
+    auto dat = fmt::output_file((out / "result.dat").string());
+    dat.print("hdisim 0.1.0 geometry only (isolv = 2); grid {} x {}; attitude hm {:.5E} m, pitch {:.5E} rad, roll "
+              "{:.5E} rad\n",
+              initial.nx(), initial.ny(), att.hm, att.pitch, att.roll);
+    dat.print("fly heights at the points of interest (nm):\n");
+    for (const auto& p : g0.points_of_interest) dat.print(" {:>10.4f}", surface.spacing(att, p.x, p.y) * 1e9);
+    dat.print("\nminimum spacing {:.4f} nm at ({:.4f}, {:.4f}) mm (exact geometry)\n", m.h * 1e9, m.x * 1e3, m.y * 1e3);
+    dat.close();
+    for (const char* f : {"x.dat", "y.dat", "geom.dat", "rails.svg", "result.dat"})
+      res.written.push_back((out / f).string());
+    return res;
+  }
 
   // result.dat and result.csv are written row by row and flushed, so an interrupted job keeps its finished runs.
   auto dat = fmt::output_file((out / "result.dat").string());

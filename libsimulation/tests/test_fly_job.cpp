@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "hdi/core/error.hpp"
+#include "hdi/core/grid_io.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
 #include "case_folder.hpp"
@@ -54,7 +55,7 @@ TEST_CASE("a run whose attitude puts the slider into the disk is a failed row an
   CHECK(s.str().find("failed") != std::string::npos);
 }
 
-TEST_CASE("missing files and a geometry-only request end with a clear error", "[simulation][fly][errors]") {
+TEST_CASE("a missing case ends with a clear error", "[simulation][fly][errors]") {
   FlyJobOptions opt;
   opt.folder = (fs::temp_directory_path() / "hdisim_no_such_case").string();
   try {
@@ -63,17 +64,34 @@ TEST_CASE("missing files and a geometry-only request end with a clear error", "[
   } catch (const hdi::InputError& e) {
     CHECK(std::string(e.what()).find("run.dat") != std::string::npos);
   }
+}
+
+TEST_CASE("isolv = 2 (geometry only) writes the grid, geom.dat and the spacings, and solves nothing",
+          "[simulation][fly]") {
   auto dir = tfc3_case("isolv", 33);
   auto run = read_run_file((dir / "run.dat").string());
-  run.isolv = 2;  // geometry only: the fly job points to hdi geometry
+  run.isolv = 2;
+  run.hm = 6.8718e-9, run.pitch = 117.281e-6, run.roll = -2.175e-6;  // the reference's 193^2 attitude
   write_run_file((dir / "run.dat").string(), run);
-  FlyJobOptions o2;
-  o2.folder = dir.string();
-  try {
-    run_fly_job(o2);
-    FAIL("expected an InputError");
-  } catch (const hdi::InputError& e) {
-    CHECK(e.field() == "isolv");
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  const auto res = run_fly_job(opt);
+  CHECK(res.cases.empty());
+  for (const char* f : {"x.dat", "y.dat", "geom.dat", "rails.svg", "result.dat"}) CHECK(fs::exists(dir / f));
+  CHECK_FALSE(fs::exists(dir / "press01.svg"));
+  const auto gx = hdi::core::read_grid_file((dir / "x.dat").string(), 0.85e-3);
+  CHECK(gx.size() == 33);
+  std::ifstream in(dir / "result.dat");
+  std::stringstream s;
+  s << in.rdbuf();
+  CHECK(s.str().find("geometry only") != std::string::npos);
+  // the reference's fly heights at the points of interest at that attitude (tfc3 README): 2.839 3.347 3.872 33.993
+  const std::string text = s.str();
+  std::istringstream poi(text.substr(text.find("(nm):") + 5));
+  for (double ref : {2.839, 3.347, 3.872, 33.993}) {
+    double v = 0;
+    REQUIRE(poi >> v);
+    CHECK(v == Approx(ref).margin(0.0015));
   }
 }
 
