@@ -460,13 +460,13 @@ SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P)
     for (std::size_t i = 0; i + 1 < nx; ++i) {
       const std::size_t k = i + (nx - 1) * j, a = i + nx * j;
       const auto s = face_shear(p, p.lambda_x[k], p.film.east_h[k], P[a], P[a + 1], p.grid.x.spacing(i));
-      d.x -= (s.couette + s.poiseuille) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
+      d.x += (-s.couette + s.poiseuille) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
     }
   for (std::size_t j = 0; j + 1 < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t k = i + nx * j;
       const auto s = face_shear(p, p.lambda_y[k], p.film.north_h[k], P[k], P[k + nx], p.grid.y.spacing(j));
-      d.y -= (s.couette + s.poiseuille) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
+      d.y += (-s.couette + s.poiseuille) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
     }
   return d;
 }

@@ -498,10 +498,11 @@ TEST_CASE("plane Couette shear and flow match the closed forms between parallel 
   CHECK(f.east_flow[3 + 10 * 2] == Approx(12.0 * 0.1).epsilon(1e-9));
 }
 
-TEST_CASE("slider drag: Couette mu U / (h + 2 lambda) and Poiseuille -(h / 2) dp/dx between parallel plates",
+TEST_CASE("slider drag between parallel plates: Couette mu U / (h + 2 lambda) and the gradient's (h / 2) dp/dx",
           "[airbearing][reynolds]") {
   // Normalized (units pa hm L): Couette Lambda / (6 H (1 + 2 Kn)) per unit area, Kn = (sqrt(pi) / 2) / (D0 P H);
-  // Poiseuille -(H / 2) dP/dX. Bearing 1 x 0.5, H = 2, Lambda_x = 12, Lambda_y = 3, on a given pressure field.
+  // pressure gradient +(H / 2) dP/dX (shear plus the push on inclines, by parts). Bearing 1 x 0.5, H = 2,
+  // Lambda_x = 12, Lambda_y = 3, on a given pressure field.
   ReynoldsProblem p;
   p.grid = {hdi::core::make_uniform_grid(0, 1, 11), hdi::core::make_uniform_grid(0, 0.5, 6)};
   Field2D h(11, 6, 2.0);
@@ -523,18 +524,36 @@ TEST_CASE("slider drag: Couette mu U / (h + 2 lambda) and Poiseuille -(h / 2) dp
     CHECK(d.x == Approx(12.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
     CHECK(d.y == Approx(3.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
   }
-  SECTION("continuum, linear pressure P = 1 + 0.5 X + 2 Y: the pressure gradient's share") {
+  SECTION("the pressure-gradient share uses the same face values as flow_fields' Poiseuille shear, reversed") {
     p.flow = FlowFactor(FlowModel::Continuum);
     ReynoldsOperator op(p);
     std::vector<double> P(66);
     for (std::size_t j = 0; j < 6; ++j)
       for (std::size_t i = 0; i < 11; ++i) P[i + 11 * j] = 1 + 0.5 * p.grid.x[i] + 2 * p.grid.y[j];
     const auto d = slider_drag(op, P);
-    CHECK(d.x == Approx((12.0 / 12.0 - 0.5 * 2.0 * 0.5) * A).epsilon(1e-12));
-    CHECK(d.y == Approx((3.0 / 12.0 - 0.5 * 2.0 * 2.0) * A).epsilon(1e-12));
-    // the same face values as flow_fields with the reference's opposite sign
-    const auto f = flow_fields(op, P);
-    CHECK(d.x == Approx(-f.shear_force_x).epsilon(1e-12));
-    CHECK(d.y == Approx(-f.shear_force_y).epsilon(1e-12));
+    CHECK(d.x == Approx((12.0 / 12.0 + 0.5 * 2.0 * 0.5) * A).epsilon(1e-12));
+    CHECK(d.y == Approx((3.0 / 12.0 + 0.5 * 2.0 * 2.0) * A).epsilon(1e-12));
   }
+}
+
+TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure's push on the incline",
+          "[airbearing][reynolds]") {
+  // Infinitely wide wedge H = 1 + k (1 - X), continuum, P = 1 at both ends. The slider feels the Couette shear
+  // (Lambda / 6) ln(1 + k) / k, its Poiseuille shear -integral (H / 2) P' and the pressure on its incline,
+  // -integral (P - 1) H' = k W; by parts integral H P' = k W, so in all (Lambda / 6) ln(1 + k) / k + k W / 2.
+  // Incompressible limit (Lambda -> 0), k = 1: W / Lambda = 0.026481 (physics.md).
+  const double k = 1.0, lambda = 1e-3;
+  auto p = wide_problem(te_clustered(801), wedge(k), lambda, FlowModel::Continuum, 1.0);
+  std::vector<double> P;
+  SolverOptions opt;
+  opt.method = SolverOptions::Method::Direct;
+  opt.tolerance = 1e-12;
+  REQUIRE(solve_reynolds(p, P, opt).converged());
+  ReynoldsOperator op(p);
+  const double width = p.grid.y.back() - p.grid.y.front();
+  const double W = pressure_forces(op, P).total / width;
+  const double drag = slider_drag(op, P).x / width;
+  CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * W / 2).epsilon(1e-4));   // the same solution's load
+  CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * 0.026481 * lambda / 2).epsilon(5e-4));  // analytic
+  CHECK(std::abs(slider_drag(op, P).y) < 1e-12);
 }

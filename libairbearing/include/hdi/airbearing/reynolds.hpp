@@ -167,10 +167,12 @@ struct FlowFields {
 };
 FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P);
 
-/// Air drag on the slider, normalized (units pa hm L): the integral over the bearing of the shear the film exerts
-/// on the slider surface, Lambda / (6 H (1 + 2 Kn)) - (H / 2) grad P per component, positive along +X / +Y (the
-/// disk drags the slider along with it). The same face values as FlowFields with the opposite sign (FlowFields
-/// keeps the reference's CShear / PShear sign), without building the fields.
+/// Air drag on the slider, normalized (units pa hm L): the whole in-plane force of the film on the slider, positive
+/// along +X / +Y (the disk drags the slider along with it). It is the film's shear on the slider surface,
+/// Lambda / (6 H (1 + 2 Kn)) - (H / 2) grad P, plus the in-plane push of the pressure on the slider's inclined and
+/// stepped parts, -integral (P - 1) grad H = integral H grad P (by parts, P = 1 on the sides), so per component
+/// Lambda / (6 H (1 + 2 Kn)) + (H / 2) grad P: the film's traction on the disk, reversed (the film carries no net
+/// force). Face values as in FlowFields, without building the fields.
 struct SliderDrag {
   double x = 0, y = 0;
 };
