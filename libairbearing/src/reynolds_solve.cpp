@@ -204,7 +204,9 @@ ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
           const double fh3 = x_dir ? f.film.east_h3[F] : f.film.north_h3[F];
           const double fh = x_dir ? f.film.east_h[F] : f.film.north_h[F];
           const double fl = x_dir ? f.lambda_x[F] : f.lambda_y[F];
-          len += d, res += d / fh3, hs += d * fh, ls += d * fl;
+          // the flow factor's share of the conductance, at P = 1: Q(D0 h) h^3 is what the fine faces carry in series
+          const double q = f.flow.model() == FlowModel::Continuum ? 1.0 : f.flow.q(f.D0 * fh);
+          len += d, res += d / (fh3 * q), hs += d * fh, ls += d * fl;
         }
         for (auto [B, wb] : rB[b]) {
           const double w = wb * (ef_across[b + 1] - ef_across[b]);
@@ -213,7 +215,11 @@ ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
           ws[C] += w, h3[C] += w * len / res, h[C] += w * hs / len, lam[C] += w * ls / len;
         }
       }
-    for (std::size_t C = 0; C < ws.size(); ++C) h3[C] /= ws[C], h[C] /= ws[C], lam[C] /= ws[C];
+    for (std::size_t C = 0; C < ws.size(); ++C) {
+      h3[C] /= ws[C], h[C] /= ws[C], lam[C] /= ws[C];
+      // the coarse face evaluates Q at its own mean film: divide it out so that Q h^3 matches the fine series
+      if (f.flow.model() != FlowModel::Continuum) h3[C] /= f.flow.q(f.D0 * h[C]);
+    }
     if (x_dir) c.film.east_h = h, c.film.east_h3 = h3, c.lambda_x = lam;
     else c.film.north_h = h, c.film.north_h3 = h3, c.lambda_y = lam;
   };
