@@ -413,14 +413,15 @@ PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<dou
 
 namespace {
 // Shear the slider exerts on the film at the faces (the reference's CShear / PShear sign): Couette
-// -Lambda / (6 H (1 + 2 Kn)), Kn the local Knudsen number at the face's mean pressure (0 for the continuum flow
-// model), and Poiseuille (H / 2) dP/ds.
+// -Lambda / (6 H (1 + 2 Kn)), Kn the local Knudsen number at the face's mean pressure, for every flow model (the
+// continuum model included: the slip form joins mu U / h to the free-molecular value and so stays finite where a
+// contact run clamps the film to a tenth of a nanometre), and Poiseuille (H / 2) dP/ds.
 struct FaceShear {
   double couette, poiseuille;
 };
 inline FaceShear face_shear(const ReynoldsProblem& p, double lambda, double h, double Pa, double Pb, double ds) {
   const double Pm = std::max(0.5 * (Pa + Pb), 1e-12);
-  const double kn = p.flow.model() == FlowModel::Continuum ? 0.0 : 0.5 * 1.7724538509055160 / (p.D0 * Pm * h);
+  const double kn = 0.5 * 1.7724538509055160 / (p.D0 * Pm * h);
   return {-lambda / (6 * h * (1 + 2 * kn)), 0.5 * h * (Pb - Pa) / ds};
 }
 }  // namespace

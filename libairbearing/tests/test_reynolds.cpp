@@ -511,10 +511,11 @@ TEST_CASE("slider drag between parallel plates: Couette mu U / (h + 2 lambda) an
   const double A = 0.5;
   SECTION("continuum, uniform pressure: mu U A / h") {
     p.flow = FlowFactor(FlowModel::Continuum);
+    p.D0 = 1e12;  // Kn -> 0: the slip form of the shear tends to mu U / h
     ReynoldsOperator op(p);
     const auto d = slider_drag(op, std::vector<double>(66, 1.0));
-    CHECK(d.x == Approx(12.0 / (6 * 2.0) * A).epsilon(1e-12));
-    CHECK(d.y == Approx(3.0 / (6 * 2.0) * A).epsilon(1e-12));
+    CHECK(d.x == Approx(12.0 / (6 * 2.0) * A).epsilon(1e-10));
+    CHECK(d.y == Approx(3.0 / (6 * 2.0) * A).epsilon(1e-10));
   }
   SECTION("first-order slip, Kn = 1 at P = 1: the drag falls by 1 + 2 Kn = 3") {
     p.flow = FlowFactor(FlowModel::FirstOrderSlip);
@@ -524,15 +525,16 @@ TEST_CASE("slider drag between parallel plates: Couette mu U / (h + 2 lambda) an
     CHECK(d.x == Approx(12.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
     CHECK(d.y == Approx(3.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
   }
-  SECTION("the pressure-gradient share uses the same face values as flow_fields' Poiseuille shear, reversed") {
+  SECTION("a linear pressure adds (H / 2) grad P per unit area") {
     p.flow = FlowFactor(FlowModel::Continuum);
+    p.D0 = 1e12;
     ReynoldsOperator op(p);
     std::vector<double> P(66);
     for (std::size_t j = 0; j < 6; ++j)
       for (std::size_t i = 0; i < 11; ++i) P[i + 11 * j] = 1 + 0.5 * p.grid.x[i] + 2 * p.grid.y[j];
     const auto d = slider_drag(op, P);
-    CHECK(d.x == Approx((12.0 / 12.0 + 0.5 * 2.0 * 0.5) * A).epsilon(1e-12));
-    CHECK(d.y == Approx((3.0 / 12.0 + 0.5 * 2.0 * 2.0) * A).epsilon(1e-12));
+    CHECK(d.x == Approx((12.0 / 12.0 + 0.5 * 2.0 * 0.5) * A).epsilon(1e-10));
+    CHECK(d.y == Approx((3.0 / 12.0 + 0.5 * 2.0 * 2.0) * A).epsilon(1e-10));
   }
 }
 
@@ -543,7 +545,7 @@ TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure'
   // -integral (P - 1) H' = k W; by parts integral H P' = k W, so in all (Lambda / 6) ln(1 + k) / k + k W / 2.
   // Incompressible limit (Lambda -> 0), k = 1: W / Lambda = 0.026481 (physics.md).
   const double k = 1.0, lambda = 1e-3;
-  auto p = wide_problem(te_clustered(801), wedge(k), lambda, FlowModel::Continuum, 1.0);
+  auto p = wide_problem(te_clustered(801), wedge(k), lambda, FlowModel::Continuum, 1e12);  // Kn -> 0
   std::vector<double> P;
   SolverOptions opt;
   opt.method = SolverOptions::Method::Direct;

@@ -232,7 +232,6 @@ TEST_CASE("the air drag about a raised load point acts as a pitch-down torque of
   const auto& b = rr.loads;
   CHECK(b.drag_x > 0);                                          // the disk drags the slider toward the trailing edge
   CHECK(std::abs(b.drag_y) < 1e-6 * b.drag_x);                  // zero skew, symmetric slider
-  CHECK(b.shear_moment_x == Approx(0.3e-3 * b.drag_x).epsilon(1e-12));
   CHECK(b.moment_x + b.shear_moment_x == Approx(0.0).margin(2e-6 * planar.force * f.g.length));
   CHECK(rr.attitude.pitch < rp.attitude.pitch);                 // nose down
   auto equivalent = planar;
@@ -241,12 +240,30 @@ TEST_CASE("the air drag about a raised load point acts as a pitch-down torque of
   REQUIRE(re.converged());
   CHECK(re.attitude.hm == Approx(rr.attitude.hm).epsilon(1e-4));
   CHECK(re.attitude.pitch == Approx(rr.attitude.pitch).epsilon(1e-4));
-  // the drag lies between the Couette drags of the whole slider at its largest and at its smallest spacing
-  // (rarefied: mu U / (h + 2 lambda), the mean free path lambda0 pa / p between its values at half the ambient and at
-  // the peak pressure); the Poiseuille part is small beside it
+}
+
+TEST_CASE("between parallel plates the drag is mu U A / (h + 2 lambda) and its moment the pivot height times it",
+          "[airbearing][steady]") {
+  // A flat slider without rails at zero pitch and roll over a disk moving at 10 m/s: P = 1 everywhere, so the film
+  // carries only Couette shear, mu U / (h + 2 lambda) per unit area with the slip form, and no load. The pivot
+  // height 0.25 mm turns the drag into a pitch moment z0 D; the slider's length and width enter through A only.
+  const double L = 1.2e-3, W = 0.9e-3, h = 50e-9, z0 = 0.25e-3;
+  auto g = hdi::test::bare_slider(L, W, 0.0);
+  SurfaceModel surface(g);
+  const auto gg =
+      build_grid_geometry(surface, {hdi::core::make_uniform_grid(0, L, 17), hdi::core::make_uniform_grid(0, W, 13)});
+  const DiskMotion m{10.0 / 1000.0, 1000.0, 0.0, L / 2, W / 2};  // 10 m/s, uniform to 1e-6
   const GasParams gas{};
-  const double muU = gas.viscosity * 10.0, A = f.g.length * f.g.width;
-  const double hmin = solver.min_spacing(rr.attitude), hmax = hmin + 2e-6 + rr.attitude.pitch * f.g.length;
-  CHECK(b.drag_x > muU * A / (hmax + 4 * gas.mean_free_path));
-  CHECK(b.drag_x < muU * A / (hmin + 2 * gas.mean_free_path * gas.pressure / b.p_max));
+  SteadySolver solver(gg, g, m, gas, FlowFactor(FlowModel::FukuiKaneko));
+  SuspensionLoad load;
+  load.force = 1e-3, load.x = L / 2, load.y = W / 2, load.pivot_height = z0;
+  std::vector<double> P;
+  const auto b = solver.loads_at({h, 0.0, 0.0}, load, P, SolverOptions{});
+  REQUIRE(b.ok);
+  const double U = 10.0 / 1000.0 * 1000.0, D = gas.viscosity * U * L * W / (h + 2 * gas.mean_free_path);
+  CHECK(std::abs(b.force) < 1e-9);
+  CHECK(b.drag_x == Approx(D).epsilon(1e-5));
+  CHECK(std::abs(b.drag_y) < 1e-5 * D);
+  CHECK(b.shear_moment_x == Approx(z0 * D).epsilon(1e-5));
+  CHECK(b.total_moment_x() == Approx(z0 * D).epsilon(1e-5));
 }

@@ -146,6 +146,13 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
   // Asperity friction acts in the ABS like the air drag: the same arm, the load point's height above it.
   contact_params.friction_arm = run.pivot_height >= 0 ? run.pivot_height : rail.geometry.thickness;
+  const bool solves = run.isolv != 2 || opt.force_fixed_attitude || opt.fly_height;
+  const SolverOptions solver_opts = solver_for(run, opt, solves ? &res.warnings : nullptr);
+  if (solves && run.pivot_height < 0 && !(rail.geometry.thickness > 0))
+    res.warnings.push_back(fmt::format("{}: no slider thickness (quick300 files store none): the load point is taken in "
+                                       "the ABS plane, so the air drag and friction add no pitch or roll moment (a "
+                                       "TOML case sets it with [load] pivot_height)",
+                                       rail_path));
   if (run.isymm) res.warnings.push_back("isymm = 1: the full slider is solved (no symmetry reduction)");
   core::Grid2D initial;
   const auto& g0 = rail.geometry;
@@ -167,7 +174,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out.string(), 0, "", fmt::format("cannot create the output folder: {}", ec.message()));
-  if (run.isolv == 2 && !opt.force_fixed_attitude && !opt.fly_height) {
+  if (!solves) {
     // Geometry only (CML Air manual 4.2: x.dat, y.dat and geom.dat over the grid), plus the picture of the rails
     // and, in result.dat, the spacing at the points of interest and the smallest one at the initial attitude.
     const SurfaceModel surface(g0);
@@ -368,7 +375,6 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           const DiskMotion motion{c.rpm * units::rpm, c.radius, c.skew_deg * units::deg, g.length / 2, g.width / 2};
           const FlowFactor flow = flow_for(run);
           const ConvectionScheme scheme = scheme_for(run.ischeme);
-          const SolverOptions solver_opts = solver_for(run, opt, c.index == 1 ? &res.warnings : nullptr);
           if (fly_height) {
             SteadyOptions so;
             so.load_tolerance = run.emax > 0 ? run.emax : 1e-4;

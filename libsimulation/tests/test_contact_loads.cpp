@@ -272,7 +272,7 @@ TEST_CASE("asperity friction and air drag turn about the load point through the 
   const auto &b = back.cases[0], &p = planar.cases[0];
   CHECK(b.force == Approx(p.force).epsilon(1e-9));  // the pressure does not depend on the pivot
   CHECK(p.shear_pitch_torque == 0.0);
-  CHECK(b.shear_pitch_torque == Approx(0.23e-3 * b.drag_x).epsilon(1e-9));
+  CHECK(b.drag_x == Approx(p.drag_x).epsilon(1e-9));  // the film's drag does not depend on the pivot either
   REQUIRE(b.friction_force > 0);
   // friction along the local disk velocity, skewed by 5.5 deg and a little across the slider: cos between 0.98 and 1
   const double friction_x = (b.contact_pitch_torque - p.contact_pitch_torque) / 0.23e-3;

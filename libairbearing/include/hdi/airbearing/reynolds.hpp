@@ -156,8 +156,8 @@ struct PressureForces {
 PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P);
 
 /// Mass flow and shear of a solution, normalized. Shear on the slider surface in units of pa hm / L:
-/// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every rarefied flow model: it joins the continuum
-/// mu U / h and the free-molecular limit p U / sqrt(2 pi R T); Kn = 0 for the continuum model) and Poiseuille
+/// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every flow model: it joins the continuum
+/// mu U / h and the free-molecular limit p U / sqrt(2 pi R T), and stays finite on a clamped contact film) and Poiseuille
 /// (H / 2) dP/dX, at the face centres between nodes (the reference's CShear / PShear placement).
 struct FlowFields {
   std::vector<double> east_flow, north_flow;            ///< P H mass flow through each face (flux J)

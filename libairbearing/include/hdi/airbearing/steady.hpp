@@ -8,10 +8,12 @@
 /// T_r > 0 raises the inner edge (roll up, CML Air static sign), so equilibrium is W = F, Mx = T_p, My = T_r.
 /// With suspension stiffness instead of static torques: T_p = k_p (psa - pitch), T_r = k_r (rsa - roll).
 ///
-/// The air drag (shear of the film on the slider, D along the disk motion) acts in the ABS plane, a height z0 below
-/// the load point (SuspensionLoad::pivot_height, the slider thickness by default); about the load point it adds
-/// z0 D_x to Mx and z0 D_y to My (the pitch-down and roll-down senses of the pressure moments), so the balance is
-/// Mx + z0 D_x = T_p, My + z0 D_y = T_r. On tfc3 this moment is 0.26 uN m, comparable to the static pitch torque.
+/// The air drag D (the film's whole in-plane force on the slider, slider_drag in reynolds.hpp: its shear plus the
+/// pressure's push on inclined and stepped parts) acts in the ABS plane, a height z0 below the load point
+/// (SuspensionLoad::pivot_height, the slider thickness by default, 0 when the slider has no thickness); about the load
+/// point it adds z0 D_x to Mx and z0 D_y to My (the pitch-down and roll-down senses of the pressure moments), so the
+/// balance is Mx + z0 D_x = T_p, My + z0 D_y = T_r. On tfc3 this moment is 0.28 uN m, comparable to the static pitch
+/// torque (0.32 uN m).
 ///
 /// Loads other than the air bearing's (asperity contact, intermolecular and electrostatic forces) come from an
 /// optional ExtraLoadModel the caller sets (libsimulation builds it with libcontact; this library does not depend
@@ -37,7 +39,8 @@ struct SuspensionLoad {
   double pitch_static = 0.0, roll_static = 0.0;        ///< PSA, RSA [rad]
   /// Height of the load point above the air bearing surface [m], the arm of the air drag's moments about it: the
   /// suspension holds the slider at its back, so the drag along the disk motion at the ABS turns the slider's
-  /// nose down (and rolls it). Negative (the default): the slider thickness. 0: a planar balance without them.
+  /// nose down (and rolls it). Negative (the default): the slider thickness (0 if the slider has none). 0: a planar
+  /// balance without them.
   double pivot_height = -1.0;
 };
 

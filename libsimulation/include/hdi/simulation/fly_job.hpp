@@ -45,7 +45,8 @@ struct FlyCaseResult {
   double xc = 0, yc = 0;         ///< centre of the total force [m]
   double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
   double p_max = 0;              ///< peak pressure [Pa]
-  /// Air drag on the slider [N] (shear of the film, along +x / +y) and its torques about the load point through
+  /// Air drag on the slider [N] (the film's in-plane force: shear plus the pressure's push on inclines; along +x / +y)
+  /// and its torques about the load point through
   /// the pivot height (SuspensionLoad::pivot_height), in the senses of pitch_torque / roll_torque; a fly-height
   /// run balances pitch_torque + shear_pitch_torque (+ contact, intermolecular) against the static torque.
   double drag_x = 0, drag_y = 0;
