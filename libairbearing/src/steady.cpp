@@ -264,8 +264,12 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
         // Broyden update of the Jacobian with the step taken
         const Eigen::Vector3d s = qn - q, y = rn - r;
         J += (y - J * s) * s.transpose() / s.squaredNorm();
+        // A full step that did not halve the imbalance says the Jacobian is off: finite differences next time
+        // (measured on tfc3: 193^2 adaptive 34 -> 25 Reynolds solves, 385^2 adaptive 38 -> 31).
+        const bool poor = lambda == limit && rn.norm() > 0.5 * r.norm();
         q = qn, r = rn, P.swap(Pn), base = bn;
         accepted = true, fresh = false;
+        if (poor) have_J = false;
         break;
       }
     }
