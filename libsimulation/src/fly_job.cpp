@@ -363,8 +363,19 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           c.index = ++index;
           c.variant = variant.label();
           c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = alts[a];
-          c.attitude = att;
-          spacing_min(c, att);
+          Attitude start = att;
+          spacing_min(c, start);
+          if (fly_height && !(c.min_fh > 0) && !allows_contact) {
+            // The initial attitude is only where the search starts: lift it clear of the disk (2 nm at the lowest
+            // point, pitch and roll kept) and say so.
+            start.hm += 2e-9 - c.min_fh;
+            res.warnings.push_back(fmt::format("run {}: the initial attitude touches the disk (spacing {:.3f} nm at x "
+                                               "{:.4f} mm, y {:.4f} mm); the search starts from hm {:.3f} nm instead",
+                                               c.index, c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3,
+                                               start.hm * 1e9));
+            spacing_min(c, start);
+          }
+          c.attitude = start;
           const auto gas = gas_for(run, c.altitude, res.warnings);
           if (!(c.min_fh > 0) && !allows_contact) {
             fail(c, fmt::format("failed: the slider touches the disk at this attitude (spacing {:.3f} nm at x {:.4f} "
@@ -389,7 +400,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               AdaptiveSteadyOptions ao;
               ao.passes = opt.adapt_passes;
               ao.grid = adapt_options;
-              ar = solve_steady_adaptive(*surface, g, initial, motion, gas, flow, scheme, att, load, so, ao,
+              ar = solve_steady_adaptive(*surface, g, initial, motion, gas, flow, scheme, start, load, so, ao,
                                          [&](SteadySolver& s) {
                                            if (auto* cl = contact_for(s.grid().grid, motion))
                                              s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
@@ -401,7 +412,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
             } else {
               own = std::make_unique<SteadySolver>(base_geometry, g, motion, gas, flow, scheme);
               if (auto* cl = contact_for(initial, motion)) own->set_extra_loads(cl->model(), cl->settings()), contact = cl;
-              sr = own->solve(att, load, so);
+              sr = own->solve(start, load, so);
               solver = own.get();
             }
             c.solved_attitude = true;

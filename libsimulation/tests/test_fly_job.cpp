@@ -149,3 +149,29 @@ TEST_CASE("run.dat's akmax is the Reynolds residual to reach; an unusable one is
   // the job's own tolerance (hdi fly --tolerance) instead of the file's
   CHECK(cli.cases.at(0).residual <= 1e-8);
 }
+
+TEST_CASE("a fly-height search that starts with the slider in the disk is lifted clear, said, and converges",
+          "[simulation][fly]") {
+  auto dir = tfc3_case("liftoff", 65);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  opt.override_attitude = true;
+  opt.attitude = {2e-9, 50e-6, 10e-6};  // the trailing pad 4.4 nm into the disk
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 1);
+  const auto& c = res.cases[0];
+  INFO(c.status);
+  REQUIRE(c.ok);
+  CHECK(c.min_fh > 0);
+  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  bool warned = false;
+  for (const auto& w : res.warnings) warned = warned || w.find("initial attitude touches the disk") != std::string::npos;
+  CHECK(warned);
+  // the same case from run.dat's own start finds the same attitude (load error 1e-4: spacing within ~1e-3 nm)
+  FlyJobOptions plain;
+  plain.folder = dir.string();
+  const auto ref = run_fly_job(plain);
+  REQUIRE(ref.cases.at(0).ok);
+  CHECK(c.attitude.hm == Approx(ref.cases[0].attitude.hm).epsilon(2e-3));
+  CHECK(c.attitude.pitch == Approx(ref.cases[0].attitude.pitch).epsilon(2e-3));
+}
