@@ -173,6 +173,8 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   // the imbalance (1e-3 of it, at most 1e-5) and is the requested one for the final check.
   SolverOptions reynolds = opt.reynolds;
   const double tight = opt.reynolds.tolerance;
+  // The first solve, before any imbalance is known, is a loose one too (tfc3 513^2 adaptive: 130 -> 109 V-cycles).
+  reynolds.tolerance = std::max(tight, 1e-5);
   auto eval = [&](const Eigen::Vector3d& x, std::vector<double>& Pw, BearingLoads& b) {
     b = loads_scaled(to_att(x), load, Pw, reynolds, extra_scale);
     ++rep.reynolds_solves;
