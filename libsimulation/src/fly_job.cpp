@@ -329,7 +329,12 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     };
     // The initial grid's moments and contact model serve every run of this slider; adapted grids get their own,
     // kept alive (per run) while solvers refer to them.
-    const GridGeometry base_geometry = build_grid_geometry(*surface, initial);
+    // Built on first use: an adaptive fly-height run solves on grids of its own and never needs it.
+    std::optional<GridGeometry> base_geometry_store;
+    auto base_geometry = [&]() -> const GridGeometry& {
+      if (!base_geometry_store) base_geometry_store.emplace(build_grid_geometry(*surface, initial));
+      return *base_geometry_store;
+    };
     std::optional<ContactLoads> base_contact;
     if (contact_params.active()) base_contact.emplace(*surface, initial, contact_params);
     std::deque<GridGeometry> run_geometries;
@@ -410,7 +415,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
               grid = &ar.grid();
               c.adapted = ar.passes.size() > 1;
             } else {
-              own = std::make_unique<SteadySolver>(base_geometry, g, motion, gas, flow, scheme);
+              own = std::make_unique<SteadySolver>(base_geometry(), g, motion, gas, flow, scheme);
               if (auto* cl = contact_for(initial, motion)) own->set_extra_loads(cl->model(), cl->settings()), contact = cl;
               sr = own->solve(start, load, so);
               solver = own.get();
@@ -452,7 +457,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           }
           // Fixed attitude: solve on the initial grid; with iadpt, adapt to that solution and solve again.
           const double href = std::abs(att.hm) > 1e-10 ? std::abs(att.hm) : c.min_fh > 1e-10 ? c.min_fh : 10e-9;
-          const GridGeometry* geo = &base_geometry;
+          const GridGeometry* geo = &base_geometry();
           std::vector<double> Pf = adaptive ? std::vector<double>{} : P;
           ReynoldsProblem problem;
           SolveReport rep;
