@@ -100,7 +100,10 @@ std::vector<std::string> ReynoldsProblem::validate() const {
   return out;
 }
 
-ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem) {
+ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem) { init(); }
+ReynoldsOperator::ReynoldsOperator(ReynoldsProblem&& problem) : p_(std::move(problem)) { init(); }
+
+void ReynoldsOperator::init() {
   auto problems = p_.validate();
   if (!problems.empty()) {
     std::string msg = "invalid Reynolds problem:";

@@ -229,25 +229,25 @@ ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
 }
 
 struct Level {
-  ReynoldsProblem problem;
-  std::unique_ptr<ReynoldsOperator> op;
+  std::unique_ptr<ReynoldsOperator> own;  // coarse levels own their operator; the finest is the caller's
+  const ReynoldsOperator* op = nullptr;
+  const ReynoldsProblem& problem() const { return op->problem(); }
   Transfer to_coarse;  // valid for all but the coarsest
   std::vector<double> P, f;
 };
 
 class Multigrid {
  public:
-  Multigrid(const ReynoldsProblem& fine, const SolverOptions& opt) : opt_(opt) {
+  Multigrid(const ReynoldsOperator& fine, const SolverOptions& opt) : opt_(opt) {
     levels_.emplace_back();
-    levels_[0].problem = fine;
-    levels_[0].op = std::make_unique<ReynoldsOperator>(fine);
+    levels_[0].op = &fine;
     while (static_cast<int>(levels_.size()) < opt.max_levels) {
-      const auto& g = levels_.back().problem.grid;
+      const auto& g = levels_.back().problem().grid;
       if (g.nx() <= static_cast<std::size_t>(opt.coarsest_nodes) || g.ny() <= static_cast<std::size_t>(opt.coarsest_nodes))
         break;
       Level next;
-      next.problem = coarsen(levels_.back().problem, levels_.back().to_coarse);
-      next.op = std::make_unique<ReynoldsOperator>(next.problem);
+      next.own = std::make_unique<ReynoldsOperator>(coarsen(levels_.back().problem(), levels_.back().to_coarse));
+      next.op = next.own.get();
       levels_.push_back(std::move(next));
     }
   }
@@ -257,7 +257,7 @@ class Multigrid {
   void inject(std::size_t l) {  // P of level l+1 from level l
     auto& f = levels_[l];
     auto& c = levels_[l + 1];
-    const std::size_t nx = f.problem.grid.nx(), Nx = c.problem.grid.nx(), Ny = c.problem.grid.ny();
+    const std::size_t nx = f.problem().grid.nx(), Nx = c.problem().grid.nx(), Ny = c.problem().grid.ny();
     c.P.resize(Nx * Ny);
     for (std::size_t J = 0; J < Ny; ++J)
       for (std::size_t I = 0; I < Nx; ++I) c.P[I + Nx * J] = f.P[f.to_coarse.keep_x[I] + nx * f.to_coarse.keep_y[J]];
@@ -266,10 +266,10 @@ class Multigrid {
   void prolong_add(std::size_t l, const std::vector<double>& e, bool whole_solution) {
     auto& f = levels_[l];
     const auto& tr = f.to_coarse;
-    const std::size_t nx = f.problem.grid.nx(), ny = f.problem.grid.ny(), Nx = levels_[l + 1].problem.grid.nx();
+    const std::size_t nx = f.problem().grid.nx(), ny = f.problem().grid.ny(), Nx = levels_[l + 1].problem().grid.nx();
     for (std::size_t j = 0; j < ny; ++j) {
       const auto [J, wy] = tr.py[j];
-      const std::size_t J1 = std::min(J + 1, levels_[l + 1].problem.grid.ny() - 1);
+      const std::size_t J1 = std::min(J + 1, levels_[l + 1].problem().grid.ny() - 1);
       for (std::size_t i = 0; i < nx; ++i) {
         const std::size_t n = i + nx * j;
         if (f.op->fixed(i, j)) {
@@ -314,9 +314,9 @@ class Multigrid {
     double rel = 0.0;
     if (stop_below > 0) {
       double s2 = 0;
-      for (std::size_t j = 0; j < L.problem.grid.ny(); ++j)
-        for (std::size_t i = 0; i < L.problem.grid.nx(); ++i)
-          if (!L.op->fixed(i, j)) s2 += R[i + L.problem.grid.nx() * j] * R[i + L.problem.grid.nx() * j];
+      for (std::size_t j = 0; j < L.problem().grid.ny(); ++j)
+        for (std::size_t i = 0; i < L.problem().grid.nx(); ++i)
+          if (!L.op->fixed(i, j)) s2 += R[i + L.problem().grid.nx() * j] * R[i + L.problem().grid.nx() * j];
       rel = std::sqrt(s2) / scale;
       if (rel <= stop_below) return rel;
     }
@@ -325,7 +325,7 @@ class Multigrid {
     const std::vector<double> Pc0 = C.P;
     std::vector<double> Nc;
     C.op->residual(Pc0, Nc);  // N_c(P_c0) (fixed rows: P - 1 = 0)
-    const std::size_t nx = L.problem.grid.nx(), ny = L.problem.grid.ny(), Nx = C.problem.grid.nx();
+    const std::size_t nx = L.problem().grid.nx(), ny = L.problem().grid.ny(), Nx = C.problem().grid.nx();
     C.f.assign(Nc.size(), 0.0);
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i) {
@@ -335,7 +335,7 @@ class Multigrid {
           for (auto [J, wy] : L.to_coarse.ry[j])
             if (wx > 0 && wy > 0) C.f[I + Nx * J] += wx * wy * r;
       }
-    for (std::size_t J = 0; J < C.problem.grid.ny(); ++J)
+    for (std::size_t J = 0; J < C.problem().grid.ny(); ++J)
       for (std::size_t I = 0; I < Nx; ++I) {
         const std::size_t k = I + Nx * J;
         C.f[k] = C.op->fixed(I, J) ? 0.0 : C.f[k] + Nc[k];
@@ -354,7 +354,7 @@ class Multigrid {
     F.f.clear();
     if (cold && opt_.full_multigrid && levels_.size() > 1) {
       // Full multigrid: solve the coarsest discretization, then interpolate and cycle level by level.
-      for (auto& L : levels_) L.P.assign(L.problem.grid.nx() * L.problem.grid.ny(), 1.0), L.f.clear();
+      for (auto& L : levels_) L.P.assign(L.problem().grid.nx() * L.problem().grid.ny(), 1.0), L.f.clear();
       auto& Cst = levels_.back();
       newton_direct(*Cst.op, Cst.P, {}, std::max(Cst.op->residual_norm(Cst.P), 1e-300), 1e-8, 30);
       for (std::size_t l = levels_.size() - 1; l-- > 0;) {
@@ -371,8 +371,8 @@ class Multigrid {
     }
     // Each cycle measures the residual after its pre-smoothing and stops there once below the tolerance, so the
     // residual is evaluated once per cycle (the history holds those values).
-    double rel = F.op->residual_norm(F.P) / scale;
-    if (rep.history.empty() || rep.history.back() != rel) rep.history.push_back(rel);
+    double rel = rep.history.empty() ? F.op->residual_norm(F.P) / scale : rep.history.back();  // FMG measured it
+    if (rep.history.empty()) rep.history.push_back(rel);
     rep.residual = rel;
     if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
     std::size_t stall_base = 1;
@@ -424,7 +424,24 @@ class Multigrid {
 
 SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& P, const SolverOptions& options) {
   const auto t0 = Clock::now();
+  std::unique_ptr<ReynoldsOperator> op;
+  try {
+    op = std::make_unique<ReynoldsOperator>(problem);
+  } catch (const ConfigError& e) {
+    SolveReport rep;
+    rep.status = SolveReport::Status::Invalid;
+    rep.message = e.what();
+    return rep;
+  }
+  SolveReport rep = solve_reynolds(*op, P, options);
+  rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the operator's build included
+  return rep;
+}
+
+SolveReport solve_reynolds(const ReynoldsOperator& fine, std::vector<double>& P, const SolverOptions& options) {
+  const auto t0 = Clock::now();
   SolveReport rep;
+  const ReynoldsProblem& problem = fine.problem();
   const std::size_t n = problem.grid.nx() * problem.grid.ny();
   bool cold = P.empty();
   if (cold) P.assign(n, 1.0);
@@ -441,7 +458,7 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
   try {
     std::vector<double> ones(n, 1.0);
     if (options.method == SolverOptions::Method::Direct) {
-      ReynoldsOperator op(problem);
+      const ReynoldsOperator& op = fine;
       double scale = op.residual_norm(ones);
       if (!(scale > 0)) scale = 1.0;
       for (std::size_t j = 0; j < op.ny(); ++j)
@@ -449,7 +466,7 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
           if (op.fixed(i, j)) P[i + op.nx() * j] = 1.0;
       rep = newton_direct(op, P, {}, scale, options.tolerance, options.max_iterations);
     } else {
-      Multigrid mg(problem, options);
+      Multigrid mg(fine, options);
       double scale = mg.fine_op().residual_norm(ones);
       if (!(scale > 0)) scale = 1.0;
       const std::vector<double> P0 = P;
@@ -458,8 +475,7 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
         const std::string why = fmt::format("multigrid: {} after {} cycles (residual {:.2e}) {}", to_string(rep.status),
                                             rep.iterations, rep.residual, rep.message);
         P = P0;
-        ReynoldsOperator op(problem);
-        auto d = newton_direct(op, P, {}, scale, options.tolerance, std::max(options.max_iterations, 30));
+        auto d = newton_direct(fine, P, {}, scale, options.tolerance, std::max(options.max_iterations, 30));
         d.message = why + "; then Newton + UMFPACK: " + (d.message.empty() ? to_string(d.status) : d.message);
         d.iterations += rep.iterations;
         rep = d;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <memory>
+
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
@@ -58,13 +60,20 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
   }
   problem.flow = flow_;
   problem.scheme = scheme_;
-  out.reynolds = solve_reynolds(problem, P, options);
+  std::unique_ptr<ReynoldsOperator> opp;
+  try {
+    opp = std::make_unique<ReynoldsOperator>(std::move(problem));  // one operator: the solve's finest level, then forces
+  } catch (const ConfigError& e) {
+    out.message = e.what();
+    return out;
+  }
+  const ReynoldsOperator& op = *opp;
+  out.reynolds = solve_reynolds(op, P, options);
   if (!out.reynolds.converged()) {
     out.message = fmt::format("Reynolds solve {}: {}", to_string(out.reynolds.status), out.reynolds.message);
     P.clear();
     return out;
   }
-  ReynoldsOperator op(problem);
   const auto f = pressure_forces(op, P);
   const double L = slider_.length, s = gas_.pressure * L * L;
   out.ok = true;

@@ -102,6 +102,7 @@ struct SolverOptions {
 class ReynoldsOperator {
  public:
   explicit ReynoldsOperator(const ReynoldsProblem& problem);  ///< throws ConfigError on an invalid problem
+  explicit ReynoldsOperator(ReynoldsProblem&& problem);       ///< the same, taking the problem over
   const ReynoldsProblem& problem() const { return p_; }
   std::size_t nx() const { return nx_; }
   std::size_t ny() const { return ny_; }
@@ -129,6 +130,7 @@ class ReynoldsOperator {
 
  private:
   Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
+  void init();
   double time_coefficient() const;
   ReynoldsProblem p_;
   std::size_t nx_ = 0, ny_ = 0;
@@ -140,6 +142,9 @@ class ReynoldsOperator {
 
 /// Solves a problem; P holds the initial guess (size nx*ny, or empty for P = 1) and receives the solution.
 SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& P, const SolverOptions& options = {});
+/// The same with an operator the caller already has (it becomes the finest multigrid level and can then give the
+/// forces without being built again: at 513^2 an operator costs about half a V-cycle).
+SolveReport solve_reynolds(const ReynoldsOperator& op, std::vector<double>& P, const SolverOptions& options = {});
 
 /// Pressure forces of a solution, normalized: integral of (P - 1) over the bearing and its centre.
 struct PressureForces {
