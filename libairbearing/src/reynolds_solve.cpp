@@ -234,6 +234,7 @@ struct Level {
   const ReynoldsProblem& problem() const { return op->problem(); }
   Transfer to_coarse;  // valid for all but the coarsest
   std::vector<double> P, f;
+  std::vector<double> R, Pc0, Nc, e;  // scratch of the cycle on this level, kept so that cycles do not allocate
 };
 
 class Multigrid {
@@ -309,7 +310,7 @@ class Multigrid {
       return 0.0;
     }
     smooth(l, opt_.pre_smooth + extra_smooth_, true);
-    std::vector<double> R;
+    auto& R = L.R;
     L.op->residual(L.P, R, L.f);  // R = N(P) - f
     double rel = 0.0;
     if (stop_below > 0) {
@@ -322,8 +323,9 @@ class Multigrid {
     }
     inject(l);
     auto& C = levels_[l + 1];
-    const std::vector<double> Pc0 = C.P;
-    std::vector<double> Nc;
+    auto& Pc0 = L.Pc0;
+    Pc0 = C.P;
+    auto& Nc = L.Nc;
     C.op->residual(Pc0, Nc);  // N_c(P_c0) (fixed rows: P - 1 = 0)
     const std::size_t nx = L.problem().grid.nx(), ny = L.problem().grid.ny(), Nx = C.problem().grid.nx();
     C.f.assign(Nc.size(), 0.0);
@@ -341,7 +343,8 @@ class Multigrid {
         C.f[k] = C.op->fixed(I, J) ? 0.0 : C.f[k] + Nc[k];
       }
     for (int g = 0; g < (l + 2 == levels_.size() ? 1 : opt_.cycle_index); ++g) cycle(l + 1);
-    std::vector<double> e(Pc0.size());
+    auto& e = L.e;
+    e.resize(Pc0.size());
     for (std::size_t k = 0; k < e.size(); ++k) e[k] = C.P[k] - Pc0[k];
     prolong_add(l, e, false);
     smooth(l, opt_.post_smooth + extra_smooth_, false);
