@@ -205,7 +205,7 @@ ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
           const double fh = x_dir ? f.film.east_h[F] : f.film.north_h[F];
           const double fl = x_dir ? f.lambda_x[F] : f.lambda_y[F];
           // the flow factor's share of the conductance, at P = 1: Q(D0 h) h^3 is what the fine faces carry in series
-          const double q = f.flow.model() == FlowModel::Continuum ? 1.0 : f.flow.q(f.D0 * fh);
+          const double q = f.flow.q(f.D0 * fh);  // 1 for the continuum model
           len += d, res += d / (fh3 * q), hs += d * fh, ls += d * fl;
         }
         for (auto [B, wb] : rB[b]) {
@@ -218,7 +218,7 @@ ReynoldsProblem coarsen(const ReynoldsProblem& f, Transfer& tr) {
     for (std::size_t C = 0; C < ws.size(); ++C) {
       h3[C] /= ws[C], h[C] /= ws[C], lam[C] /= ws[C];
       // the coarse face evaluates Q at its own mean film: divide it out so that Q h^3 matches the fine series
-      if (f.flow.model() != FlowModel::Continuum) h3[C] /= f.flow.q(f.D0 * h[C]);
+      h3[C] /= f.flow.q(f.D0 * h[C]);
     }
     if (x_dir) c.film.east_h = h, c.film.east_h3 = h3, c.lambda_x = lam;
     else c.film.north_h = h, c.film.north_h3 = h3, c.lambda_y = lam;

@@ -74,18 +74,7 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
     P.clear();
     return out;
   }
-  const auto f = pressure_forces(op, P);
-  const double L = slider_.length, s = gas_.pressure * L * L;
-  out.ok = true;
-  out.force = f.total * s, out.force_pos = f.positive * s, out.force_neg = f.negative * s;
-  out.moment_x = f.moment_about(load.x / L, load.y / L, 0) * s * L;
-  out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
-  out.xc = f.x_center * L, out.yc = f.y_center * L;
-  out.p_max = f.p_max * gas_.pressure;
-  const auto drag = slider_drag(op, P);
-  const double z0 = load.pivot_height < 0 ? slider_.thickness : load.pivot_height;
-  out.drag_x = drag.x * gas_.pressure * h_ref_ * L, out.drag_y = drag.y * gas_.pressure * h_ref_ * L;
-  out.shear_moment_x = z0 * out.drag_x, out.shear_moment_y = z0 * out.drag_y;
+  set_air_bearing_loads(op, P, slider_, gas_, h_ref_, load, out);
   if (extra_) {
     const ExtraLoads e = extra_(att, load);
     const double k = extra_scale;
@@ -94,6 +83,22 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
     out.imf_force = k * e.imf_force, out.imf_moment_x = k * e.imf_moment_x, out.imf_moment_y = k * e.imf_moment_y;
   }
   return out;
+}
+
+void set_air_bearing_loads(const ReynoldsOperator& op, const std::vector<double>& P, const SliderGeometry& slider,
+                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out) {
+  const auto f = pressure_forces(op, P);
+  const double L = slider.length, s = gas.pressure * L * L;  // normalized area integrals to newtons
+  out.ok = true;
+  out.force = f.total * s, out.force_pos = f.positive * s, out.force_neg = f.negative * s;
+  out.moment_x = f.moment_about(load.x / L, load.y / L, 0) * s * L;
+  out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
+  out.xc = f.x_center * L, out.yc = f.y_center * L;
+  out.p_max = f.p_max * gas.pressure;
+  const auto drag = slider_drag(op, P);
+  const double z0 = load.pivot_height < 0 ? slider.thickness : load.pivot_height;
+  out.drag_x = drag.x * gas.pressure * h_ref * L, out.drag_y = drag.y * gas.pressure * h_ref * L;
+  out.shear_moment_x = z0 * out.drag_x, out.shear_moment_y = z0 * out.drag_y;
 }
 
 namespace {

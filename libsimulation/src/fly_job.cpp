@@ -90,6 +90,23 @@ SolverOptions solver_for(const RunFile& run, const FlyJobOptions& opt, std::vect
   return s;
 }
 
+// A run's air bearing columns from the loads (fly-height and fixed-attitude runs alike).
+void take_air_loads(FlyCaseResult& c, const BearingLoads& b) {
+  c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
+  c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
+  c.drag_x = b.drag_x, c.drag_y = b.drag_y;
+  c.shear_pitch_torque = b.shear_moment_x, c.shear_roll_torque = b.shear_moment_y;
+}
+
+// x.dat, y.dat (the grid, normalized by the slider length) and geom.dat (the surface offset at its nodes).
+void write_grid_files(const fs::path& out, const SurfaceModel& surface, const core::Grid2D& grid, double length,
+                      std::vector<std::string>& written) {
+  core::write_grid_file((out / "x.dat").string(), grid.x, length);
+  core::write_grid_file((out / "y.dat").string(), grid.y, length);
+  core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, grid));
+  for (const char* f : {"x.dat", "y.dat", "geom.dat"}) written.push_back((out / f).string());
+}
+
 // The Adaptive Grid and Mesh Refinement blocks of run.dat.
 AdaptiveGridOptions adaptive_options_for(const RunFile& run) {
   AdaptiveGridOptions o;
@@ -144,8 +161,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     if (!problems.empty()) throw InputError(run_path, 0, "Adaptive Grid", problems.front());
   }
   ContactLoadParams contact_params = contact_load_params(run, run_path, res.warnings);
-  // Asperity friction acts in the ABS like the air drag: the same arm, the load point's height above it.
-  contact_params.friction_arm = run.pivot_height >= 0 ? run.pivot_height : rail.geometry.thickness;
+  // The load point's height above the ABS: the arm of the air drag and, acting in the same plane, asperity friction.
+  const double pivot_height = run.pivot_height >= 0 ? run.pivot_height : rail.geometry.thickness;
+  contact_params.friction_arm = pivot_height;
   const bool solves = run.isolv != 2 || opt.force_fixed_attitude || opt.fly_height;
   const SolverOptions solver_opts = solver_for(run, opt, solves ? &res.warnings : nullptr);
   if (solves && run.pivot_height < 0 && !(rail.geometry.thickness > 0))
@@ -178,9 +196,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     // Geometry only (CML Air manual 4.2: x.dat, y.dat and geom.dat over the grid), plus the picture of the rails
     // and, in result.dat, the spacing at the points of interest and the smallest one at the initial attitude.
     const SurfaceModel surface(g0);
-    core::write_grid_file((out / "x.dat").string(), initial.x, g0.length);
-    core::write_grid_file((out / "y.dat").string(), initial.y, g0.length);
-    core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, initial));
+    write_grid_files(out, surface, initial, g0.length, res.written);
     {
       auto svg = fmt::output_file((out / "rails.svg").string());
       svg.print("{}", rails_svg(surface));
@@ -194,8 +210,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     for (const auto& p : g0.points_of_interest) dat.print(" {:>10.4f}", surface.spacing(att, p.x, p.y) * 1e9);
     dat.print("\nminimum spacing {:.4f} nm at ({:.4f}, {:.4f}) mm (exact geometry)\n", m.h * 1e9, m.x * 1e3, m.y * 1e3);
     dat.close();
-    for (const char* f : {"x.dat", "y.dat", "geom.dat", "rails.svg", "result.dat"})
-      res.written.push_back((out / f).string());
+    for (const char* f : {"rails.svg", "result.dat"}) res.written.push_back((out / f).string());
     return res;
   }
 
@@ -358,7 +373,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     load.use_stiffness = run.usestiff != 0;
     load.pitch_stiffness = run.skp, load.roll_stiffness = run.skr;
     load.pitch_static = run.psa, load.roll_static = run.rsa;
-    load.pivot_height = run.pivot_height >= 0 ? run.pivot_height : g.thickness;
+    load.pivot_height = pivot_height;
     std::vector<double> P;  // warm start across the runs of a fixed grid
     for (std::size_t a = 0; a < alts.size(); ++a)
       for (std::size_t q = 0; q < run.rpms.size(); ++q)
@@ -433,10 +448,7 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
             c.ok = true;
             c.status = "converged";
             const auto& b = sr.loads;
-            c.force = b.force, c.force_pos = b.force_pos, c.force_neg = b.force_neg, c.xc = b.xc, c.yc = b.yc;
-            c.pitch_torque = b.moment_x, c.roll_torque = b.moment_y, c.p_max = b.p_max;
-            c.drag_x = b.drag_x, c.drag_y = b.drag_y;
-            c.shear_pitch_torque = b.shear_moment_x, c.shear_roll_torque = b.shear_moment_y;
+            take_air_loads(c, b);
             contact_results(c, g, contact, solved);
             film_warning(c, b.film_clamped);
             std::vector<double> Ps = solver->last_pressure();
@@ -495,17 +507,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
           }
           c.ok = true;
           c.status = "converged";
-          ReynoldsOperator op(problem);
-          const auto f = pressure_forces(op, Pf);
-          const double s = gas.pressure * g.length * g.length;  // normalized area integrals to newtons
-          c.force = f.total * s, c.force_pos = f.positive * s, c.force_neg = f.negative * s;
-          c.xc = f.x_center * g.length, c.yc = f.y_center * g.length;
-          c.pitch_torque = f.moment_about(load.x / g.length, load.y / g.length, 0) * s * g.length;
-          c.roll_torque = f.moment_about(load.x / g.length, load.y / g.length, 1) * s * g.length;
-          c.p_max = f.p_max * gas.pressure;
-          const auto drag = slider_drag(op, Pf);
-          c.drag_x = drag.x * gas.pressure * href * g.length, c.drag_y = drag.y * gas.pressure * href * g.length;
-          c.shear_pitch_torque = load.pivot_height * c.drag_x, c.shear_roll_torque = load.pivot_height * c.drag_y;
+          BearingLoads b;
+          set_air_bearing_loads(ReynoldsOperator(problem), Pf, g, gas, href, load, b);
+          take_air_loads(c, b);
           contact_results(c, g, contact_for(geo->grid, motion), att);
           film_warning(c, clamped);
           if (!adaptive) P = Pf;
@@ -546,15 +550,9 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
     }
   dat.close();
   csv.close();
-  // Field files
   // Field files of the last run's grid (the reference writes its final grid) and slider.
   if (!last_surface) last_surface = std::make_unique<SurfaceModel>(g0);
-  core::write_grid_file((out / "x.dat").string(), last_grid.x, last_slider->length);
-  core::write_grid_file((out / "y.dat").string(), last_grid.y, last_slider->length);
-  core::write_matrix_file((out / "geom.dat").string(), sample_offset(*last_surface, last_grid));
-  res.written.push_back((out / "x.dat").string());
-  res.written.push_back((out / "y.dat").string());
-  res.written.push_back((out / "geom.dat").string());
+  write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   res.written.push_back((out / "result.dat").string());
   res.written.push_back((out / "result.csv").string());
   {

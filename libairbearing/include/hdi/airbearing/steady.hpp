@@ -98,6 +98,14 @@ struct BearingLoads {
   SolveReport reynolds;
 };
 
+/// The air bearing's part of BearingLoads from a solved problem, in SI: the force, its positive and suction parts
+/// and centre, the moments about the load point, the peak pressure, and the air drag with its moments through the
+/// pivot height (SuspensionLoad::pivot_height; negative: the slider's thickness). `h_ref` is the film scale hm of the
+/// normalization and `gas.pressure` the ambient pressure pa. Sets those fields of `out` and ok; leaves the rest (the
+/// Reynolds report, the film clamp count, the extra loads) as they are.
+void set_air_bearing_loads(const ReynoldsOperator& op, const std::vector<double>& P, const SliderGeometry& slider,
+                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out);
+
 /// Outcome of the attitude iteration.
 struct SteadyReport {
   enum class Status { Converged, MaxIterations, Failed };
