@@ -111,7 +111,7 @@ std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<dou
 // One axis of adapt_grid: density on the old nodes plus the band bounds, equidistributed, snapped.
 core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, double size, std::size_t n_new,
                         double difmax, double decay, const std::vector<RefinementBand>& bands,
-                        const std::vector<double>& edges, bool snap, double min_ratio) {
+                        const std::vector<double>& edges, bool snap, double min_ratio, bool faces) {
   if (*std::max_element(weights.begin(), weights.end()) <= kNoiseGradient)
     std::fill(weights.begin(), weights.end(), 0.0);
   std::vector<double> s = old.nodes();
@@ -142,7 +142,7 @@ core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, do
   }
   const auto density = density_from_weights(s, weights, difmax, decay, bands);
   auto grid = equidistribute(s, density, n_new);
-  if (snap && !edges.empty()) grid = snap_to_edges(grid, edges, min_ratio);
+  if (snap && !edges.empty()) grid = faces ? snap_faces_to_edges(grid, edges, min_ratio) : snap_to_edges(grid, edges, min_ratio);
   return grid;
 }
 
@@ -301,6 +301,65 @@ core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& 
   return core::Grid1D(std::move(x));
 }
 
+core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<double>& edges, double min_cell_ratio,
+                                 double upstream_fraction) {
+  if (!(min_cell_ratio > 0 && min_cell_ratio < 1))
+    throw ConfigError(fmt::format("snap faces to edges: min_cell_ratio must lie in (0, 1), got {:g}", min_cell_ratio));
+  if (!(upstream_fraction >= 0 && upstream_fraction < 0.5))
+    throw ConfigError(
+        fmt::format("snap faces to edges: upstream_fraction must lie in [0, 0.5), got {:g}", upstream_fraction));
+  std::vector<double> x = grid.nodes();
+  const std::size_t n = x.size();
+  if (n < 4) return grid;
+  struct Candidate {
+    double edge, rel;
+  };
+  std::vector<Candidate> cand;
+  for (double e : edges) {
+    if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
+    const std::size_t k = grid.locate(e);
+    const double h = x[k + 1] - x[k];
+    cand.push_back({e, std::abs(e - 0.5 * (x[k] + x[k + 1])) / h});
+  }
+  std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
+  std::vector<char> locked(n, 0);
+  locked.front() = locked.back() = 1;
+  auto cell = [&](std::size_t c) { return x[c + 1] - x[c]; };
+  for (const auto& c : cand) {
+    auto it = std::upper_bound(x.begin(), x.end(), c.edge);
+    const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, n - 1) - 1;
+    if (locked[k] && locked[k + 1]) continue;
+    // Both nodes free: they shift together, the cell keeps its width h. One of them an end node or placed for
+    // another edge: only the other moves, and the face target uses the new width, t = e - f h'.
+    const double e = c.edge, f = upstream_fraction, old_k = x[k], old_k1 = x[k + 1];
+    double nk = old_k, nk1 = old_k1;
+    if (!locked[k] && !locked[k + 1]) {
+      const double d = e - f * (old_k1 - old_k) - 0.5 * (old_k + old_k1);
+      nk += d, nk1 += d;
+    } else if (locked[k + 1]) {
+      const double t = (e - 2 * f * old_k1) / (1 - 2 * f);
+      nk = 2 * t - old_k1;
+    } else {
+      const double t = (e + 2 * f * old_k) / (1 + 2 * f);
+      nk1 = 2 * t - old_k;
+    }
+    if (!((k == 0 || nk > x[k - 1]) && nk < nk1 && (k + 2 >= n || nk1 < x[k + 2]))) continue;
+    // Cells k-1, k and k+1 may change: the pairs (k-2, k-1) .. (k+1, k+2) that exist are checked.
+    const std::size_t a0 = k >= 2 ? k - 2 : 0, a1 = std::min(k + 1, n - 3);
+    std::vector<double> r_old;
+    for (std::size_t a = a0; a <= a1; ++a) r_old.push_back(cell_ratio(cell(a), cell(a + 1)));
+    x[k] = nk, x[k + 1] = nk1;
+    bool ok = true;
+    for (std::size_t a = a0; ok && a <= a1; ++a)
+      if (cell_ratio(cell(a), cell(a + 1)) < std::min(min_cell_ratio, r_old[a - a0])) ok = false;
+    if (ok)
+      locked[k] = locked[k + 1] = 1;
+    else
+      x[k] = old_k, x[k + 1] = old_k1;
+  }
+  return core::Grid1D(std::move(x));
+}
+
 std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis) {
   if (axis != 0 && axis != 1) throw ConfigError(fmt::format("rail edge coordinates: axis must be 0 (x) or 1 (y), got {}", axis));
   const SurfaceModel surface(slider);
@@ -400,10 +459,10 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   core::Grid2D out;
   out.x = adapt_axis(grid.x, std::move(wx), slider.length, nx_new, options.difmax_x, options.decay_x, options.x_bands,
                      options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{},
-                     options.snap_to_rail_edges, options.snap_min_cell_ratio);
+                     options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces);
   out.y = adapt_axis(grid.y, std::move(wy), slider.width, ny_new, options.difmax_y, options.decay_y, options.y_bands,
                      options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{},
-                     options.snap_to_rail_edges, options.snap_min_cell_ratio);
+                     options.snap_to_rail_edges, options.snap_min_cell_ratio, false);
   return out;
 }
 

@@ -48,6 +48,14 @@ std::size_t nodes_in(const Grid1D& g, double a, double b) {
   return static_cast<std::size_t>(std::count_if(g.nodes().begin(), g.nodes().end(), [&](double v) { return v >= a && v <= b; }));
 }
 bool on_node(const Grid1D& g, double v) { return std::find(g.nodes().begin(), g.nodes().end(), v) != g.nodes().end(); }
+// A face (midpoint of two neighbouring nodes) at v - 1e-3 h, h that cell's spacing (snap_faces_to_edges' default).
+bool face_upstream_of(const Grid1D& g, double v) {
+  for (std::size_t k = 0; k + 1 < g.size(); ++k) {
+    const double h = g[k + 1] - g[k], f = 0.5 * (g[k] + g[k + 1]);
+    if (std::abs(f - (v - 1e-3 * h)) <= 1e-12 * g.back()) return true;
+  }
+  return false;
+}
 
 // A step weight: 0 on [0, 1/2), 1 on [1/2, 1].
 std::vector<double> step_weights(const std::vector<double>& s) {
@@ -146,8 +154,15 @@ TEST_CASE("a uniform pressure gives the uniform grid", "[airbearing][adaptive]")
   railed.rails.push_back(hdi::test::rect_rail(0.2013e-3, 0.1e-3, 0.7e-3, 0.3e-3, 0.0));
   auto snapped = adapt_grid(grid, P, 129, 65, railed);
   CHECK(snapped.x.nodes() ==
-        snap_to_edges(make_uniform_grid(0, slider.length, 129), rail_edge_coordinates(railed, 0)).nodes());
-  CHECK(on_node(snapped.x, 0.2013e-3));
+        snap_faces_to_edges(make_uniform_grid(0, slider.length, 129), rail_edge_coordinates(railed, 0)).nodes());
+  CHECK(face_upstream_of(snapped.x, 0.2013e-3));
+  CHECK(snapped.y.nodes() ==
+        snap_to_edges(make_uniform_grid(0, slider.width, 65), rail_edge_coordinates(railed, 1)).nodes());
+  CHECK(on_node(snapped.y, 0.1e-3));
+  // Nodes instead of faces on the x edges when asked.
+  AdaptiveGridOptions nodes;
+  nodes.snap_x_faces = false;
+  CHECK(on_node(adapt_grid(grid, P, 129, 65, railed, nodes).x, 0.2013e-3));
 }
 
 TEST_CASE("the density ratio of a grid adapted to a step weight equals difmax", "[airbearing][adaptive]") {
@@ -244,6 +259,45 @@ TEST_CASE("snapping puts the nodes onto the rail edges of tfc3 and keeps the gri
   }
 }
 
+TEST_CASE("face snapping puts a face just upstream of every x edge of tfc3 and keeps the grid graded",
+          "[airbearing][adaptive]") {
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  const auto edges = rail_edge_coordinates(slider, 0);
+  REQUIRE(edges.size() == 3);  // x = 0.207, 0.7677, 0.84 mm: far apart, so each gets its face
+  for (std::size_t n : {17u, 65u, 129u, 193u, 257u}) {
+    const auto g0 = make_uniform_grid(0, slider.length, n);
+    const auto g = snap_faces_to_edges(g0, edges, 0.3);
+    REQUIRE(g.size() == n);
+    CHECK(g.front() == 0.0);
+    CHECK(g.back() == slider.length);
+    CHECK(strictly_increasing(g));
+    CHECK(min_neighbour_ratio(g) >= 0.3);
+    const double h = slider.length / double(n - 1);
+    for (double e : edges) {
+      INFO("n " << n << ", edge " << e);
+      // At 17 nodes x = 0.84 mm lies in the last cell, and moving its inner node would leave a 0.23 ratio.
+      if (n > 17 || e < 0.8e-3) CHECK(face_upstream_of(g, e));
+      CHECK_FALSE(on_node(g, e));
+    }
+    // A pair moving together moves by less than half a cell; a node moving alone (its partner the end node at
+    // 0.85 mm, 10 um after the last edge) by less than a cell.
+    for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(g[i] - g0[i]) <= h * (1 + 1e-9));
+  }
+  // Edges in the first and last cells: only the inner node can move.
+  {
+    const auto g = snap_faces_to_edges(make_uniform_grid(0.0, 1.0, 11), {0.05, 0.97}, 0.3);
+    CHECK(strictly_increasing(g));
+    CHECK(g.front() == 0.0);
+    CHECK(g.back() == 1.0);
+    CHECK(face_upstream_of(g, 0.05));
+    CHECK(face_upstream_of(g, 0.97));
+  }
+  // Bad arguments are refused with the argument's name.
+  const auto g0 = make_uniform_grid(0, slider.length, 65);
+  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 1.2), Catch::Contains("min_cell_ratio"));
+  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 0.7), Catch::Contains("upstream_fraction"));
+}
+
 TEST_CASE("snapping a graded grid never lowers a neighbour ratio below the bound or below the input", "[airbearing][adaptive]") {
   // x = L (1 - (1 - xi)^3): cells shrinking toward the trailing edge (the last pairs are below 0.7); tfc3's x edges.
   const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
@@ -254,8 +308,9 @@ TEST_CASE("snapping a graded grid never lowers a neighbour ratio below the bound
     for (std::size_t i = 0; i < n; ++i) x[i] = L * (1.0 - std::pow(1.0 - double(i) / double(n - 1), 3.0));
     x.back() = L;
     const Grid1D g0(x);
-    for (double r : {0.3, 0.7}) {
-      const auto g = snap_to_edges(g0, edges, r);
+    for (double r : {0.3, 0.7})
+      for (bool faces : {false, true}) {
+      const auto g = faces ? snap_faces_to_edges(g0, edges, r) : snap_to_edges(g0, edges, r);
       CHECK(strictly_increasing(g));
       CHECK(g.front() == 0.0);
       CHECK(g.back() == L);
@@ -263,10 +318,10 @@ TEST_CASE("snapping a graded grid never lowers a neighbour ratio below the bound
         auto ratio = [&](const Grid1D& v) {
           return std::min(v.spacing(i), v.spacing(i + 1)) / std::max(v.spacing(i), v.spacing(i + 1));
         };
-        INFO("n " << n << ", bound " << r << ", cells " << i << " and " << i + 1);
+        INFO("n " << n << ", bound " << r << (faces ? ", faces" : ", nodes") << ", cells " << i << " and " << i + 1);
         CHECK(ratio(g) >= std::min(r, ratio(g0)) * (1 - 1e-12));
       }
-    }
+      }
   }
 }
 
@@ -430,4 +485,30 @@ TEST_CASE("an adapted 129 grid gives the tfc3 load closer to the fine-grid load 
   // The net load is a small difference of large parts (+3.2 g, -2.3 g), so it is the sensitive figure.
   CHECK(std::abs(a129.load - u385.load) < std::abs(u129.load - u385.load));
   CHECK(std::abs(a129.x_cp - u385.x_cp) < std::abs(u129.x_cp - u385.x_cp));
+}
+
+TEST_CASE("a face just upstream of tfc3's trailing step gives a coarse load closer to a fine grid's than a node on it",
+          "[airbearing][adaptive][tfc3]") {
+  // The trailing protrusion ends in a step of about 100 nm at x = 0.84 mm, where the pressure is highest. A node on
+  // the step takes the recess side's pressure over the protrusion half of its control volume; a face just upstream
+  // of it keeps that control volume on the protrusion (docs/validation.md, "Where the coarse-grid error sits").
+  const auto slider = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  const SurfaceModel surface(slider);
+  const auto ex = rail_edge_coordinates(slider, 0);
+  const auto y193 = make_uniform_grid(0, slider.width, 193);
+  const auto x193 = make_uniform_grid(0, slider.length, 193);
+  const auto faces = run_tfc3(slider, surface, Grid2D{snap_faces_to_edges(x193, ex), y193});
+  const auto nodes = run_tfc3(slider, surface, Grid2D{snap_to_edges(x193, ex), y193});
+  const auto fine = run_tfc3(slider, surface,
+                             Grid2D{make_uniform_grid(0, slider.length, 769), make_uniform_grid(0, slider.width, 769)});
+  REQUIRE(faces.converged);
+  REQUIRE(nodes.converged);
+  REQUIRE(fine.converged);
+  const double grams = standard_air_25c().pressure * slider.length * slider.length / 9.80665e-3;
+  WARN("tfc3 net load [g] at 193^2: x faces on the edges " << faces.load * grams << ", x nodes on them "
+                                                           << nodes.load * grams << "; uniform 769^2 "
+                                                           << fine.load * grams << "; x_cp / L " << faces.x_cp << ", "
+                                                           << nodes.x_cp << ", " << fine.x_cp);
+  CHECK(std::abs(faces.load - fine.load) < 0.75 * std::abs(nodes.load - fine.load));
+  CHECK(std::abs(faces.x_cp - fine.x_cp) < 0.75 * std::abs(nodes.x_cp - fine.x_cp));
 }
