@@ -2,6 +2,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -235,6 +236,8 @@ struct Level {
   Transfer to_coarse;  // valid for all but the coarsest
   std::vector<double> P, f;
   std::vector<double> R, Pc0, Nc, e;  // scratch of the cycle on this level, kept so that cycles do not allocate
+  std::vector<std::size_t> local, patch2, patch3;  // centres of the local relaxation, and their patches
+  std::vector<unsigned char> mark;
 };
 
 class Multigrid {
@@ -300,6 +303,71 @@ class Multigrid {
     }
   }
 
+  // Local relaxation (see SolverOptions::local_share): point Newton sweeps on the 5 x 5 patches around the nodes
+  // that hold a large share of the squared residual, on every level but the coarsest; R is then brought up to date
+  // on the 7 x 7 patches. Measured on tfc3 (docs/reynolds.md): without it the residual left after a few cycles on a
+  // 1025^2 grid sits almost wholly (97 % of its square on 10 nodes) at an oblique corner of the deep recess, where
+  // the alternating line sweeps and the coarse corrections remove it slowly; a single point sweep is not enough
+  // there (the local problem is strongly convective), so the sweeps go on until the updates have dropped.
+  void local_relax(Level& L, std::vector<double>& R) {
+    const auto& op = *L.op;
+    const std::size_t nx = op.nx(), ny = op.ny();
+    double total = 0;
+    for (std::size_t k = 0; k < R.size(); ++k)
+      if (!op.fixed(k % nx, k / nx)) total += R[k] * R[k];
+    if (!(total > 0)) return;
+    const double limit = opt_.local_share * total;
+    auto& centres = L.local;
+    centres.clear();
+    for (std::size_t k = 0; k < R.size(); ++k)
+      if (R[k] * R[k] > limit && !op.fixed(k % nx, k / nx)) centres.push_back(k);
+    if (centres.empty()) return;
+    const auto most = static_cast<std::size_t>(opt_.local_centres);
+    if (centres.size() > most) {  // the largest ones
+      std::nth_element(centres.begin(), centres.begin() + static_cast<long>(most), centres.end(),
+                       [&](std::size_t a, std::size_t b) { return R[a] * R[a] > R[b] * R[b]; });
+      centres.resize(most);
+    }
+    // The patches' nodes, each once, in index order (x fastest: the sweeps go downstream).
+    auto& mark = L.mark;
+    mark.assign(nx * ny, 0);
+    auto collect = [&](int radius, std::vector<std::size_t>& out) {
+      out.clear();
+      for (std::size_t c : centres) {
+        const long ci = static_cast<long>(c % nx), cj = static_cast<long>(c / nx);
+        for (long j = std::max(0L, cj - radius); j <= std::min(static_cast<long>(ny) - 1, cj + radius); ++j)
+          for (long i = std::max(0L, ci - radius); i <= std::min(static_cast<long>(nx) - 1, ci + radius); ++i) {
+            const std::size_t k = static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j);
+            if (mark[k] != radius && !op.fixed(k % nx, k / nx)) mark[k] = static_cast<unsigned char>(radius), out.push_back(k);
+          }
+      }
+      std::sort(out.begin(), out.end());
+    };
+    collect(2, L.patch2);
+    collect(3, L.patch3);
+    // Point Newton sweeps until the largest update is below 1 % of the first sweep's (at most local_sweeps).
+    double first = 0;
+    for (int sweep = 0; sweep < opt_.local_sweeps; ++sweep) {
+      double biggest = 0;
+      for (std::size_t k : L.patch2) {
+        double d = 0;
+        const double r = op.node_residual(L.P, k % nx, k / nx, L.f, d);
+        if (!(d != 0) || !std::isfinite(r / d)) continue;
+        double& p = L.P[k];
+        double dp = -r / d;
+        if (p + dp < 0.1 * p) dp = -0.9 * p;
+        p += dp;
+        biggest = std::max(biggest, std::abs(dp));
+      }
+      if (sweep == 0) first = biggest;
+      if (biggest <= 1e-2 * first) break;
+    }
+    for (std::size_t k : L.patch3) {
+      double d = 0;
+      R[k] = op.node_residual(L.P, k % nx, k / nx, L.f, d);
+    }
+  }
+
   // One cycle on level l. On the finest level, if `stop_below` > 0 and the residual after pre-smoothing is already
   // below it (relative to `scale`), the cycle ends there: P then satisfies the tolerance. Returns that residual.
   double cycle(std::size_t l, double stop_below = 0.0, double scale = 1.0) {
@@ -312,6 +380,7 @@ class Multigrid {
     smooth(l, opt_.pre_smooth + extra_smooth_, true);
     auto& R = L.R;
     L.op->residual(L.P, R, L.f);  // R = N(P) - f
+    if (opt_.local_share > 0 && opt_.local_centres > 0) local_relax(L, R);
     double rel = 0.0;
     if (stop_below > 0) {
       double s2 = 0;
