@@ -41,3 +41,47 @@ TEST_CASE("multigrid alone converges on tfc3 for many grid sizes", "[airbearing]
     CHECK(op.residual_norm(P) <= 1.01e-8 * op.residual_norm(ones));
   }
 }
+
+TEST_CASE("local relaxation removes tfc3's concentrated residual faster, and the answer is the same",
+          "[airbearing][reynolds][multigrid]") {
+  // On fine tfc3 grids the residual left after a few cycles sits on a handful of nodes at an oblique corner of the
+  // deep recess (docs/reynolds.md); the local relaxation works on them. Same discrete equations, same tolerance.
+  const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
+  SurfaceModel surface(g);
+  const DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
+                          g.width / 2};
+  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  const hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, g.length, 385),
+                               hdi::core::make_uniform_grid(0, g.width, 385)};
+  auto gg = build_grid_geometry(surface, grid);
+  const ReynoldsOperator op(make_bearing_problem(gg, g, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm));
+  auto run = [&](double share, std::vector<double>& P) {
+    SolverOptions mg;
+    mg.tolerance = 1e-9;
+    mg.fallback_to_direct = false;
+    mg.local_share = share;
+    return solve_reynolds(op, P, mg);
+  };
+  std::vector<double> with, without;
+  const auto a = run(0.01, with), b = run(0.0, without);
+  REQUIRE(a.converged());
+  REQUIRE(b.converged());
+  auto mean_factor = [](const SolveReport& r) {  // after the first cycle, as bench_reynolds prints it
+    return std::pow(r.history.back() / r.history[1], 1.0 / double(r.history.size() - 2));
+  };
+  WARN("385^2 cold: " << a.iterations << " cycles, factor " << mean_factor(a) << " with local relaxation; "
+                      << b.iterations << " cycles, factor " << mean_factor(b) << " without");
+  CHECK(mean_factor(a) < 0.75 * mean_factor(b));
+  CHECK(a.iterations < b.iterations);
+  double worst = 0;
+  for (std::size_t k = 0; k < with.size(); ++k) worst = std::max(worst, std::abs(with[k] - without[k]) / without[k]);
+  CHECK(worst < 1e-6);
+  // Off also when no centre may be taken.
+  SolverOptions none;
+  none.tolerance = 1e-9;
+  none.fallback_to_direct = false;
+  none.local_centres = 0;
+  std::vector<double> P;
+  const auto c = solve_reynolds(op, P, none);
+  CHECK(c.iterations == b.iterations);
+}
