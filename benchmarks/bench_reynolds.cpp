@@ -1,13 +1,17 @@
 // Benchmark: the Reynolds solvers on tfc3 at the reference attitude (FK slip, standard air, 27 mm, 5.5 deg,
 // 10000 rpm; hm 6.8718 nm, pitch 117.281 urad, roll -2.175 urad), uniform grids.
-//   bench_reynolds [--no-direct] [grid sizes...]   (default 129 257 513 1025; the direct solver runs up to 513)
+//   bench_reynolds [--no-direct] [--repeat K] [grid sizes...]   (default 129 257 513 1025; the direct solver runs
+//   up to 513; K cold solves per grid, default 5)
 // Prints per grid: geometry time, multigrid cold and warm (attitude perturbed by 1 %) cycles, time, mean
-// convergence factor per V-cycle, the direct solver's Newton steps and time, and the peak resident memory.
+// convergence factor per V-cycle, the direct solver's Newton steps and time, and the peak resident memory. The cold
+// solve is timed K times, each from P = 1 with a new multigrid hierarchy: the first (which also takes the process's
+// first touch of that much memory) and the median and fastest of the K are printed.
 #include <fmt/core.h>
 #include <sys/resource.h>
 
 #include <ctime>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -40,8 +44,10 @@ double factor(const SolveReport& r) {  // geometric-mean residual reduction per 
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
   bool direct = true;  // --no-direct skips the Newton + UMFPACK column (for profiling the multigrid alone)
+  int repeat = 5;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--no-direct") direct = false;
+    else if (std::string(argv[i]) == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else sizes.push_back(std::strtoul(argv[i], nullptr, 10));
   }
   if (sizes.empty()) sizes = {129, 257, 513, 1025};
@@ -52,8 +58,9 @@ int main(int argc, char** argv) {
   const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
   const Attitude perturbed{att.hm * 1.01, att.pitch * 1.01, att.roll * 1.01};
   fmt::print("tfc3 at the reference attitude, FK slip, relative residual 1e-8; one core for the solvers\n");
-  fmt::print("{:>6} {:>9} | {:>6} {:>8} {:>8} {:>7} | {:>6} {:>8} {:>7} | {:>6} {:>8} | {:>9} {:>10}\n", "grid",
-             "geom s", "cold", "s", "cpu s", "factor", "warm", "s", "factor", "newton", "s", "load", "peak MB");
+  fmt::print("{:>6} {:>9} | {:>6} {:>8} {:>8} {:>8} {:>8} {:>7} | {:>6} {:>8} {:>7} | {:>6} {:>8} | {:>9} {:>10}\n",
+             "grid", "geom s", "cold", "first s", "median s", "best s", "cpu s", "factor", "warm", "s", "factor",
+             "newton", "s", "load", "peak MB");
   for (auto n : sizes) {
     hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, slider.length, n),
                            hdi::core::make_uniform_grid(0, slider.width, n)};
@@ -65,9 +72,17 @@ int main(int argc, char** argv) {
     SolverOptions mg;
     mg.tolerance = 1e-8;
     std::vector<double> P;
-    const double c0 = thread_cpu();
-    auto cold = solve_reynolds(problem, P, mg);
-    const double cold_cpu = thread_cpu() - c0;
+    SolveReport cold;
+    std::vector<double> walls, cpus;
+    for (int r = 0; r < repeat; ++r) {
+      P.clear();
+      const double c0 = thread_cpu();
+      cold = solve_reynolds(problem, P, mg);
+      cpus.push_back(thread_cpu() - c0), walls.push_back(cold.seconds);
+    }
+    const double first = walls.front();
+    std::sort(walls.begin(), walls.end()), std::sort(cpus.begin(), cpus.end());
+    const double median = walls[walls.size() / 2], best = walls.front(), cold_cpu = cpus[cpus.size() / 2];
     std::vector<double> Pw;
     (void)solve_reynolds(problem_p, Pw, mg);  // the neighbouring attitude's solution as the warm start
     auto warm = solve_reynolds(problem, Pw, mg);
@@ -84,16 +99,17 @@ int main(int argc, char** argv) {
       newton = fmt::format("{}{}", d.iterations, d.converged() ? "" : "!");
       newton_s = fmt::format("{:.3f}", d.seconds);
     }
-    fmt::print("{:>6} {:>9.3f} | {:>5}{} {:>8.3f} {:>8.3f} {:>7.3f} | {:>5}{} {:>8.3f} {:>7.3f} | {:>6} {:>8} | {:>9.4f} "
-               "{:>10.0f}\n",
-               fmt::format("{}^2", n), tg, cold.iterations, cold.converged() ? " " : "!", cold.seconds, cold_cpu,
+    fmt::print("{:>6} {:>9.3f} | {:>5}{} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>7.3f} | {:>5}{} {:>8.3f} {:>7.3f} | {:>6} "
+               "{:>8} | {:>9.4f} {:>10.0f}\n",
+               fmt::format("{}^2", n), tg, cold.iterations, cold.converged() ? " " : "!", first, median, best, cold_cpu,
                factor(cold),
                warm.iterations, warm.converged() ? " " : "!", warm.seconds, factor(warm), newton, newton_s, load_g,
                peak_mb());
   }
   fmt::print("cold: full multigrid from P = 1 (the FMG pass counts as one cycle); warm: from the solution at an\n"
              "attitude 1 % away; factor: mean residual reduction per V-cycle after the first; load in grams\n"
-             "(air bearing force, positive minus suction); '!' marks a solve that did not converge; cpu s: CPU time of\n"
-             "the cold solve's thread.\n");
+             "(air bearing force, positive minus suction); '!' marks a solve that did not converge; cold solves timed\n"
+             "{} times each: the first, the median and the fastest wall time, and the median CPU time of the solving\n"
+             "thread.\n", repeat);
   return 0;
 }

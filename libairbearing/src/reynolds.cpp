@@ -342,24 +342,25 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
 }
 
 double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t i, std::size_t j,
-                                       const std::vector<double>& source, double& diagonal) const {
+                                       const std::vector<double>& source, double d[5]) const {
   const std::size_t nx = this->nx(), ny = this->ny(), n = i + nx * j;
-  double r = 0, d = 0;
-  if (i + 1 < nx) {
-    const Flux f = east_flux(P, i, j);
-    r += f.J, d += f.dJa;
-  }
+  double r = 0;
+  for (int k = 0; k < 5; ++k) d[k] = 0;
   if (i > 0) {
     const Flux f = east_flux(P, i - 1, j);
-    r -= f.J, d -= f.dJb;
+    r -= f.J, d[0] -= f.dJb, d[1] -= f.dJa;
   }
-  if (j + 1 < ny) {
-    const Flux f = north_flux(P, i, j);
-    r += f.J, d += f.dJa;
+  if (i + 1 < nx) {
+    const Flux f = east_flux(P, i, j);
+    r += f.J, d[0] += f.dJa, d[2] += f.dJb;
   }
   if (j > 0) {
     const Flux f = north_flux(P, i, j - 1);
-    r -= f.J, d -= f.dJb;
+    r -= f.J, d[0] -= f.dJb, d[3] -= f.dJa;
+  }
+  if (j + 1 < ny) {
+    const Flux f = north_flux(P, i, j);
+    r += f.J, d[0] += f.dJa, d[4] += f.dJb;
   }
   const double c = time_coefficient();
   if (c > 0) {
@@ -368,11 +369,10 @@ double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t
                             ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
                             : (m - p_.mass_old[n]) / p_.dt;
     r += p_.sigma * area_[n] * rate;
-    d += c * area_[n] * p_.film.cell[n];
+    d[0] += c * area_[n] * p_.film.cell[n];
   }
   if (!source.empty()) r -= source[n];
   else if (!p_.source.empty()) r -= p_.source[n];
-  diagonal = d;
   return r;
 }
 

@@ -1,4 +1,5 @@
 // Solvers of the discrete Reynolds equations: Newton + UMFPACK, and FAS multigrid with Newton line relaxation.
+#include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
@@ -236,8 +237,8 @@ struct Level {
   Transfer to_coarse;  // valid for all but the coarsest
   std::vector<double> P, f;
   std::vector<double> R, Pc0, Nc, e;  // scratch of the cycle on this level, kept so that cycles do not allocate
-  std::vector<std::size_t> local, patch2, patch3;  // centres of the local relaxation, and their patches
-  std::vector<unsigned char> mark;
+  std::vector<std::size_t> local;  // centres of the local relaxation
+  std::vector<int> mark;
 };
 
 class Multigrid {
@@ -303,12 +304,13 @@ class Multigrid {
     }
   }
 
-  // Local relaxation (see SolverOptions::local_share): point Newton sweeps on the 5 x 5 patches around the nodes
-  // that hold a large share of the squared residual, on every level but the coarsest; R is then brought up to date
-  // on the 7 x 7 patches. Measured on tfc3 (docs/reynolds.md): without it the residual left after a few cycles on a
-  // 1025^2 grid sits almost wholly (97 % of its square on 10 nodes) at an oblique corner of the deep recess, where
-  // the alternating line sweeps and the coarse corrections remove it slowly; a single point sweep is not enough
-  // there (the local problem is strongly convective), so the sweeps go on until the updates have dropped.
+  // Local relaxation (see SolverOptions::local_share): each of the nodes holding a large share of the squared
+  // residual gets the 5 x 5 patch around it solved by Newton steps with a dense LU (the pressures outside held), on
+  // every level but the coarsest; R is then brought up to date on the 7 x 7 patches. Measured on tfc3
+  // (docs/reynolds.md): without it the residual left after a few cycles on a 1025^2 grid sits almost wholly (97 %
+  // of its square on 10 nodes) at an oblique corner of the deep recess, where the alternating line sweeps and the
+  // coarse corrections remove it slowly; point Newton sweeps there needed about 30 sweeps to do what the patch solve
+  // does.
   void local_relax(Level& L, std::vector<double>& R) {
     const auto& op = *L.op;
     const std::size_t nx = op.nx(), ny = op.ny();
@@ -322,49 +324,70 @@ class Multigrid {
     for (std::size_t k = 0; k < R.size(); ++k)
       if (R[k] * R[k] > limit && !op.fixed(k % nx, k / nx)) centres.push_back(k);
     if (centres.empty()) return;
-    const auto most = static_cast<std::size_t>(opt_.local_centres);
-    if (centres.size() > most) {  // the largest ones
-      std::nth_element(centres.begin(), centres.begin() + static_cast<long>(most), centres.end(),
-                       [&](std::size_t a, std::size_t b) { return R[a] * R[a] > R[b] * R[b]; });
+    // At most one centre per 1024 nodes of the level (at least 4), and local_centres.
+    const auto most = std::clamp<std::size_t>(nx * ny / 1024, std::min<std::size_t>(4, static_cast<std::size_t>(opt_.local_centres)),
+                                              static_cast<std::size_t>(opt_.local_centres));
+    auto larger = [&](std::size_t a, std::size_t b) { return R[a] * R[a] > R[b] * R[b]; };
+    if (centres.size() > most) {
+      std::nth_element(centres.begin(), centres.begin() + static_cast<long>(most), centres.end(), larger);
       centres.resize(most);
     }
-    // The patches' nodes, each once, in index order (x fastest: the sweeps go downstream).
-    auto& mark = L.mark;
-    mark.assign(nx * ny, 0);
-    auto collect = [&](int radius, std::vector<std::size_t>& out) {
-      out.clear();
-      for (std::size_t c : centres) {
-        const long ci = static_cast<long>(c % nx), cj = static_cast<long>(c / nx);
-        for (long j = std::max(0L, cj - radius); j <= std::min(static_cast<long>(ny) - 1, cj + radius); ++j)
-          for (long i = std::max(0L, ci - radius); i <= std::min(static_cast<long>(nx) - 1, ci + radius); ++i) {
-            const std::size_t k = static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j);
-            if (mark[k] != radius && !op.fixed(k % nx, k / nx)) mark[k] = static_cast<unsigned char>(radius), out.push_back(k);
-          }
+    std::sort(centres.begin(), centres.end(), larger);
+    auto& local_index = L.mark;  // node -> 1 + its index in the current patch, 0 outside (kept all 0 between calls)
+    if (local_index.size() != nx * ny) local_index.assign(nx * ny, 0);
+    std::vector<std::size_t> nodes;
+    Eigen::MatrixXd J;
+    Eigen::VectorXd r;
+    for (std::size_t c : centres) {
+      const long ci = static_cast<long>(c % nx), cj = static_cast<long>(c / nx);
+      nodes.clear();
+      for (long j = std::max(0L, cj - 2); j <= std::min(static_cast<long>(ny) - 1, cj + 2); ++j)
+        for (long i = std::max(0L, ci - 2); i <= std::min(static_cast<long>(nx) - 1, ci + 2); ++i) {
+          const std::size_t k = static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j);
+          if (!op.fixed(k % nx, k / nx)) nodes.push_back(k), local_index[k] = static_cast<int>(nodes.size());
+        }
+      const auto m = static_cast<Eigen::Index>(nodes.size());
+      for (int step = 0; step < opt_.local_steps; ++step) {
+        J.setZero(m, m), r.resize(m);
+        for (Eigen::Index a = 0; a < m; ++a) {
+          const std::size_t k = nodes[static_cast<std::size_t>(a)], i = k % nx, j = k / nx;
+          double d[5];
+          r[a] = op.node_residual(L.P, i, j, L.f, d);
+          J(a, a) = d[0];
+          const std::size_t nb[4] = {i > 0 ? k - 1 : k, i + 1 < nx ? k + 1 : k, j > 0 ? k - nx : k,
+                                     j + 1 < ny ? k + nx : k};
+          for (int q = 0; q < 4; ++q)
+            if (nb[q] != k && local_index[nb[q]] > 0) J(a, local_index[nb[q]] - 1) += d[q + 1];
+        }
+        if (!r.allFinite() || !J.allFinite()) break;
+        const Eigen::VectorXd dp = J.partialPivLu().solve(-r);
+        if (!dp.allFinite()) break;
+        for (Eigen::Index a = 0; a < m; ++a) {
+          double& p = L.P[nodes[static_cast<std::size_t>(a)]];
+          double v = dp[a];
+          if (p + v < 0.1 * p) v = -0.9 * p;  // positivity, as in the line sweeps
+          p += v;
+        }
       }
-      std::sort(out.begin(), out.end());
-    };
-    collect(2, L.patch2);
-    collect(3, L.patch3);
-    // Point Newton sweeps until the largest update is below 1 % of the first sweep's (at most local_sweeps).
-    double first = 0;
-    for (int sweep = 0; sweep < opt_.local_sweeps; ++sweep) {
-      double biggest = 0;
-      for (std::size_t k : L.patch2) {
-        double d = 0;
-        const double r = op.node_residual(L.P, k % nx, k / nx, L.f, d);
-        if (!(d != 0) || !std::isfinite(r / d)) continue;
-        double& p = L.P[k];
-        double dp = -r / d;
-        if (p + dp < 0.1 * p) dp = -0.9 * p;
-        p += dp;
-        biggest = std::max(biggest, std::abs(dp));
-      }
-      if (sweep == 0) first = biggest;
-      if (biggest <= 1e-2 * first) break;
+      for (std::size_t k : nodes) local_index[k] = 0;
     }
-    for (std::size_t k : L.patch3) {
-      double d = 0;
-      R[k] = op.node_residual(L.P, k % nx, k / nx, L.f, d);
+    // Residuals around the patches, each node once.
+    for (std::size_t c : centres) {
+      const long ci = static_cast<long>(c % nx), cj = static_cast<long>(c / nx);
+      for (long j = std::max(0L, cj - 3); j <= std::min(static_cast<long>(ny) - 1, cj + 3); ++j)
+        for (long i = std::max(0L, ci - 3); i <= std::min(static_cast<long>(nx) - 1, ci + 3); ++i) {
+          const std::size_t k = static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j);
+          if (op.fixed(k % nx, k / nx) || local_index[k] == -1) continue;
+          double d[5];
+          R[k] = op.node_residual(L.P, k % nx, k / nx, L.f, d);
+          local_index[k] = -1;
+        }
+    }
+    for (std::size_t c : centres) {
+      const long ci = static_cast<long>(c % nx), cj = static_cast<long>(c / nx);
+      for (long j = std::max(0L, cj - 3); j <= std::min(static_cast<long>(ny) - 1, cj + 3); ++j)
+        for (long i = std::max(0L, ci - 3); i <= std::min(static_cast<long>(nx) - 1, ci + 3); ++i)
+          local_index[static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j)] = 0;
     }
   }
 
@@ -380,7 +403,7 @@ class Multigrid {
     smooth(l, opt_.pre_smooth + extra_smooth_, true);
     auto& R = L.R;
     L.op->residual(L.P, R, L.f);  // R = N(P) - f
-    if (opt_.local_share > 0 && opt_.local_centres > 0) local_relax(L, R);
+    if (opt_.local_share > 0 && opt_.local_centres > 0 && opt_.local_steps > 0) local_relax(L, R);
     double rel = 0.0;
     if (stop_below > 0) {
       double s2 = 0;

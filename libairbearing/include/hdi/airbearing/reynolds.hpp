@@ -97,13 +97,14 @@ struct SolverOptions {
   /// If multigrid stalls or diverges, solve again with Newton + the direct solver (the report says so).
   bool fallback_to_direct = true;
   /// Local relaxation: after each pre-smoothing on every level but the coarsest, the nodes holding more than this
-  /// share of the level's squared residual (the local_centres largest of them), and the 5 x 5 patches around them,
-  /// get point Newton sweeps until the largest update is below 1 % of the first sweep's, at most local_sweeps.
-  /// Residuals that concentrated are local (on tfc3, at an oblique corner of the deep recess), and line sweeps and
-  /// coarse corrections remove them slowly. local_share 0 or local_centres 0 turns it off.
-  double local_share = 0.01;
-  int local_centres = 32;
-  int local_sweeps = 30;
+  /// share of the level's squared residual (the largest of them, largest first: one per 1024 nodes of the level,
+  /// at least 4 and at most local_centres) each get the 5 x 5 patch around them solved by local_steps Newton steps
+  /// with a dense factorization (the pressures around the patch held). Residuals that concentrated are local (on
+  /// tfc3, at an oblique corner of the deep recess and along steps lying just off a face), and line sweeps and
+  /// coarse corrections remove them slowly. local_share 0, local_centres 0 or local_steps 0 turns it off.
+  double local_share = 0.003;
+  int local_centres = 64;
+  int local_steps = 2;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
@@ -124,9 +125,10 @@ class ReynoldsOperator {
   double residual_norm(const std::vector<double>& P, const std::vector<double>& source = {}) const;
   /// One Gauss-Seidel sweep of Newton line relaxation along x lines (dir 0) or y lines (dir 1).
   void relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source) const;
-  /// Residual of one unknown node (as `residual` gives it) and its derivative with respect to that node's P.
+  /// Residual of one unknown node (as `residual` gives it) and its derivatives with respect to that node's P
+  /// (d[0]) and to its west, east, south and north neighbours' (d[1..4], 0 where there is none).
   double node_residual(const std::vector<double>& P, std::size_t i, std::size_t j, const std::vector<double>& source,
-                       double& diagonal) const;
+                       double d[5]) const;
   /// Jacobian in triplet form (row, col, value), fixed rows are identity.
   void jacobian(const std::vector<double>& P, std::vector<int>& rows, std::vector<int>& cols,
                 std::vector<double>& vals) const;
