@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -296,6 +297,46 @@ TEST_CASE("face snapping puts a face just upstream of every x edge of tfc3 and k
   const auto g0 = make_uniform_grid(0, slider.length, 65);
   CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 1.2), Catch::Contains("min_cell_ratio"));
   CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 0.7), Catch::Contains("upstream_fraction"));
+}
+
+TEST_CASE("face snapping keeps any grid valid for any edge set", "[airbearing][adaptive]") {
+  // Property check over random graded grids and random edges (close pairs, edges on nodes, at the ends, outside).
+  std::uint64_t state = 12345;
+  auto uniform01 = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = 4 + static_cast<std::size_t>(uniform01() * 60);
+    std::vector<double> x(n);
+    x[0] = 0;
+    for (std::size_t i = 1; i < n; ++i) x[i] = x[i - 1] + 0.5 + uniform01();  // neighbour ratios >= 1/3
+    const double L = x.back();
+    const Grid1D g0(x);
+    std::vector<double> edges;
+    const int ne = static_cast<int>(uniform01() * 8);
+    for (int e = 0; e < ne; ++e) {
+      const double r = uniform01();
+      if (r < 0.15) edges.push_back(x[static_cast<std::size_t>(uniform01() * double(n - 1))]);  // on a node
+      else if (r < 0.25 && !edges.empty()) edges.push_back(edges.back() + 1e-3 * L);              // a close pair
+      else if (r < 0.3) edges.push_back(r < 0.27 ? -0.1 * L : 1.1 * L);                            // outside
+      else edges.push_back(uniform01() * L);
+    }
+    for (double bound : {0.3, 0.6}) {
+      const auto g = snap_faces_to_edges(g0, edges, bound);
+      INFO("trial " << trial << ", n " << n << ", " << edges.size() << " edges, bound " << bound);
+      REQUIRE(g.size() == n);
+      CHECK(g.front() == 0.0);
+      CHECK(g.back() == L);
+      CHECK(strictly_increasing(g));
+      for (std::size_t i = 0; i + 2 < n; ++i) {
+        auto ratio = [&](const Grid1D& v) {
+          return std::min(v.spacing(i), v.spacing(i + 1)) / std::max(v.spacing(i), v.spacing(i + 1));
+        };
+        CHECK(ratio(g) >= std::min(bound, ratio(g0)) * (1 - 1e-12));
+      }
+    }
+  }
 }
 
 TEST_CASE("snapping a graded grid never lowers a neighbour ratio below the bound or below the input", "[airbearing][adaptive]") {
