@@ -111,7 +111,8 @@ std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<dou
 // One axis of adapt_grid: density on the old nodes plus the band bounds, equidistributed, snapped.
 core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, double size, std::size_t n_new,
                         double difmax, double decay, const std::vector<RefinementBand>& bands,
-                        const std::vector<double>& edges, bool snap, double min_ratio, bool faces) {
+                        const std::vector<double>& edges, bool snap, double min_ratio, bool faces,
+                        const std::vector<int>& sides) {
   if (*std::max_element(weights.begin(), weights.end()) <= kNoiseGradient)
     std::fill(weights.begin(), weights.end(), 0.0);
   std::vector<double> s = old.nodes();
@@ -142,7 +143,8 @@ core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, do
   }
   const auto density = density_from_weights(s, weights, difmax, decay, bands);
   auto grid = equidistribute(s, density, n_new);
-  if (snap && !edges.empty()) grid = faces ? snap_faces_to_edges(grid, edges, min_ratio) : snap_to_edges(grid, edges, min_ratio);
+  if (snap && !edges.empty())
+    grid = faces ? snap_faces_to_edges(grid, edges, min_ratio, 1e-3, sides) : snap_to_edges(grid, edges, min_ratio);
   return grid;
 }
 
@@ -302,24 +304,31 @@ core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& 
 }
 
 core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<double>& edges, double min_cell_ratio,
-                                 double upstream_fraction) {
+                                 double offset_fraction, const std::vector<int>& sides) {
   if (!(min_cell_ratio > 0 && min_cell_ratio < 1))
     throw ConfigError(fmt::format("snap faces to edges: min_cell_ratio must lie in (0, 1), got {:g}", min_cell_ratio));
-  if (!(upstream_fraction >= 0 && upstream_fraction < 0.5))
+  if (!(offset_fraction >= 0 && offset_fraction < 0.5))
     throw ConfigError(
-        fmt::format("snap faces to edges: upstream_fraction must lie in [0, 0.5), got {:g}", upstream_fraction));
+        fmt::format("snap faces to edges: offset_fraction must lie in [0, 0.5), got {:g}", offset_fraction));
+  if (!sides.empty() && sides.size() != edges.size())
+    throw ConfigError(fmt::format("snap faces to edges: {} sides for {} edges", sides.size(), edges.size()));
+  for (int side : sides)
+    if (side != -1 && side != 1)
+      throw ConfigError(fmt::format("snap faces to edges: a side must be -1 (below) or +1 (above), got {}", side));
   std::vector<double> x = grid.nodes();
   const std::size_t n = x.size();
   if (n < 4) return grid;
   struct Candidate {
     double edge, rel;
+    int side;
   };
   std::vector<Candidate> cand;
-  for (double e : edges) {
+  for (std::size_t q = 0; q < edges.size(); ++q) {
+    const double e = edges[q];
     if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
     const std::size_t k = grid.locate(e);
     const double h = x[k + 1] - x[k];
-    cand.push_back({e, std::abs(e - 0.5 * (x[k] + x[k + 1])) / h});
+    cand.push_back({e, std::abs(e - 0.5 * (x[k] + x[k + 1])) / h, sides.empty() ? -1 : sides[q]});
   }
   std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
   std::vector<char> locked(n, 0);
@@ -331,16 +340,17 @@ core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<dou
     if (locked[k] && locked[k + 1]) continue;
     // Both nodes free: they shift together, the cell keeps its width h. One of them an end node or placed for
     // another edge: only the other moves, and the face target uses the new width, t = e - f h'.
-    const double e = c.edge, f = upstream_fraction, old_k = x[k], old_k1 = x[k + 1];
+    // Target t = e + side f h' (h' the cell's new width).
+    const double e = c.edge, f = c.side * offset_fraction, old_k = x[k], old_k1 = x[k + 1];
     double nk = old_k, nk1 = old_k1;
     if (!locked[k] && !locked[k + 1]) {
-      const double d = e - f * (old_k1 - old_k) - 0.5 * (old_k + old_k1);
+      const double d = e + f * (old_k1 - old_k) - 0.5 * (old_k + old_k1);
       nk += d, nk1 += d;
-    } else if (locked[k + 1]) {
-      const double t = (e - 2 * f * old_k1) / (1 - 2 * f);
+    } else if (locked[k + 1]) {  // h' = 2 (x_k+1 - t)
+      const double t = (e + 2 * f * old_k1) / (1 + 2 * f);
       nk = 2 * t - old_k1;
-    } else {
-      const double t = (e + 2 * f * old_k) / (1 + 2 * f);
+    } else {  // h' = 2 (t - x_k)
+      const double t = (e - 2 * f * old_k) / (1 - 2 * f);
       nk1 = 2 * t - old_k;
     }
     if (!((k == 0 || nk > x[k - 1]) && nk < nk1 && (k + 2 >= n || nk1 < x[k + 2]))) continue;
@@ -393,6 +403,25 @@ std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis
   for (double c : out)
     if (merged.empty() || c - merged.back() > tol) merged.push_back(c);
   return merged;
+}
+
+std::vector<int> raised_sides(const SliderGeometry& slider, int axis, const std::vector<double>& edges) {
+  if (axis != 0 && axis != 1) throw ConfigError(fmt::format("raised sides: axis must be 0 (x) or 1 (y), got {}", axis));
+  const SurfaceModel surface(slider);
+  const double across = axis == 0 ? slider.width : slider.length;
+  const double eps = 1e-7 * std::max(slider.length, slider.width);
+  std::vector<int> out;
+  for (double e : edges) {
+    double sum = 0;  // offset above minus below, summed where they differ
+    for (int q = 0; q < 512; ++q) {
+      const double t = across * (q + 0.5) / 512;
+      const double below = axis == 0 ? surface.offset(e - eps, t) : surface.offset(t, e - eps);
+      const double above = axis == 0 ? surface.offset(e + eps, t) : surface.offset(t, e + eps);
+      sum += above - below;
+    }
+    out.push_back(sum > 0 ? -1 : 1);  // deeper above: the raised side is below
+  }
+  return out;
 }
 
 core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, std::size_t nx_new,
@@ -457,12 +486,14 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   auto wx = weights(0, options.adapt_mode_x, options.ipmax_x, options.geometry_weight_x);
   auto wy = weights(1, options.adapt_mode_y, options.ipmax_y, options.geometry_weight_y);
   core::Grid2D out;
+  const auto ex = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{};
+  const auto ey = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{};
+  // x edges: the face upstream (below); y edges: the face on the raised side.
+  const auto sy = options.snap_to_rail_edges && options.snap_y_faces ? raised_sides(slider, 1, ey) : std::vector<int>{};
   out.x = adapt_axis(grid.x, std::move(wx), slider.length, nx_new, options.difmax_x, options.decay_x, options.x_bands,
-                     options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{},
-                     options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces);
+                     ex, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces, {});
   out.y = adapt_axis(grid.y, std::move(wy), slider.width, ny_new, options.difmax_y, options.decay_y, options.y_bands,
-                     options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{},
-                     options.snap_to_rail_edges, options.snap_min_cell_ratio, false);
+                     ey, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_y_faces, sy);
   return out;
 }
 

@@ -49,14 +49,16 @@ std::size_t nodes_in(const Grid1D& g, double a, double b) {
   return static_cast<std::size_t>(std::count_if(g.nodes().begin(), g.nodes().end(), [&](double v) { return v >= a && v <= b; }));
 }
 bool on_node(const Grid1D& g, double v) { return std::find(g.nodes().begin(), g.nodes().end(), v) != g.nodes().end(); }
-// A face (midpoint of two neighbouring nodes) at v - 1e-3 h, h that cell's spacing (snap_faces_to_edges' default).
-bool face_upstream_of(const Grid1D& g, double v) {
+// A face (midpoint of two neighbouring nodes) at v + side 1e-3 h, h that cell's spacing (snap_faces_to_edges'
+// default offset).
+bool face_beside(const Grid1D& g, double v, int side) {
   for (std::size_t k = 0; k + 1 < g.size(); ++k) {
     const double h = g[k + 1] - g[k], f = 0.5 * (g[k] + g[k + 1]);
-    if (std::abs(f - (v - 1e-3 * h)) <= 1e-12 * g.back()) return true;
+    if (std::abs(f - (v + side * 1e-3 * h)) <= 1e-12 * g.back()) return true;
   }
   return false;
 }
+bool face_upstream_of(const Grid1D& g, double v) { return face_beside(g, v, -1); }
 
 // A step weight: 0 on [0, 1/2), 1 on [1/2, 1].
 std::vector<double> step_weights(const std::vector<double>& s) {
@@ -157,13 +159,22 @@ TEST_CASE("a uniform pressure gives the uniform grid", "[airbearing][adaptive]")
   CHECK(snapped.x.nodes() ==
         snap_faces_to_edges(make_uniform_grid(0, slider.length, 129), rail_edge_coordinates(railed, 0)).nodes());
   CHECK(face_upstream_of(snapped.x, 0.2013e-3));
+  // y edges: the face on the raised side, the rail's (recess 0 on a 1 um base): above y = 0.1 mm, below 0.3 mm.
+  const auto ey = rail_edge_coordinates(railed, 1);
+  REQUIRE(ey == std::vector<double>{0.1e-3, 0.3e-3});
+  CHECK(raised_sides(railed, 1, ey) == std::vector<int>{1, -1});
+  CHECK(raised_sides(railed, 0, rail_edge_coordinates(railed, 0)) == std::vector<int>{1, -1});  // x = 0.2013, 0.7 mm
   CHECK(snapped.y.nodes() ==
-        snap_to_edges(make_uniform_grid(0, slider.width, 65), rail_edge_coordinates(railed, 1)).nodes());
-  CHECK(on_node(snapped.y, 0.1e-3));
-  // Nodes instead of faces on the x edges when asked.
+        snap_faces_to_edges(make_uniform_grid(0, slider.width, 65), ey, 0.3, 1e-3, {1, -1}).nodes());
+  CHECK(face_beside(snapped.y, 0.1e-3, 1));
+  CHECK(face_beside(snapped.y, 0.3e-3, -1));
+  // Nodes instead of faces when asked.
   AdaptiveGridOptions nodes;
-  nodes.snap_x_faces = false;
-  CHECK(on_node(adapt_grid(grid, P, 129, 65, railed, nodes).x, 0.2013e-3));
+  nodes.snap_x_faces = nodes.snap_y_faces = false;
+  const auto with_nodes = adapt_grid(grid, P, 129, 65, railed, nodes);
+  CHECK(on_node(with_nodes.x, 0.2013e-3));
+  CHECK(on_node(with_nodes.y, 0.1e-3));
+  CHECK(on_node(with_nodes.y, 0.3e-3));
 }
 
 TEST_CASE("the density ratio of a grid adapted to a step weight equals difmax", "[airbearing][adaptive]") {
@@ -296,7 +307,9 @@ TEST_CASE("face snapping puts a face just upstream of every x edge of tfc3 and k
   // Bad arguments are refused with the argument's name.
   const auto g0 = make_uniform_grid(0, slider.length, 65);
   CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 1.2), Catch::Contains("min_cell_ratio"));
-  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 0.7), Catch::Contains("upstream_fraction"));
+  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 0.7), Catch::Contains("offset_fraction"));
+  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 1e-3, {1}), Catch::Contains("sides"));
+  CHECK_THROWS_WITH(snap_faces_to_edges(g0, edges, 0.3, 1e-3, {1, 0, -1}), Catch::Contains("side must be"));
 }
 
 TEST_CASE("face snapping keeps any grid valid for any edge set", "[airbearing][adaptive]") {
@@ -322,8 +335,10 @@ TEST_CASE("face snapping keeps any grid valid for any edge set", "[airbearing][a
       else if (r < 0.3) edges.push_back(r < 0.27 ? -0.1 * L : 1.1 * L);                            // outside
       else edges.push_back(uniform01() * L);
     }
+    std::vector<int> sides;
+    for (std::size_t e = 0; e < edges.size(); ++e) sides.push_back(uniform01() < 0.5 ? -1 : 1);
     for (double bound : {0.3, 0.6}) {
-      const auto g = snap_faces_to_edges(g0, edges, bound);
+      const auto g = snap_faces_to_edges(g0, edges, bound, 1e-3, sides);
       INFO("trial " << trial << ", n " << n << ", " << edges.size() << " edges, bound " << bound);
       REQUIRE(g.size() == n);
       CHECK(g.front() == 0.0);

@@ -42,6 +42,9 @@ struct AdaptiveGridOptions {
   /// x-normal edges (steps across the flow) get a control-volume face just upstream of them (snap_faces_to_edges)
   /// instead of a node on them; false: nodes, as on the y axis (docs/grids.md 4).
   bool snap_x_faces = true;
+  /// y-normal edges (the pads' sides, along the flow) get a face just on their raised side (raised_sides) instead
+  /// of a node on them; false: nodes.
+  bool snap_y_faces = true;
   /// A snap is refused when it would leave an adjacent cell smaller than this fraction of its neighbour (or make a
   /// pair that was already below it worse); in (0, 1).
   double snap_min_cell_ratio = 0.3;
@@ -68,18 +71,23 @@ core::Grid1D equidistribute(const std::vector<double>& s, const std::vector<doub
 /// (or lower the ratio of a pair already below it). The grid stays strictly increasing.
 core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& edges, double min_cell_ratio = 0.3);
 
-/// Moves pairs of neighbouring nodes so that a control-volume face (their midpoint) lies just upstream of each
-/// edge, at e - upstream_fraction * h (h the pair's spacing; upstream is toward smaller coordinates, where the disk
-/// brings the film from): for each edge strictly inside the grid (those whose containing cell's midpoint is
-/// closest first) the two nodes of the cell holding it shift together by less than half a cell; when one of them
-/// is an end node or already placed for another edge, only the other moves (the cell's width changes). A move is
-/// refused when it would leave an adjacent cell below min_cell_ratio of its neighbour (or lower the ratio of a pair
-/// already below it). The face then takes the
-/// upstream side's film entirely, and the node before a step keeps its control volume on that side; with a node
-/// on the step instead, half of its control volume lies on the far side (docs/grids.md 4). The grid stays
-/// strictly increasing.
+/// Moves pairs of neighbouring nodes so that a control-volume face (their midpoint) lies just beside each edge, at
+/// e + side * offset_fraction * h' (h' the pair's new spacing). Side -1, the default when `sides` is empty, puts
+/// the face below the edge: upstream along x, where the disk brings the film from. For each edge strictly inside
+/// the grid (those whose containing cell's midpoint is closest first) the two nodes of the cell holding it shift
+/// together by less than half a cell; when one of them is an end node or already placed for another edge, only the
+/// other moves (the cell's width changes). A move is refused when it would leave an adjacent cell below
+/// min_cell_ratio of its neighbour (or lower the ratio of a pair already below it). The face then takes the film of
+/// that side entirely, and the node on that side keeps its control volume there; with a node on the step instead,
+/// half of its control volume lies on the far side (docs/grids.md 4). The grid stays strictly increasing. Throws
+/// ConfigError for a ratio outside (0, 1), an offset outside [0, 0.5), or sides of the wrong size or value.
 core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<double>& edges,
-                                 double min_cell_ratio = 0.3, double upstream_fraction = 1e-3);
+                                 double min_cell_ratio = 0.3, double offset_fraction = 1e-3,
+                                 const std::vector<int>& sides = {});
+
+/// For each edge coordinate along an axis (0: x values, 1: y values), the side on which the surface is raised
+/// (nearer the disk): -1 below, +1 above, from the offset just either side summed across the slider.
+std::vector<int> raised_sides(const SliderGeometry& slider, int axis, const std::vector<double>& edges);
 
 /// Coordinates of the step lines of the slider along one axis (0: x values of rail edges parallel to y, and the
 /// taper start; 1: y values of rail edges parallel to x), sorted, merged within 1e-9 of the slider size, strictly
