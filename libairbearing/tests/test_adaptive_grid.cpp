@@ -567,4 +567,17 @@ TEST_CASE("a face just upstream of tfc3's trailing step gives a coarse load clos
                                                            << nodes.x_cp << ", " << fine.x_cp);
   CHECK(std::abs(faces.load - fine.load) < 0.75 * std::abs(nodes.load - fine.load));
   CHECK(std::abs(faces.x_cp - fine.x_cp) < 0.75 * std::abs(nodes.x_cp - fine.x_cp));
+  // y edges, with the x faces: a face on the raised side (the pad's, whose small film is the series resistance
+  // across the pad's side) against a node on the edge.
+  const auto ey = rail_edge_coordinates(slider, 1);
+  const auto x_faces = snap_faces_to_edges(x193, ex);
+  const auto raised = run_tfc3(slider, surface, Grid2D{x_faces, snap_faces_to_edges(y193, ey, 0.3, 1e-3,
+                                                                                    raised_sides(slider, 1, ey))});
+  const auto y_nodes = run_tfc3(slider, surface, Grid2D{x_faces, snap_to_edges(y193, ey)});
+  REQUIRE(raised.converged);
+  REQUIRE(y_nodes.converged);
+  WARN("tfc3 net load [g] at 193^2 with x faces: y faces on the raised side " << raised.load * grams
+                                                                                << ", y nodes on the edges "
+                                                                                << y_nodes.load * grams);
+  CHECK(std::abs(raised.load - fine.load) < 0.75 * std::abs(y_nodes.load - fine.load));
 }
