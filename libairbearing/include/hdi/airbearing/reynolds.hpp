@@ -104,7 +104,7 @@ struct SolverOptions {
   /// coarse corrections remove them slowly. local_share 0, local_centres 0 or local_steps 0 turns it off.
   double local_share = 0.003;
   int local_centres = 64;
-  int local_steps = 2;
+  int local_steps = 1;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
