@@ -126,20 +126,9 @@ void ReynoldsOperator::init() {
   area_.resize(nx * ny);
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) area_[i + nx * j] = sx_[i] * sy_[j];
-  eF_.resize((nx - 1) * ny), eDh_.resize(eF_.size()), eC_.resize(eF_.size()), eS_.resize(eF_.size());
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i + 1 < nx; ++i) {
-      const std::size_t f = i + (nx - 1) * j;
-      eF_[f] = p_.lambda_x[f] * p_.film.east_h[f], eDh_[f] = p_.D0 * p_.film.east_h[f];
-      eC_[f] = p_.film.east_h3[f] / dx_[i], eS_[f] = sy_[j];
-    }
-  nF_.resize(nx * (ny - 1)), nDh_.resize(nF_.size()), nC_.resize(nF_.size()), nS_.resize(nF_.size());
-  for (std::size_t j = 0; j + 1 < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t f = i + nx * j;
-      nF_[f] = p_.lambda_y[f] * p_.film.north_h[f], nDh_[f] = p_.D0 * p_.film.north_h[f];
-      nC_[f] = p_.film.north_h3[f] / dy_[j], nS_[f] = sx_[i];
-    }
+  idx_.resize(nx - 1), idy_.resize(ny - 1);  // the Couette and Poiseuille coefficients are formed per face use
+  for (std::size_t i = 0; i + 1 < nx; ++i) idx_[i] = 1.0 / dx_[i];
+  for (std::size_t j = 0; j + 1 < ny; ++j) idy_[j] = 1.0 / dy_[j];
 }
 
 namespace {
@@ -189,13 +178,22 @@ inline ReynoldsOperator::Flux ReynoldsOperator::face(double Pa, double Pb, doubl
   return {ds * (F * Pa + coef * diff), ds * (F + coef + 0.5 * diff * dcoef), ds * (-coef + 0.5 * diff * dcoef)};
 }
 
+inline ReynoldsOperator::Flux ReynoldsOperator::east_face(const double* P, std::size_t i, std::size_t j) const {
+  const std::size_t f = i + (nx_ - 1) * j, a = i + nx_ * j;
+  const double h = p_.film.east_h[f];
+  return face(P[a], P[a + 1], p_.lambda_x[f] * h, p_.D0 * h, p_.film.east_h3[f] * idx_[i], sy_[j]);
+}
+inline ReynoldsOperator::Flux ReynoldsOperator::north_face(const double* P, std::size_t i, std::size_t j) const {
+  const std::size_t f = i + nx_ * j;
+  const double h = p_.film.north_h[f];
+  return face(P[f], P[f + nx_], p_.lambda_y[f] * h, p_.D0 * h, p_.film.north_h3[f] * idy_[j], sx_[i]);
+}
+
 ReynoldsOperator::Flux ReynoldsOperator::east_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
-  const std::size_t nx = this->nx(), f = i + (nx - 1) * j, a = i + nx * j;
-  return face(P[a], P[a + 1], eF_[f], eDh_[f], eC_[f], eS_[f]);
+  return east_face(P.data(), i, j);
 }
 ReynoldsOperator::Flux ReynoldsOperator::north_flux(const std::vector<double>& P, std::size_t i, std::size_t j) const {
-  const std::size_t nx = this->nx(), f = i + nx * j;
-  return face(P[f], P[f + nx], nF_[f], nDh_[f], nC_[f], nS_[f]);
+  return north_face(P.data(), i, j);
 }
 
 double ReynoldsOperator::time_coefficient() const {
@@ -261,14 +259,9 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
   // old pressures of both); the second takes that flux updated linearly by the change just made on the first,
   // J + dJ/dP_prev * dP_prev, the Newton linearization the line solve uses anyway. This saves a third of the face
   // evaluations of a sweep; the residuals that decide convergence are always evaluated exactly.
-  auto east = [&](std::size_t i, std::size_t j) {
-    const std::size_t f = i + (nx - 1) * j, a = i + nx * j;
-    return face(P[a], P[a + 1], eF_[f], eDh_[f], eC_[f], eS_[f]);
-  };
-  auto north = [&](std::size_t i, std::size_t j) {
-    const std::size_t f = i + nx * j;
-    return face(P[f], P[f + nx], nF_[f], nDh_[f], nC_[f], nS_[f]);
-  };
+  const double* Pd = P.data();
+  auto east = [&](std::size_t i, std::size_t j) { return east_face(Pd, i, j); };
+  auto north = [&](std::size_t i, std::size_t j) { return north_face(Pd, i, j); };
   for (std::size_t l = 0; l < nl; ++l) {
     const bool has_prev = l > 0, has_next = l + 1 < nl;
     auto node = [&](std::size_t k) { return dir == 0 ? k + nx * l : l + nx * k; };

@@ -149,8 +149,9 @@ class ReynoldsOperator {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<unsigned char> fixed_;  // 1 for nodes on ambient sides
   std::vector<double> area_, dx_, dy_, sx_, sy_;  // CV areas, node spacings, CV side lengths
-  // Per face: convective strength Lambda H, D0 H, conductance H^3 / node distance, face length.
-  std::vector<double> eF_, eDh_, eC_, eS_, nF_, nDh_, nC_, nS_;
+  std::vector<double> idx_, idy_;  // reciprocal node spacings
+  Flux east_face(const double* P, std::size_t i, std::size_t j) const;
+  Flux north_face(const double* P, std::size_t i, std::size_t j) const;
 };
 
 /// Solves a problem; P holds the initial guess (size nx*ny, or empty for P = 1) and receives the solution.
