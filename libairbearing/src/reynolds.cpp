@@ -100,8 +100,15 @@ std::vector<std::string> ReynoldsProblem::validate() const {
   return out;
 }
 
-ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem) : p_(problem) { init(); }
-ReynoldsOperator::ReynoldsOperator(ReynoldsProblem&& problem) : p_(std::move(problem)) { init(); }
+ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem)
+    : own_(std::make_unique<const ReynoldsProblem>(problem)), p_(*own_) {
+  init();
+}
+ReynoldsOperator::ReynoldsOperator(ReynoldsProblem&& problem)
+    : own_(std::make_unique<const ReynoldsProblem>(std::move(problem))), p_(*own_) {
+  init();
+}
+ReynoldsOperator::ReynoldsOperator(const ReynoldsProblem& problem, Borrow) : p_(problem) { init(); }
 
 void ReynoldsOperator::init() {
   auto problems = p_.validate();

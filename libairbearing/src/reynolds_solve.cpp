@@ -521,7 +521,7 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
   const auto t0 = Clock::now();
   std::unique_ptr<ReynoldsOperator> op;
   try {
-    op = std::make_unique<ReynoldsOperator>(problem);
+    op = std::make_unique<ReynoldsOperator>(problem, ReynoldsOperator::Borrow{});  // the caller's problem, no copy
   } catch (const ConfigError& e) {
     SolveReport rep;
     rep.status = SolveReport::Status::Invalid;

@@ -112,6 +112,9 @@ class ReynoldsOperator {
  public:
   explicit ReynoldsOperator(const ReynoldsProblem& problem);  ///< throws ConfigError on an invalid problem
   explicit ReynoldsOperator(ReynoldsProblem&& problem);       ///< the same, taking the problem over
+  /// The same, referring to the caller's problem instead of a copy; it must outlive the operator.
+  struct Borrow {};
+  ReynoldsOperator(const ReynoldsProblem& problem, Borrow);
   const ReynoldsProblem& problem() const { return p_; }
   std::size_t nx() const { return nx_; }
   std::size_t ny() const { return ny_; }
@@ -145,7 +148,8 @@ class ReynoldsOperator {
   Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
   void init();
   double time_coefficient() const;
-  ReynoldsProblem p_;
+  std::unique_ptr<const ReynoldsProblem> own_;  // the problem, unless borrowed
+  const ReynoldsProblem& p_;
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<unsigned char> fixed_;  // 1 for nodes on ambient sides
   std::vector<double> area_, dx_, dy_, sx_, sy_;  // CV areas, node spacings, CV side lengths
