@@ -64,10 +64,13 @@ struct FaceMoments {
 /// Numerical parameters of the surface evaluator.
 struct SurfaceParams {
   /// Accuracy of the adaptive quadrature near walls, relative to the largest recess, per unit area. Kinks in wall
-  /// profiles converge slowly: 1e-4 gives slider integrals within ~1e-5 of converged (tfc3) at modest cost;
-  /// tighten it (and raise wall_max_depth) for reference computations.
+  /// profiles converge slowly; tighten it (and raise wall_max_depth) for reference computations.
   double wall_tolerance = 1e-4;
-  int wall_max_depth = 4;  ///< maximum adaptive subdivision depth (4^depth triangles per starting triangle)
+  /// Maximum adaptive subdivision depth (4^depth triangles per starting triangle). On tfc3 (tfc3 mean offset
+  /// 723.677 nm with tolerance 1e-9 and depth 8), depth 2 and depth 4 both leave the grid-summed mean offset within
+  /// 0.0025 nm at 193^2 and 385^2. The flying attitudes at 193^2, 385^2 and 769^2 adaptive agree to 2e-5, and
+  /// depth 2 builds the geometry about 40 % faster at 193^2 (docs/geometry.md).
+  int wall_max_depth = 2;
   /// false (default): an edge's wall covers the strip beside the edge only (the distance is the normal distance to
   /// the edge's line, CML Air manual 3.1.3.3, and convex corners are left unfilled), which is what reproduces the
   /// reference's tfc3 forces; true: distance to the edge segment, so walls round convex corners.
