@@ -208,6 +208,23 @@ double ReynoldsOperator::time_coefficient() const {
   return p_.sigma / p_.dt * (p_.time_scheme == TimeScheme::Bdf2 ? 1.5 : 1.0);
 }
 
+// The time term and the source of node n, added to its residual r and diagonal d (c = time_coefficient()); shared
+// by the residual, the line sweeps and the node residual so that all three solve the same equations.
+inline void ReynoldsOperator::add_node_terms(const std::vector<double>& P, std::size_t n,
+                                             const std::vector<double>& source, double c, double& r,
+                                             double& d) const {
+  if (c > 0) {
+    const double m = p_.film.cell[n] * P[n];
+    const double rate = p_.time_scheme == TimeScheme::Bdf2
+                            ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
+                            : (m - p_.mass_old[n]) / p_.dt;
+    r += p_.sigma * area_[n] * rate;
+    d += c * area_[n] * p_.film.cell[n];
+  }
+  if (!source.empty()) r -= source[n];
+  else if (!p_.source.empty()) r -= p_.source[n];
+}
+
 void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double>& R,
                                 const std::vector<double>& source) const {
   const std::size_t nx = this->nx(), ny = this->ny();
@@ -230,15 +247,8 @@ void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double
         R[n] = P[n] - 1.0;
         continue;
       }
-      if (c > 0) {
-        const double m = p_.film.cell[n] * P[n];
-        const double rate = p_.time_scheme == TimeScheme::Bdf2
-                                ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
-                                : (m - p_.mass_old[n]) / p_.dt;
-        R[n] += p_.sigma * area_[n] * rate;
-      }
-      if (!source.empty()) R[n] -= source[n];
-      else if (!p_.source.empty()) R[n] -= p_.source[n];
+      double unused = 0;
+      add_node_terms(P, n, source, c, R[n], unused);
     }
 }
 
@@ -303,16 +313,7 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
       // Cross faces: neighbours on adjacent lines are frozen.
       if (has_next) r += jn, d += dn_self;
       if (has_prev) r -= jp, d -= dp_other;
-      if (c > 0) {
-        const double m = p_.film.cell[n] * P[n];
-        const double rate = p_.time_scheme == TimeScheme::Bdf2
-                                ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
-                                : (m - p_.mass_old[n]) / p_.dt;
-        r += p_.sigma * area_[n] * rate;
-        d += c * area_[n] * p_.film.cell[n];
-      }
-      if (!source.empty()) r -= source[n];
-      else if (!p_.source.empty()) r -= p_.source[n];
+      add_node_terms(P, n, source, c, r, d);
       di[k] = d, rhs[k] = -r;
     }
     if (!any) {
@@ -362,17 +363,7 @@ double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t
     const Flux f = north_flux(P, i, j);
     r += f.J, d[0] += f.dJa, d[4] += f.dJb;
   }
-  const double c = time_coefficient();
-  if (c > 0) {
-    const double m = p_.film.cell[n] * P[n];
-    const double rate = p_.time_scheme == TimeScheme::Bdf2
-                            ? (3 * m - 4 * p_.mass_old[n] + p_.mass_older[n]) / (2 * p_.dt)
-                            : (m - p_.mass_old[n]) / p_.dt;
-    r += p_.sigma * area_[n] * rate;
-    d[0] += c * area_[n] * p_.film.cell[n];
-  }
-  if (!source.empty()) r -= source[n];
-  else if (!p_.source.empty()) r -= p_.source[n];
+  add_node_terms(P, n, source, time_coefficient(), r, d[0]);
   return r;
 }
 

@@ -148,6 +148,8 @@ class ReynoldsOperator {
   Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
   void init();
   double time_coefficient() const;
+  void add_node_terms(const std::vector<double>& P, std::size_t n, const std::vector<double>& source, double c,
+                      double& r, double& d) const;
   std::unique_ptr<const ReynoldsProblem> own_;  // the problem, unless borrowed
   const ReynoldsProblem& p_;
   std::size_t nx_ = 0, ny_ = 0;
