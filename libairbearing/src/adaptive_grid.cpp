@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <numeric>
 
 #include "hdi/airbearing/surface.hpp"
@@ -84,6 +86,32 @@ std::vector<double> exponential_sum(const std::vector<double>& s, const std::vec
 constexpr double kNoiseGradient = 1e-8;
 
 double cell_ratio(double a, double b) { return std::min(a, b) / std::max(a, b); }
+
+// Moves the nodes first, first + 1, ... of x to `moved`, unless that breaks the order or leaves a pair of adjacent
+// cells among those the move changes below min(min_ratio, the pair's ratio before). Returns whether it moved them.
+// The rule both snapping kinds share (docs/grids.md 4).
+bool move_if_graded(std::vector<double>& x, std::size_t first, std::initializer_list<double> moved, double min_ratio) {
+  const std::size_t n = x.size(), last = first + moved.size() - 1;
+  double prev = first > 0 ? x[first - 1] : -std::numeric_limits<double>::infinity();
+  for (double v : moved) {
+    if (!(v > prev)) return false;
+    prev = v;
+  }
+  if (last + 1 < n && !(prev < x[last + 1])) return false;
+  auto cell = [&](std::size_t c) { return x[c + 1] - x[c]; };
+  // Cells first-1 .. last change: the pairs (first-2, first-1) .. (last, last+1) that exist are checked.
+  const std::size_t a0 = first >= 2 ? first - 2 : 0, a1 = std::min(last, n - 3);
+  std::vector<double> before, r_old;
+  for (std::size_t a = a0; a <= a1; ++a) r_old.push_back(cell_ratio(cell(a), cell(a + 1)));
+  std::size_t i = first;
+  for (double v : moved) before.push_back(x[i]), x[i++] = v;
+  for (std::size_t a = a0; a <= a1; ++a)
+    if (cell_ratio(cell(a), cell(a + 1)) < std::min(min_ratio, r_old[a - a0])) {
+      std::copy(before.begin(), before.end(), x.begin() + static_cast<long>(first));
+      return false;
+    }
+  return true;
+}
 
 // Raw weight of every grid line along `axis` (0: lines x = x_i, 1: lines y = y_j) from a nodal field F
 // (index i + nx j): at a node the larger of the two one-sided difference magnitudes |dF| / (dx / scale) along
@@ -274,7 +302,6 @@ core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& 
   std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
   std::vector<char> locked(n, 0);
   locked.front() = locked.back() = 1;
-  auto cell = [&](const std::vector<double>& v, std::size_t c) { return v[c + 1] - v[c]; };
   for (const auto& c : cand) {
     // Nearest node on the current grid (earlier snaps may have moved the neighbours).
     auto it = std::upper_bound(x.begin(), x.end(), c.edge);
@@ -284,21 +311,7 @@ core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& 
       locked[p] = 1;
       continue;
     }
-    if (locked[p]) continue;
-    if (!(c.edge > x[p - 1] && c.edge < x[p + 1])) continue;  // cannot happen for the nearest node; kept as a guard
-    // Cells p-1 and p change: the pairs (p-2, p-1), (p-1, p), (p, p+1) that exist are checked.
-    const std::size_t a0 = p >= 2 ? p - 2 : 0, a1 = std::min(p, n - 3);
-    std::vector<double> r_old;
-    for (std::size_t a = a0; a <= a1; ++a) r_old.push_back(cell_ratio(cell(x, a), cell(x, a + 1)));
-    const double old = x[p];
-    x[p] = c.edge;
-    bool ok = true;
-    for (std::size_t a = a0; a <= a1; ++a)
-      if (cell_ratio(cell(x, a), cell(x, a + 1)) < std::min(min_cell_ratio, r_old[a - a0])) ok = false;
-    if (ok)
-      locked[p] = 1;
-    else
-      x[p] = old;
+    if (!locked[p] && move_if_graded(x, p, {c.edge}, min_cell_ratio)) locked[p] = 1;
   }
   return core::Grid1D(std::move(x));
 }
@@ -333,39 +346,25 @@ core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<dou
   std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
   std::vector<char> locked(n, 0);
   locked.front() = locked.back() = 1;
-  auto cell = [&](std::size_t c) { return x[c + 1] - x[c]; };
   for (const auto& c : cand) {
     auto it = std::upper_bound(x.begin(), x.end(), c.edge);
     const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, n - 1) - 1;
     if (locked[k] && locked[k + 1]) continue;
-    // Both nodes free: they shift together, the cell keeps its width h. One of them an end node or placed for
-    // another edge: only the other moves, and the face target uses the new width, t = e - f h'.
-    // Target t = e + side f h' (h' the cell's new width).
-    const double e = c.edge, f = c.side * offset_fraction, old_k = x[k], old_k1 = x[k + 1];
-    double nk = old_k, nk1 = old_k1;
+    // The face target is t = e + side f h', h' the cell's new width. Both nodes free: they shift together and the
+    // cell keeps its width. One of them an end node or placed for another edge: only the other moves.
+    const double e = c.edge, f = c.side * offset_fraction, xk = x[k], xk1 = x[k + 1];
+    bool moved;
     if (!locked[k] && !locked[k + 1]) {
-      const double d = e + f * (old_k1 - old_k) - 0.5 * (old_k + old_k1);
-      nk += d, nk1 += d;
+      const double d = e + f * (xk1 - xk) - 0.5 * (xk + xk1);
+      moved = move_if_graded(x, k, {xk + d, xk1 + d}, min_cell_ratio);
     } else if (locked[k + 1]) {  // h' = 2 (x_k+1 - t)
-      const double t = (e + 2 * f * old_k1) / (1 + 2 * f);
-      nk = 2 * t - old_k1;
+      const double t = (e + 2 * f * xk1) / (1 + 2 * f);
+      moved = move_if_graded(x, k, {2 * t - xk1}, min_cell_ratio);
     } else {  // h' = 2 (t - x_k)
-      const double t = (e - 2 * f * old_k) / (1 - 2 * f);
-      nk1 = 2 * t - old_k;
+      const double t = (e - 2 * f * xk) / (1 - 2 * f);
+      moved = move_if_graded(x, k + 1, {2 * t - xk}, min_cell_ratio);
     }
-    if (!((k == 0 || nk > x[k - 1]) && nk < nk1 && (k + 2 >= n || nk1 < x[k + 2]))) continue;
-    // Cells k-1, k and k+1 may change: the pairs (k-2, k-1) .. (k+1, k+2) that exist are checked.
-    const std::size_t a0 = k >= 2 ? k - 2 : 0, a1 = std::min(k + 1, n - 3);
-    std::vector<double> r_old;
-    for (std::size_t a = a0; a <= a1; ++a) r_old.push_back(cell_ratio(cell(a), cell(a + 1)));
-    x[k] = nk, x[k + 1] = nk1;
-    bool ok = true;
-    for (std::size_t a = a0; ok && a <= a1; ++a)
-      if (cell_ratio(cell(a), cell(a + 1)) < std::min(min_cell_ratio, r_old[a - a0])) ok = false;
-    if (ok)
-      locked[k] = locked[k + 1] = 1;
-    else
-      x[k] = old_k, x[k + 1] = old_k1;
+    if (moved) locked[k] = locked[k + 1] = 1;
   }
   return core::Grid1D(std::move(x));
 }
