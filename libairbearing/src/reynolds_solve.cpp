@@ -3,7 +3,6 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -315,14 +314,16 @@ class Multigrid {
     const auto& op = *L.op;
     const std::size_t nx = op.nx(), ny = op.ny();
     double total = 0;
-    for (std::size_t k = 0; k < R.size(); ++k)
-      if (!op.fixed(k % nx, k / nx)) total += R[k] * R[k];
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        if (!op.fixed(i, j)) total += R[i + nx * j] * R[i + nx * j];
     if (!(total > 0)) return;
     const double limit = opt_.local_share * total;
     auto& centres = L.local;
     centres.clear();
-    for (std::size_t k = 0; k < R.size(); ++k)
-      if (R[k] * R[k] > limit && !op.fixed(k % nx, k / nx)) centres.push_back(k);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        if (R[i + nx * j] * R[i + nx * j] > limit && !op.fixed(i, j)) centres.push_back(i + nx * j);
     if (centres.empty()) return;
     // At most one centre per 1024 nodes of the level (at least 4), and local_centres.
     const auto most = std::clamp<std::size_t>(nx * ny / 1024, std::min<std::size_t>(4, static_cast<std::size_t>(opt_.local_centres)),
@@ -344,7 +345,8 @@ class Multigrid {
       for (long j = std::max(0L, cj - 2); j <= std::min(static_cast<long>(ny) - 1, cj + 2); ++j)
         for (long i = std::max(0L, ci - 2); i <= std::min(static_cast<long>(nx) - 1, ci + 2); ++i) {
           const std::size_t k = static_cast<std::size_t>(i) + nx * static_cast<std::size_t>(j);
-          if (!op.fixed(k % nx, k / nx)) nodes.push_back(k), local_index[k] = static_cast<int>(nodes.size());
+          if (!op.fixed(static_cast<std::size_t>(i), static_cast<std::size_t>(j)))
+            nodes.push_back(k), local_index[k] = static_cast<int>(nodes.size());
         }
       const auto m = static_cast<Eigen::Index>(nodes.size());
       for (int step = 0; step < opt_.local_steps; ++step) {
