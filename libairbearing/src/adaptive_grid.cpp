@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "hdi/airbearing/surface.hpp"
 #include "hdi/core/error.hpp"
@@ -86,6 +87,30 @@ std::vector<double> exponential_sum(const std::vector<double>& s, const std::vec
 constexpr double kNoiseGradient = 1e-8;
 
 double cell_ratio(double a, double b) { return std::min(a, b) / std::max(a, b); }
+
+// Indices of the edges strictly inside the grid, those closest to a node (to_faces false) or to their cell's
+// midpoint (true) first, the distance in units of the cell holding the edge.
+std::vector<std::size_t> snap_order(const core::Grid1D& grid, const std::vector<double>& edges, bool to_faces) {
+  const auto& x = grid.nodes();
+  std::vector<std::pair<double, std::size_t>> cand;
+  for (std::size_t q = 0; q < edges.size(); ++q) {
+    const double e = edges[q];
+    if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
+    const std::size_t k = grid.locate(e);
+    const double h = x[k + 1] - x[k];
+    cand.push_back({(to_faces ? std::abs(e - 0.5 * (x[k] + x[k + 1])) : std::min(e - x[k], x[k + 1] - e)) / h, q});
+  }
+  std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> out;
+  for (const auto& c : cand) out.push_back(c.second);
+  return out;
+}
+
+// The cell [x_k, x_k+1] of the current nodes holding v (x_0 < v < x_n-1).
+std::size_t cell_of(const std::vector<double>& x, double v) {
+  const auto it = std::upper_bound(x.begin(), x.end(), v);
+  return std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, x.size() - 1) - 1;
+}
 
 // Moves the nodes first, first + 1, ... of x to `moved`, unless that breaks the order or leaves a pair of adjacent
 // cells among those the move changes below min(min_ratio, the pair's ratio before). Returns whether it moved them.
@@ -288,30 +313,18 @@ core::Grid1D snap_to_edges(const core::Grid1D& grid, const std::vector<double>& 
   std::vector<double> x = grid.nodes();
   const std::size_t n = x.size();
   if (n < 3) return grid;
-  // Candidates (edge, distance to its nearest node in cells), closest first.
-  struct Candidate {
-    double edge, rel;
-  };
-  std::vector<Candidate> cand;
-  for (double e : edges) {
-    if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
-    const std::size_t k = grid.locate(e);
-    const double h = x[k + 1] - x[k];
-    cand.push_back({e, std::min(e - x[k], x[k + 1] - e) / h});
-  }
-  std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
   std::vector<char> locked(n, 0);
   locked.front() = locked.back() = 1;
-  for (const auto& c : cand) {
+  for (std::size_t q : snap_order(grid, edges, false)) {
+    const double e = edges[q];
     // Nearest node on the current grid (earlier snaps may have moved the neighbours).
-    auto it = std::upper_bound(x.begin(), x.end(), c.edge);
-    const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, n - 1) - 1;
-    const std::size_t p = (c.edge - x[k] <= x[k + 1] - c.edge) ? k : k + 1;
-    if (x[p] == c.edge) {  // already on a node
+    const std::size_t k = cell_of(x, e);
+    const std::size_t p = (e - x[k] <= x[k + 1] - e) ? k : k + 1;
+    if (x[p] == e) {  // already on a node
       locked[p] = 1;
       continue;
     }
-    if (!locked[p] && move_if_graded(x, p, {c.edge}, min_cell_ratio)) locked[p] = 1;
+    if (!locked[p] && move_if_graded(x, p, {e}, min_cell_ratio)) locked[p] = 1;
   }
   return core::Grid1D(std::move(x));
 }
@@ -331,28 +344,14 @@ core::Grid1D snap_faces_to_edges(const core::Grid1D& grid, const std::vector<dou
   std::vector<double> x = grid.nodes();
   const std::size_t n = x.size();
   if (n < 4) return grid;
-  struct Candidate {
-    double edge, rel;
-    int side;
-  };
-  std::vector<Candidate> cand;
-  for (std::size_t q = 0; q < edges.size(); ++q) {
-    const double e = edges[q];
-    if (!std::isfinite(e) || !(e > x.front() && e < x.back())) continue;
-    const std::size_t k = grid.locate(e);
-    const double h = x[k + 1] - x[k];
-    cand.push_back({e, std::abs(e - 0.5 * (x[k] + x[k + 1])) / h, sides.empty() ? -1 : sides[q]});
-  }
-  std::stable_sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.rel < b.rel; });
   std::vector<char> locked(n, 0);
   locked.front() = locked.back() = 1;
-  for (const auto& c : cand) {
-    auto it = std::upper_bound(x.begin(), x.end(), c.edge);
-    const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - x.begin()), 1, n - 1) - 1;
+  for (std::size_t q : snap_order(grid, edges, true)) {
+    const std::size_t k = cell_of(x, edges[q]);
     if (locked[k] && locked[k + 1]) continue;
     // The face target is t = e + side f h', h' the cell's new width. Both nodes free: they shift together and the
     // cell keeps its width. One of them an end node or placed for another edge: only the other moves.
-    const double e = c.edge, f = c.side * offset_fraction, xk = x[k], xk1 = x[k + 1];
+    const double e = edges[q], f = (sides.empty() ? -1 : sides[q]) * offset_fraction, xk = x[k], xk1 = x[k + 1];
     bool moved;
     if (!locked[k] && !locked[k + 1]) {
       const double d = e + f * (xk1 - xk) - 0.5 * (xk + xk1);
