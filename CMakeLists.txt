@@ -18,6 +18,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(SuiteSparseUmfpack REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # threads of the Reynolds solver (GCC's libgomp)
 
 include(HdiHelpers)
 

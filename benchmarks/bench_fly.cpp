@@ -1,5 +1,5 @@
 // Benchmark: the steady flying attitude of tfc3 (../shared/cases/tfc3 conditions) on uniform and adaptive grids.
-//   bench_fly [--passes K] [--pivot UM] [grid sizes...]   (default 129 193 257 385 513; K adaptive passes, default
+//   bench_fly [--passes K] [--pivot UM] [grid sizes: N or NxM...]   (default 129 193 257 385 513; K adaptive passes, default
 //   0, 1 and 2; UM the air drag moment arm in um, default the slider thickness, 0 for a planar balance)
 // Prints per grid and kind: hm, pitch, roll, FH at the first point of interest, geometry and solve times,
 // attitude updates, Reynolds solves, V-cycles, peak memory. Reference (CML Quick4): grid-converged hm 7.00 nm,
@@ -18,15 +18,19 @@
 using namespace hdi::airbearing;
 
 int main(int argc, char** argv) {
-  std::vector<std::size_t> sizes;
+  std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
   std::vector<int> pass_counts;
   double pivot_um = -1;  // load point height above the ABS (drag moment arm); negative: the slider thickness
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--passes" && i + 1 < argc) pass_counts.push_back(std::atoi(argv[++i]));
     else if (std::string(argv[i]) == "--pivot" && i + 1 < argc) pivot_um = std::atof(argv[++i]);
-    else sizes.push_back(std::strtoul(argv[i], nullptr, 10));
+    else {  // N (N x N) or NxM
+      char* end = nullptr;
+      const auto nx = std::strtoul(argv[i], &end, 10);
+      sizes.emplace_back(nx, end && (*end == 'x' || *end == 'X') ? std::strtoul(end + 1, nullptr, 10) : nx);
+    }
   }
-  if (sizes.empty()) sizes = {129, 193, 257, 385, 513};
+  if (sizes.empty()) sizes = {{129, 129}, {193, 193}, {257, 257}, {385, 385}, {513, 513}};
   if (pass_counts.empty()) pass_counts = {0, 1, 2};
   const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
   SurfaceModel surface(g);
@@ -44,12 +48,12 @@ int main(int argc, char** argv) {
                           : fmt::format("{:g} um", pivot_um));
   fmt::print("{:>6} {:>8} {:>9} {:>10} {:>9} {:>9} | {:>7} {:>7} | {:>6} {:>7} | {:>8}\n", "grid", "kind", "hm nm",
              "pitch ur", "roll ur", "FH1 nm", "geom s", "solve s", "solves", "cycles", "peak MB");
-  for (auto n : sizes)
+  for (auto [n, m] : sizes)
     for (int passes : pass_counts) {
       AdaptiveSteadyOptions ao;
       ao.passes = passes;
       const hdi::core::Grid2D initial{hdi::core::make_uniform_grid(0, g.length, n),
-                                      hdi::core::make_uniform_grid(0, g.width, n)};
+                                      hdi::core::make_uniform_grid(0, g.width, m)};
       auto res = solve_steady_adaptive(surface, g, initial, motion, standard_air_25c(),
                                        FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
                                        {5e-9, 100e-6, 0.0}, load, SteadyOptions{}, ao);
@@ -58,7 +62,7 @@ int main(int argc, char** argv) {
       getrusage(RUSAGE_SELF, &u);
       const auto& p = g.points_of_interest[0];
       fmt::print("{:>6} {:>8} {:>9.4f} {:>10.3f} {:>9.3f} {:>9.4f} | {:>7.2f} {:>7.2f} | {:>6} {:>7} | {:>8.0f} {}\n",
-                 fmt::format("{}^2", n), passes == 0 ? "uniform" : fmt::format("adapt {}", passes),
+                 n == m ? fmt::format("{}^2", n) : fmt::format("{}x{}", n, m), passes == 0 ? "uniform" : fmt::format("adapt {}", passes),
                  rep.attitude.hm * 1e9, rep.attitude.pitch * 1e6, rep.attitude.roll * 1e6,
                  surface.spacing(rep.attitude, p.x, p.y) * 1e9, res.geometry_seconds, rep.seconds,
                  rep.reynolds_solves, rep.cycles, static_cast<double>(u.ru_maxrss) / 1024.0,

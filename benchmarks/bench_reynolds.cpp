@@ -1,7 +1,8 @@
 // Benchmark: the Reynolds solvers on tfc3 at the reference attitude (FK slip, standard air, 27 mm, 5.5 deg,
 // 10000 rpm; hm 6.8718 nm, pitch 117.281 urad, roll -2.175 urad), uniform grids.
-//   bench_reynolds [--no-direct] [--repeat K] [grid sizes...]   (default 129 257 513 1025; the direct solver runs
-//   up to 513; K cold solves per grid, default 5)
+//   bench_reynolds [--no-direct] [--repeat K] [--threads T] [--blocks B] [--block-min N] [grid sizes...]
+//   (default 129 257 513 1025; the direct solver runs up to 513; K cold solves per grid, default 5; T multigrid
+//   threads, default 0 = all cores; B and N the sweep blocks and the smallest level cut into them, SolverOptions)
 // Prints per grid: geometry time, multigrid cold and warm (attitude perturbed by 1 %) cycles, time, mean
 // convergence factor per V-cycle, the direct solver's Newton steps and time, and the peak resident memory. The cold
 // solve is timed K times, each from P = 1 with a new multigrid hierarchy: the first (which also takes the process's
@@ -45,8 +46,13 @@ int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
   bool direct = true;  // --no-direct skips the Newton + UMFPACK column (for profiling the multigrid alone)
   int repeat = 5;
+  SolverOptions mg;
+  mg.tolerance = 1e-8;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--no-direct") direct = false;
+    else if (std::string(argv[i]) == "--threads" && i + 1 < argc) mg.threads = std::atoi(argv[++i]);
+    else if (std::string(argv[i]) == "--blocks" && i + 1 < argc) mg.sweep_blocks = std::atoi(argv[++i]);
+    else if (std::string(argv[i]) == "--block-min" && i + 1 < argc) mg.block_min_nodes = std::atoi(argv[++i]);
     else if (std::string(argv[i]) == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else sizes.push_back(std::strtoul(argv[i], nullptr, 10));
   }
@@ -57,7 +63,9 @@ int main(int argc, char** argv) {
   DiskMotion motion{10000 * 2 * pi / 60, 27e-3, 5.5 * pi / 180, slider.length / 2, slider.width / 2};
   const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
   const Attitude perturbed{att.hm * 1.01, att.pitch * 1.01, att.roll * 1.01};
-  fmt::print("tfc3 at the reference attitude, FK slip, relative residual 1e-8; one core for the solvers\n");
+  fmt::print("tfc3 at the reference attitude, FK slip, relative residual 1e-8; multigrid threads {} (0: all cores), "
+             "sweep blocks {} on levels of >= {} nodes\n",
+             mg.threads, mg.sweep_blocks, mg.block_min_nodes);
   fmt::print("{:>6} {:>9} | {:>6} {:>8} {:>8} {:>8} {:>8} {:>7} | {:>6} {:>8} {:>7} | {:>6} {:>8} | {:>9} {:>10}\n",
              "grid", "geom s", "cold", "first s", "median s", "best s", "cpu s", "factor", "warm", "s", "factor",
              "newton", "s", "load", "peak MB");
@@ -69,8 +77,6 @@ int main(int argc, char** argv) {
     const double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto problem = make_bearing_problem(gg, slider, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm);
     auto problem_p = make_bearing_problem(gg, slider, perturbed, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm);
-    SolverOptions mg;
-    mg.tolerance = 1e-8;
     std::vector<double> P;
     SolveReport cold;
     std::vector<double> walls, cpus;
@@ -109,7 +115,7 @@ int main(int argc, char** argv) {
   fmt::print("cold: full multigrid from P = 1 (the FMG pass counts as one cycle); warm: from the solution at an\n"
              "attitude 1 % away; factor: mean residual reduction per V-cycle after the first; load in grams\n"
              "(air bearing force, positive minus suction); '!' marks a solve that did not converge; cold solves timed\n"
-             "{} times each: the first, the median and the fastest wall time, and the median CPU time of the solving\n"
-             "thread.\n", repeat);
+             "{} times each: the first, the median and the fastest wall time, and the median CPU time of the calling\n"
+             "thread (with more than one thread, not the whole solve's CPU time).\n", repeat);
   return 0;
 }

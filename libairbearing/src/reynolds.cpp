@@ -210,7 +210,7 @@ double ReynoldsOperator::time_coefficient() const {
 
 // The time term and the source of node n, added to its residual r and diagonal d (c = time_coefficient()); shared
 // by the residual, the line sweeps and the node residual so that all three solve the same equations.
-inline void ReynoldsOperator::add_node_terms(const std::vector<double>& P, std::size_t n,
+inline void ReynoldsOperator::add_node_terms(const double* P, std::size_t n,
                                              const std::vector<double>& source, double c, double& r,
                                              double& d) const {
   if (c > 0) {
@@ -226,35 +226,48 @@ inline void ReynoldsOperator::add_node_terms(const std::vector<double>& P, std::
 }
 
 void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double>& R,
-                                const std::vector<double>& source) const {
+                                const std::vector<double>& source, int threads) const {
   const std::size_t nx = this->nx(), ny = this->ny();
-  R.assign(nx * ny, 0.0);
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i + 1 < nx; ++i) {
-      const double J = east_flux(P, i, j).J;
-      R[i + nx * j] += J, R[i + 1 + nx * j] -= J;
-    }
-  for (std::size_t j = 0; j + 1 < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      const double J = north_flux(P, i, j).J;
-      R[i + nx * j] += J, R[i + nx * (j + 1)] -= J;
-    }
+  R.resize(nx * ny);
   const double c = time_coefficient();
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t n = i + nx * j;
-      if (fixed(i, j)) {
-        R[n] = P[n] - 1.0;
-        continue;
+  const double* Pd = P.data();
+  // Row by row: the east faces of row j, and the north faces between rows j - 1 and j and between j and j + 1,
+  // each north face evaluated by both rows it joins (so that rows are independent and can go to threads).
+  thread_local std::vector<double> below;  // north fluxes between rows j - 1 and j
+  auto rows = [&](std::size_t j0, std::size_t j1) {
+    below.resize(nx);
+    for (std::size_t i = 0; i < nx; ++i) below[i] = j0 > 0 ? north_face(Pd, i, j0 - 1).J : 0.0;
+    for (std::size_t j = j0; j < j1; ++j) {
+      double west = 0;
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t n = i + nx * j;
+        const double e = i + 1 < nx ? east_face(Pd, i, j).J : 0.0;
+        const double up = j + 1 < ny ? north_face(Pd, i, j).J : 0.0;
+        double r = e - west + up - below[i];
+        west = e, below[i] = up;
+        if (fixed(i, j)) {
+          R[n] = P[n] - 1.0;
+          continue;
+        }
+        double unused = 0;
+        add_node_terms(Pd, n, source, c, r, unused);
+        R[n] = r;
       }
-      double unused = 0;
-      add_node_terms(P, n, source, c, R[n], unused);
     }
+  };
+  const auto parts = static_cast<std::size_t>(std::clamp<long>(threads, 1, static_cast<long>(ny / 8 + 1)));
+  if (parts <= 1 || nx * ny < 16384) {
+    rows(0, ny);
+    return;
+  }
+#pragma omp parallel for num_threads(static_cast<int>(parts)) schedule(static, 1)
+  for (std::size_t t = 0; t < parts; ++t) rows(ny * t / parts, ny * (t + 1) / parts);
 }
 
-double ReynoldsOperator::residual_norm(const std::vector<double>& P, const std::vector<double>& source) const {
-  std::vector<double> R;
-  residual(P, R, source);
+double ReynoldsOperator::residual_norm(const std::vector<double>& P, const std::vector<double>& source,
+                                       int threads) const {
+  thread_local std::vector<double> R;  // kept: a new vector per call costs its page faults
+  residual(P, R, source, threads);
   double s = 0;
   for (std::size_t j = 0; j < ny(); ++j)
     for (std::size_t i = 0; i < nx(); ++i)
@@ -262,7 +275,8 @@ double ReynoldsOperator::residual_norm(const std::vector<double>& P, const std::
   return std::sqrt(s);
 }
 
-void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source) const {
+void ReynoldsOperator::relax_block(double* P, int dir, const std::vector<double>& source, std::size_t l0,
+                                   std::size_t l1) const {
   const std::size_t nx = this->nx(), ny = this->ny();
   const std::size_t nl = dir == 0 ? ny : nx, len = dir == 0 ? nx : ny;
   const double c = time_coefficient();
@@ -276,10 +290,15 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
   // old pressures of both); the second takes that flux updated linearly by the change just made on the first,
   // J + dJ/dP_prev * dP_prev, the Newton linearization the line solve uses anyway. This saves a third of the face
   // evaluations of a sweep; the residuals that decide convergence are always evaluated exactly.
-  const double* Pd = P.data();
+  const double* Pd = P;
   auto east = [&](std::size_t i, std::size_t j) { return east_face(Pd, i, j); };
   auto north = [&](std::size_t i, std::size_t j) { return north_face(Pd, i, j); };
-  for (std::size_t l = 0; l < nl; ++l) {
+  if (l0 > 0)  // the first line of a block that is not the first: the faces toward the line before, unchanged
+    for (std::size_t k = 0; k < len; ++k) {
+      const Flux f = dir == 0 ? north(k, l0 - 1) : east(l0 - 1, k);
+      cj[k] = f.J, cself[k] = f.dJa, cother[k] = f.dJb;
+    }
+  for (std::size_t l = l0; l < l1; ++l) {
     const bool has_prev = l > 0, has_next = l + 1 < nl;
     auto node = [&](std::size_t k) { return dir == 0 ? k + nx * l : l + nx * k; };
     auto is_fixed = [&](std::size_t k) { return dir == 0 ? fixed(k, l) : fixed(l, k); };
@@ -342,6 +361,45 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
   }
 }
 
+void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source, int blocks,
+                                   int threads) const {
+  const std::size_t nl = dir == 0 ? ny() : nx();
+  const auto nb = static_cast<std::size_t>(std::clamp<long>(blocks, 1, static_cast<long>(nl / 4)));
+  if (nb <= 1) {
+    relax_block(P.data(), dir, source, 0, nl);
+    return;
+  }
+  // Block 0 relaxes P itself; every other block relaxes its own copy of its lines and the two lines around them,
+  // all taken before any block starts, and its lines are copied back when all blocks are done (the block before
+  // reads the old pressures of this block's first line from P meanwhile). Every block thus starts from the same
+  // pressures whatever the number of threads.
+  thread_local std::vector<std::vector<double>> copies;
+  if (copies.size() < nb) copies.resize(nb);
+  auto first = [&](std::size_t b) { return nl * b / nb; };
+  auto copy_lines = [&](const double* from, double* to, std::size_t a, std::size_t e) {
+    if (dir == 0) {
+      std::copy(from + nx() * a, from + nx() * e, to + nx() * a);
+    } else {
+      for (std::size_t j = 0; j < ny(); ++j) std::copy(from + a + nx() * j, from + e + nx() * j, to + a + nx() * j);
+    }
+  };
+  std::vector<double>* cp = copies.data();
+  const int nt = std::clamp(threads, 1, static_cast<int>(nb));
+#pragma omp parallel num_threads(nt)
+  {
+#pragma omp for schedule(static, 1)
+    for (std::size_t b = 1; b < nb; ++b) {  // all copies are taken before any block changes P
+      cp[b].resize(P.size());
+      copy_lines(P.data(), cp[b].data(), first(b) - 1, std::min(first(b + 1) + 1, nl));
+    }
+#pragma omp for schedule(static, 1)
+    for (std::size_t b = 0; b < nb; ++b)
+      relax_block(b == 0 ? P.data() : cp[b].data(), dir, source, first(b), first(b + 1));
+#pragma omp for schedule(static, 1)
+    for (std::size_t b = 1; b < nb; ++b) copy_lines(cp[b].data(), P.data(), first(b), first(b + 1));
+  }
+}
+
 double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t i, std::size_t j,
                                        const std::vector<double>& source, double d[5]) const {
   const std::size_t nx = this->nx(), ny = this->ny(), n = i + nx * j;
@@ -363,7 +421,7 @@ double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t
     const Flux f = north_flux(P, i, j);
     r += f.J, d[0] += f.dJa, d[4] += f.dJb;
   }
-  add_node_terms(P, n, source, time_coefficient(), r, d[0]);
+  add_node_terms(P.data(), n, source, time_coefficient(), r, d[0]);
   return r;
 }
 

@@ -10,8 +10,21 @@
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/core/error.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace hdi::airbearing {
 namespace {
+// The thread count a solve uses: the option, or OpenMP's default (1 without OpenMP).
+int solver_threads(const SolverOptions& o) {
+  if (o.threads > 0) return o.threads;
+#ifdef _OPENMP
+  return std::max(omp_get_max_threads(), 1);
+#else
+  return 1;
+#endif
+}
 using Clock = std::chrono::steady_clock;
 
 // Newton with line search on N(P) = source; returns iterations used. `scale` normalizes the residual.
@@ -242,7 +255,7 @@ struct Level {
 
 class Multigrid {
  public:
-  Multigrid(const ReynoldsOperator& fine, const SolverOptions& opt) : opt_(opt) {
+  Multigrid(const ReynoldsOperator& fine, const SolverOptions& opt) : opt_(opt), threads_(solver_threads(opt)) {
     levels_.emplace_back();
     levels_[0].op = &fine;
     while (static_cast<int>(levels_.size()) < opt.max_levels) {
@@ -297,9 +310,12 @@ class Multigrid {
 
   void smooth(std::size_t l, int sweeps, bool forward) {
     auto& L = levels_[l];
+    const int blocks = L.op->nx() * L.op->ny() >= static_cast<std::size_t>(std::max(opt_.block_min_nodes, 0))
+                           ? opt_.sweep_blocks
+                           : 1;
     for (int s = 0; s < sweeps; ++s) {
-      L.op->relax_lines(L.P, forward ? 0 : 1, L.f);
-      L.op->relax_lines(L.P, forward ? 1 : 0, L.f);
+      L.op->relax_lines(L.P, forward ? 0 : 1, L.f, blocks, threads_);
+      L.op->relax_lines(L.P, forward ? 1 : 0, L.f, blocks, threads_);
     }
   }
 
@@ -404,7 +420,7 @@ class Multigrid {
     }
     smooth(l, opt_.pre_smooth + extra_smooth_, true);
     auto& R = L.R;
-    L.op->residual(L.P, R, L.f);  // R = N(P) - f
+    L.op->residual(L.P, R, L.f, threads_);  // R = N(P) - f
     if (opt_.local_share > 0 && opt_.local_centres > 0 && opt_.local_steps > 0) local_relax(L, R);
     double rel = 0.0;
     if (stop_below > 0) {
@@ -420,7 +436,7 @@ class Multigrid {
     auto& Pc0 = L.Pc0;
     Pc0 = C.P;
     auto& Nc = L.Nc;
-    C.op->residual(Pc0, Nc);  // N_c(P_c0) (fixed rows: P - 1 = 0)
+    C.op->residual(Pc0, Nc, {}, threads_);  // N_c(P_c0) (fixed rows: P - 1 = 0)
     const std::size_t nx = L.problem().grid.nx(), ny = L.problem().grid.ny(), Nx = C.problem().grid.nx();
     C.f.assign(Nc.size(), 0.0);
     for (std::size_t j = 0; j < ny; ++j)
@@ -461,21 +477,21 @@ class Multigrid {
         if (l > 0) cycle(l);  // a second cycle on the coarser levels is cheap and starts the finest closer
       }
       P = F.P;
-      rep.history.push_back(F.op->residual_norm(P) / scale);  // after the FMG pass (counts as one cycle)
+      rep.history.push_back(F.op->residual_norm(P, {}, threads_) / scale);  // after the FMG pass (one cycle)
       rep.iterations = 1;
     } else {
       F.P = P;
     }
     // Each cycle measures the residual after its pre-smoothing and stops there once below the tolerance, so the
     // residual is evaluated once per cycle (the history holds those values).
-    double rel = rep.history.empty() ? F.op->residual_norm(F.P) / scale : rep.history.back();  // FMG measured it
+    double rel = rep.history.empty() ? F.op->residual_norm(F.P, {}, threads_) / scale : rep.history.back();
     if (rep.history.empty()) rep.history.push_back(rel);
     rep.residual = rel;
     if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
     std::size_t stall_base = 1;
     while (rep.status != SolveReport::Status::Converged) {
       if (rep.iterations >= opt_.max_iterations) {
-        rel = F.op->residual_norm(F.P) / scale;
+        rel = F.op->residual_norm(F.P, {}, threads_) / scale;
         rep.history.push_back(rel);
         rep.residual = rel;
         rep.status = rel <= opt_.tolerance ? SolveReport::Status::Converged : SolveReport::Status::MaxIterations;
@@ -514,6 +530,7 @@ class Multigrid {
 
  private:
   SolverOptions opt_;
+  int threads_ = 1;
   std::vector<Level> levels_;
   int extra_smooth_ = 0;  // sweeps added to pre_smooth and post_smooth after a weak cycle
 };
@@ -564,7 +581,7 @@ SolveReport solve_reynolds(const ReynoldsOperator& fine, std::vector<double>& P,
       rep = newton_direct(op, P, {}, scale, options.tolerance, options.max_iterations);
     } else {
       Multigrid mg(fine, options);
-      double scale = mg.fine_op().residual_norm(ones);
+      double scale = mg.fine_op().residual_norm(ones, {}, solver_threads(options));
       if (!(scale > 0)) scale = 1.0;
       const std::vector<double> P0 = P;
       rep = mg.run(P, cold, scale);

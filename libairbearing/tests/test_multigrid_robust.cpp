@@ -85,3 +85,60 @@ TEST_CASE("local relaxation removes tfc3's concentrated residual faster, and the
   const auto c = solve_reynolds(op, P, none);
   CHECK(c.iterations == b.iterations);
 }
+
+TEST_CASE("the line sweeps cut into blocks give the same answer with one thread and with two",
+          "[airbearing][reynolds][multigrid][threads]") {
+  // Blocks of lines are relaxed concurrently, each from the pressures the sweep began with at its first line; the
+  // cut depends on the options only, so the thread count must not change a single bit. And the blocked sweep must
+  // solve the same discrete equations as the sequential one.
+  const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
+  SurfaceModel surface(g);
+  const DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
+                          g.width / 2};
+  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  const hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, g.length, 201),
+                               hdi::core::make_uniform_grid(0, g.width, 157)};
+  auto gg = build_grid_geometry(surface, grid);
+  const ReynoldsOperator op(make_bearing_problem(gg, g, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm));
+
+  // One sweep each way from a rough field, 3 blocks, on 1 and on 2 threads; and the residual on 1 and 2 threads.
+  std::vector<double> start(op.nx() * op.ny(), 1.0);
+  for (std::size_t j = 0; j < op.ny(); ++j)
+    for (std::size_t i = 0; i < op.nx(); ++i)
+      if (!op.fixed(i, j)) start[i + op.nx() * j] = 1.0 + 2.0 * std::sin(0.05 * double(i)) * std::sin(0.07 * double(j)) + 2.0;
+  for (int dir : {0, 1}) {
+    auto a = start, b = start, c = start;
+    op.relax_lines(a, dir, {}, 3, 1);
+    op.relax_lines(b, dir, {}, 3, 2);
+    op.relax_lines(c, dir, {}, 1, 1);
+    CHECK(a == b);
+    CHECK(a != c);  // the blocks do change the sweep (the check above is not trivially met)
+    // the blocked sweep is still a relaxation of the same equations: it lowers the residual like the plain one
+    CHECK(op.residual_norm(a) < 0.9 * op.residual_norm(start));
+    std::vector<double> r1, r2;
+    op.residual(a, r1, {}, 1);
+    op.residual(a, r2, {}, 2);
+    CHECK(r1 == r2);
+  }
+
+  // Whole solves: 2 blocks on every level of at least 1024 nodes, 1 and 2 threads, against one block.
+  auto run = [&](int blocks, int threads, std::vector<double>& P) {
+    SolverOptions mg;
+    mg.tolerance = 1e-9;
+    mg.fallback_to_direct = false;
+    mg.sweep_blocks = blocks;
+    mg.block_min_nodes = 1024;
+    mg.threads = threads;
+    return solve_reynolds(op, P, mg);
+  };
+  std::vector<double> p1, p2, p0;
+  const auto r1 = run(2, 1, p1), r2 = run(2, 2, p2), r0 = run(1, 1, p0);
+  REQUIRE(r1.converged());
+  REQUIRE(r0.converged());
+  CHECK(r1.history == r2.history);
+  CHECK(p1 == p2);
+  CHECK(r1.iterations <= r0.iterations + 2);
+  double worst = 0;
+  for (std::size_t k = 0; k < p0.size(); ++k) worst = std::max(worst, std::abs(p1[k] - p0[k]) / p0[k]);
+  CHECK(worst < 1e-6);
+}

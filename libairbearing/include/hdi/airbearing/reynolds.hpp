@@ -105,6 +105,14 @@ struct SolverOptions {
   double local_share = 0.003;
   int local_centres = 64;
   int local_steps = 1;
+  /// Threads for the line sweeps and residuals (0: OpenMP's default, all cores unless OMP_NUM_THREADS says less).
+  int threads = 0;
+  /// On levels with at least `block_min_nodes` nodes, each line sweep is cut into `sweep_blocks` blocks of
+  /// consecutive lines that are relaxed concurrently, each block's first line seeing the pressures of the block
+  /// before as they were when the sweep began. The cut depends on these two settings only, never on the number of
+  /// threads, so the answer is the same with any thread count. 1 sweeps every level as one block.
+  int sweep_blocks = 2;
+  int block_min_nodes = 16384;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
@@ -122,12 +130,18 @@ class ReynoldsOperator {
   bool fixed(std::size_t i, std::size_t j) const { return fixed_[i + nx_ * j] != 0; }
   /// Control-volume area of node n (normalized).
   double area(std::size_t n) const { return area_[n]; }
-  /// Residual of every node (fixed nodes: P - 1); `source` (may be empty) is subtracted (FAS).
-  void residual(const std::vector<double>& P, std::vector<double>& R, const std::vector<double>& source = {}) const;
+  /// Residual of every node (fixed nodes: P - 1); `source` (may be empty) is subtracted (FAS). `threads` > 1 splits
+  /// the rows over that many OpenMP threads (the result is the same).
+  void residual(const std::vector<double>& P, std::vector<double>& R, const std::vector<double>& source = {},
+                int threads = 1) const;
   /// Euclidean norm of the residual over the unknown nodes.
-  double residual_norm(const std::vector<double>& P, const std::vector<double>& source = {}) const;
-  /// One Gauss-Seidel sweep of Newton line relaxation along x lines (dir 0) or y lines (dir 1).
-  void relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source) const;
+  double residual_norm(const std::vector<double>& P, const std::vector<double>& source = {}, int threads = 1) const;
+  /// One Gauss-Seidel sweep of Newton line relaxation along x lines (dir 0) or y lines (dir 1). With blocks > 1 the
+  /// lines are cut into that many blocks of consecutive lines (at least 4 lines each) relaxed independently, on up
+  /// to `threads` OpenMP threads: each block's first line sees the pressures of the line before it as they were when
+  /// the sweep began. The result depends on `blocks`, not on `threads`.
+  void relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source, int blocks = 1,
+                   int threads = 1) const;
   /// Residual of one unknown node (as `residual` gives it) and its derivatives with respect to that node's P
   /// (d[0]) and to its west, east, south and north neighbours' (d[1..4], 0 where there is none).
   double node_residual(const std::vector<double>& P, std::size_t i, std::size_t j, const std::vector<double>& source,
@@ -148,8 +162,8 @@ class ReynoldsOperator {
   Flux face(double Pa, double Pb, double F, double Dh, double c, double ds) const;
   void init();
   double time_coefficient() const;
-  void add_node_terms(const std::vector<double>& P, std::size_t n, const std::vector<double>& source, double c,
-                      double& r, double& d) const;
+  void add_node_terms(const double* P, std::size_t n, const std::vector<double>& source, double c, double& r,
+                      double& d) const;
   std::unique_ptr<const ReynoldsProblem> own_;  // the problem, unless borrowed
   const ReynoldsProblem& p_;
   std::size_t nx_ = 0, ny_ = 0;
@@ -158,6 +172,8 @@ class ReynoldsOperator {
   std::vector<double> idx_, idy_;  // reciprocal node spacings
   Flux east_face(const double* P, std::size_t i, std::size_t j) const;
   Flux north_face(const double* P, std::size_t i, std::size_t j) const;
+  // Relaxes lines [l0, l1) of direction dir in P (which must hold the old pressures of line l0 - 1 and l1).
+  void relax_block(double* P, int dir, const std::vector<double>& source, std::size_t l0, std::size_t l1) const;
 };
 
 /// Solves a problem; P holds the initial guess (size nx*ny, or empty for P = 1) and receives the solution.
