@@ -6,8 +6,10 @@
 
 #include "commands.hpp"
 #include "hdi/core/error.hpp"
+#include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
+  hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   CLI::App app{
       "hdi - head-disk interface simulation (hdisim 0.1.0)\n"
       "Reads the CML tools' input files as they are (rail.dat in every layout) and writes their outputs.\n"

@@ -15,6 +15,7 @@
 #include "hdi/airbearing/adaptive_grid.hpp"
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/memory.hpp"
 
 using namespace hdi::airbearing;
 using hdi::core::Grid2D;
@@ -52,6 +53,7 @@ Grid2D uniform(const SliderGeometry& slider, std::size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  hdi::core::reuse_freed_memory();  // as the hdi tool does
   std::size_t reference = 769;
   std::vector<std::size_t> sizes;
   if (argc > 1) reference = std::strtoul(argv[1], nullptr, 10);

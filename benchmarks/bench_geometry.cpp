@@ -8,8 +8,10 @@
 
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
+  hdi::core::reuse_freed_memory();  // as the hdi tool does
   using clock = std::chrono::steady_clock;
   std::string rail = argc > 1 ? argv[1] : std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat";
   std::vector<std::size_t> sizes;

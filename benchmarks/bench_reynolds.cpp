@@ -21,6 +21,7 @@
 
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/memory.hpp"
 
 using namespace hdi::airbearing;
 
@@ -43,6 +44,7 @@ double factor(const SolveReport& r) {  // geometric-mean residual reduction per 
 }  // namespace
 
 int main(int argc, char** argv) {
+  hdi::core::reuse_freed_memory();  // as the hdi tool does
   std::vector<std::size_t> sizes;
   bool direct = true;  // --no-direct skips the Newton + UMFPACK column (for profiling the multigrid alone)
   int repeat = 5;

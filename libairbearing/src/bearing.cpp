@@ -17,13 +17,24 @@ FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double 
   if (!(hm > 0)) throw ConfigError(fmt::format("film scale hm must be > 0, got {:g} m", hm));
   FilmField f;
   const double i1 = 1.0 / hm, i3 = i1 * i1 * i1;
+  // Every value is independent: fine grids split them over OpenMP threads (an attitude update at 385^2 evaluates
+  // 450000 moment polynomials).
+  const bool threaded = g.cells.size() >= 16384;
   f.cell.resize(g.cells.size());
-  for (std::size_t k = 0; k < g.cells.size(); ++k) f.cell[k] = g.cells[k].mean_h(1, att, length, width) * i1;
-  auto faces = [&](const std::vector<FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
+  const auto nc = static_cast<std::ptrdiff_t>(g.cells.size());
+#pragma omp parallel for schedule(static) if (threaded)
+  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    f.cell[u] = g.cells[u].mean_h(1, att, length, width) * i1;
+  }
+  auto faces = [&](const core::BigVector<FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
     h.resize(src.size()), h3.resize(src.size());
-    for (std::size_t k = 0; k < src.size(); ++k) {
-      h[k] = src[k].mean_h(1, att, length, width) * i1;
-      h3[k] = src[k].mean_h(3, att, length, width) * i3;
+    const auto n = static_cast<std::ptrdiff_t>(src.size());
+#pragma omp parallel for schedule(static) if (threaded)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const auto u = static_cast<std::size_t>(k);
+      h[u] = src[u].mean_h(1, att, length, width) * i1;
+      h3[u] = src[u].mean_h(3, att, length, width) * i3;
     }
   };
   faces(g.east, f.east_h, f.east_h3);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hdi/airbearing/surface.hpp"
+#include "hdi/core/big_vector.hpp"
 #include "hdi/core/field.hpp"
 #include "hdi/core/grid.hpp"
 
@@ -15,9 +16,10 @@ namespace hdi::airbearing {
 /// spanning control volume j in y. North face (i, j), j < ny - 1: y = (y_j + y_{j+1})/2, spanning i in x.
 struct GridGeometry {
   core::Grid2D grid;
-  std::vector<CellMoments> cells;  ///< index i + nx j
-  std::vector<FaceMoments> east;   ///< index i + (nx - 1) j
-  std::vector<FaceMoments> north;  ///< index i + nx j
+  // Large on fine grids (320 bytes a node: 47 MB at 385^2), hence on huge pages (core/big_vector.hpp).
+  core::BigVector<CellMoments> cells;  ///< index i + nx j
+  core::BigVector<FaceMoments> east;   ///< index i + (nx - 1) j
+  core::BigVector<FaceMoments> north;  ///< index i + nx j
   const CellMoments& cell(std::size_t i, std::size_t j) const { return cells[i + grid.nx() * j]; }
 };
 

@@ -1,0 +1,44 @@
+#pragma once
+/// \file An allocator for large arrays (grid geometry, fields of fine grids) that asks the kernel for transparent
+/// huge pages, and the vector type that uses it.
+///
+/// Why: the first touch of fresh memory costs one page fault per 4 KiB page, and on the virtual machines hdisim is
+/// measured on a fault is expensive (several microseconds). The moments of a 385^2 grid are 47 MB, 12000 faults;
+/// with 2 MiB pages they are 24. Blocks of at least `kHugeThreshold` bytes are aligned to 2 MiB and advised
+/// MADV_HUGEPAGE (Linux; elsewhere, or if the kernel declines, they are ordinary memory); smaller ones come from
+/// the ordinary allocator. The elements are initialized as std::vector always does.
+#include <cstddef>
+#include <new>
+#include <vector>
+
+namespace hdi::core {
+
+namespace detail {
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+inline constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;
+void* allocate_big(std::size_t bytes);            ///< throws std::bad_alloc
+void deallocate_big(void* p, std::size_t bytes) noexcept;
+}  // namespace detail
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() noexcept = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_alloc();
+    return static_cast<T*>(detail::allocate_big(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { detail::deallocate_big(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+/// A std::vector whose large buffers sit on huge pages where the kernel allows.
+template <class T>
+using BigVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace hdi::core

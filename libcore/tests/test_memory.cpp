@@ -1,0 +1,60 @@
+// The huge-page allocator and the malloc setting that keeps freed memory for reuse.
+#include <catch2/catch.hpp>
+#include <sys/resource.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+
+#include "hdi/core/big_vector.hpp"
+#include "hdi/core/memory.hpp"
+
+namespace {
+// Called through a volatile pointer so that the compiler cannot drop a malloc / memset / free whose result is unused.
+void* (*volatile fill)(void*, int, std::size_t) = std::memset;
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+}  // namespace
+
+TEST_CASE("BigVector keeps its values through growth; large buffers are 2 MiB aligned", "[core][memory]") {
+  hdi::core::BigVector<double> v;
+  for (int k = 0; k < 1000; ++k) v.push_back(k);  // small: the ordinary allocator
+  v.resize(1u << 20);                              // 8 MiB: huge-page path
+  CHECK(reinterpret_cast<std::uintptr_t>(v.data()) % (std::size_t{2} << 20) == 0);
+  bool kept = true;
+  for (int k = 0; k < 1000; ++k) kept = kept && v[static_cast<std::size_t>(k)] == k;
+  CHECK(kept);
+  CHECK(v[999999] == 0.0);  // value-initialized as std::vector does
+  std::iota(v.begin(), v.end(), 0.0);
+  hdi::core::BigVector<double> w = v;  // copies use the same allocator
+  CHECK(w[123456] == 123456.0);
+  CHECK(w.back() == double(v.size() - 1));
+}
+
+TEST_CASE("after reuse_freed_memory a freed large block comes back without new page faults", "[core][memory]") {
+#if defined(__GLIBC__)
+  REQUIRE(hdi::core::reuse_freed_memory());
+  const std::size_t bytes = std::size_t{24} << 20;  // 24 MiB: glibc would map it afresh by default
+  auto touch = [&] {
+    char* p = static_cast<char*>(std::malloc(bytes));
+    REQUIRE(p != nullptr);
+    fill(p, 1, bytes);
+    const long sum = p[0] + p[bytes - 1];
+    std::free(p);
+    return sum;
+  };
+  CHECK(touch() == 2);  // the first touch faults its pages in
+  const long before = minor_faults();
+  CHECK(touch() == 2);
+  const long again = minor_faults() - before;
+  // Without the setting the second block is new memory again (measured: 6144 faults of 4 KiB pages, as for the
+  // first); reused heap memory takes none.
+  CHECK(again < 200);
+#else
+  CHECK_FALSE(hdi::core::reuse_freed_memory());
+#endif
+}
