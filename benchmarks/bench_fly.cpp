@@ -1,5 +1,5 @@
 // Benchmark: the steady flying attitude of tfc3 (../shared/cases/tfc3 conditions) on uniform and adaptive grids.
-//   bench_fly [--passes K] [--pivot UM] [grid sizes: N or NxM...]   (default 129 193 257 385 513; K adaptive passes, default
+//   bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [grid sizes: N or NxM...]   (default 129 193 257 385 513; K adaptive passes, default
 //   0, 1 and 2; UM the air drag moment arm in um, default the slider thickness, 0 for a planar balance)
 // Prints per grid and kind: hm, pitch, roll, FH at the first point of interest, geometry and solve times,
 // attitude updates, Reynolds solves, V-cycles, peak memory. Reference (CML Quick4): grid-converged hm 7.00 nm,
@@ -14,16 +14,21 @@
 
 #include "hdi/airbearing/adaptive_steady.hpp"
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/memory.hpp"
 
 using namespace hdi::airbearing;
 
 int main(int argc, char** argv) {
+  hdi::core::reuse_freed_memory();  // as the hdi tool does
   std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
   std::vector<int> pass_counts;
   double pivot_um = -1;  // load point height above the ABS (drag moment arm); negative: the slider thickness
+  SurfaceParams sp;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--passes" && i + 1 < argc) pass_counts.push_back(std::atoi(argv[++i]));
     else if (std::string(argv[i]) == "--pivot" && i + 1 < argc) pivot_um = std::atof(argv[++i]);
+    else if (std::string(argv[i]) == "--wall-depth" && i + 1 < argc) sp.wall_max_depth = std::atoi(argv[++i]);
+    else if (std::string(argv[i]) == "--wall-tolerance" && i + 1 < argc) sp.wall_tolerance = std::atof(argv[++i]);
     else {  // N (N x N) or NxM
       char* end = nullptr;
       const auto nx = std::strtoul(argv[i], &end, 10);
@@ -33,7 +38,7 @@ int main(int argc, char** argv) {
   if (sizes.empty()) sizes = {{129, 129}, {193, 193}, {257, 257}, {385, 385}, {513, 513}};
   if (pass_counts.empty()) pass_counts = {0, 1, 2};
   const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
-  SurfaceModel surface(g);
+  SurfaceModel surface(g, sp);
   const double pi = std::numbers::pi;
   const DiskMotion motion{10000 * 2 * pi / 60, 27e-3, 5.5 * pi / 180, g.length / 2, g.width / 2};
   SuspensionLoad load;

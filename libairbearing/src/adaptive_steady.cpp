@@ -1,5 +1,7 @@
 #include "hdi/airbearing/adaptive_steady.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 
 #include "hdi/core/error.hpp"
@@ -26,7 +28,13 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     return core::Grid1D(v);
   };
   auto halve = [&](const core::Grid2D& g) { return core::Grid2D{every_other(g.x), every_other(g.y)}; };
-  if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) grid = halve(initial);
+  if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) {
+    grid = halve(initial);
+    if (options.first_pass_nodes < 9)
+      throw ConfigError(fmt::format("adaptive solve: first_pass_nodes = {}: must be >= 9", options.first_pass_nodes));
+    const auto least = static_cast<std::size_t>(options.first_pass_nodes);
+    for (auto next = halve(grid); next.nx() >= least && next.ny() >= least; next = halve(grid)) grid = next;
+  }
   Attitude attitude = start;
   int solves = 0, cycles = 0;
   double seconds = 0;
@@ -42,6 +50,7 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     Step st;
     const auto t0 = Clock::now();
     st.geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, g));
+    out.grids.emplace_back(g.nx(), g.ny());
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     st.solver = std::make_unique<SteadySolver>(*st.geometry, slider, motion, gas, flow, scheme);
     if (configure) configure(*st.solver);

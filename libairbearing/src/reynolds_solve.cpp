@@ -423,13 +423,13 @@ class Multigrid {
     L.op->residual(L.P, R, L.f, threads_);  // R = N(P) - f
     if (opt_.local_share > 0 && opt_.local_centres > 0 && opt_.local_steps > 0) local_relax(L, R);
     double rel = 0.0;
-    if (stop_below > 0) {
+    if (l == 0) {  // the finest level's residual after pre-smoothing: the cycle's measure (and stop) point
       double s2 = 0;
       for (std::size_t j = 0; j < L.problem().grid.ny(); ++j)
         for (std::size_t i = 0; i < L.problem().grid.nx(); ++i)
           if (!L.op->fixed(i, j)) s2 += R[i + L.problem().grid.nx() * j] * R[i + L.problem().grid.nx() * j];
       rel = std::sqrt(s2) / scale;
-      if (rel <= stop_below) return rel;
+      if (stop_below > 0 && rel <= stop_below) return rel;
     }
     inject(l);
     auto& C = levels_[l + 1];
@@ -487,7 +487,7 @@ class Multigrid {
     double rel = rep.history.empty() ? F.op->residual_norm(F.P, {}, threads_) / scale : rep.history.back();
     if (rep.history.empty()) rep.history.push_back(rel);
     rep.residual = rel;
-    if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+    if (rel <= opt_.tolerance && rep.iterations >= opt_.min_iterations) rep.status = SolveReport::Status::Converged;
     std::size_t stall_base = 1;
     while (rep.status != SolveReport::Status::Converged) {
       if (rep.iterations >= opt_.max_iterations) {
@@ -497,7 +497,10 @@ class Multigrid {
         rep.status = rel <= opt_.tolerance ? SolveReport::Status::Converged : SolveReport::Status::MaxIterations;
         break;
       }
-      rel = cycle(0, opt_.tolerance, scale);
+      // The cycles owed to min_iterations run whole (their coarse correction is what they are for); convergence is
+      // then judged at the next cycle's measure point, on the pressure it returns.
+      const bool whole = rep.iterations < opt_.min_iterations;
+      rel = cycle(0, whole ? 0.0 : opt_.tolerance, scale);
       ++rep.iterations;
       rep.history.push_back(rel);
       rep.residual = rel;
@@ -506,7 +509,7 @@ class Multigrid {
         rep.message = "the residual is not finite";
         break;
       }
-      if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
+      if (rel <= opt_.tolerance && !whole) rep.status = SolveReport::Status::Converged;
       // A cycle (not the first after the FMG pass) that gains less than a factor 2 gets more smoothing from then on (up to 3 more sweeps each side):
       // on some fine grids one sweep is not enough and V(1,1) would stall where V(2,2) converges.
       const std::size_t hn = rep.history.size();

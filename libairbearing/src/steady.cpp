@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "hdi/core/error.hpp"
 
@@ -38,7 +39,7 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
 }
 
 BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
-                                        const SolverOptions& options, double extra_scale) const {
+                                        const SolverOptions& options, double extra_scale, bool partial) const {
   BearingLoads out;
   ReynoldsProblem problem;
   try {
@@ -69,7 +70,9 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
   }
   const ReynoldsOperator& op = *opp;
   out.reynolds = solve_reynolds(op, P, options);
-  if (!out.reynolds.converged()) {
+  const bool stopped = partial && out.reynolds.status == SolveReport::Status::MaxIterations &&
+                       std::isfinite(out.reynolds.residual) && P.size() == op.nx() * op.ny();
+  if (!out.reynolds.converged() && !stopped) {
     out.message = fmt::format("Reynolds solve {}: {}", to_string(out.reynolds.status), out.reynolds.message);
     P.clear();
     return out;
@@ -195,13 +198,6 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     rep.cycles += b.reynolds.iterations;
     return b.ok;
   };
-  BearingLoads base;
-  if (!eval(q, P, base)) {
-    rep.message = "at the initial attitude: " + base.message;
-    rep.attitude = initial;
-    return rep;
-  }
-  Eigen::Vector3d r = imbalance(base, load, to_att(q), L);
   Eigen::Matrix3d J;
   bool have_J = false;
   if (opt.initial_jacobian.size() == 9) {
@@ -209,11 +205,82 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       for (int k = 0; k < 3; ++k) J(i, k) = opt.initial_jacobian[static_cast<std::size_t>(3 * i + k)];
     have_J = J.allFinite() && std::abs(J.determinant()) > 0;
   }
+  // Damping of an attitude update: at most half the spacing and 100 urad in the angles.
+  auto step_limit = [&](const Eigen::Vector3d& dq) {
+    double limit = 1.0;
+    limit = std::min(limit, 0.5 * std::max(std::abs(q[0]), 1.0) / std::max(std::abs(dq[0]), 1e-300));
+    limit = std::min(limit, 100.0 / std::max(std::max(std::abs(dq[1]), std::abs(dq[2])), 1e-300));
+    return limit;
+  };
+  BearingLoads base;
+  // Chord iteration from (q, P) with the Jacobian J: a Reynolds solve at the current attitude, warm from the last
+  // pressure (cold if P is empty), only as tight as the imbalance needs (a twentieth of it: on tfc3 the load error
+  // is about ten times the relative residual), then an attitude update with J (Broyden-updated after each step that
+  // lowered the imbalance; no finite differences, no line search), until the imbalance is within tolerance after a
+  // solve at the requested tolerance. The first solve is the loosest (1e-2: about the full-multigrid pass alone).
+  // True with (q, P, base) the converged state. Otherwise (q, P) become the best state seen, for the Newton
+  // iteration, when the imbalance grows to four times its best or four updates bring no new best, a solve fails,
+  // the slider would touch the disk, or coupled_updates solves are done.
+  auto chord_iteration = [&](Eigen::Vector3d& qs, std::vector<double>& Ps, BearingLoads& bs) {
+    SolverOptions full = opt.reynolds;
+    full.fallback_to_direct = false;
+    full.tolerance = std::max(tight, 1e-2);
+    SolverOptions one = full;  // one whole V-cycle (the FMG pass when cold), then the residual of its result
+    one.min_iterations = one.max_iterations = 1;
+    Eigen::Vector3d qc = qs, q_best = qs, r_prev = Eigen::Vector3d::Zero(), s_prev = Eigen::Vector3d::Zero();
+    std::vector<double> Pc = Ps, P_best;
+    double best = std::numeric_limits<double>::infinity(), prev_imb = best;
+    int stale = 0;
+    bool have_step = false;
+    for (int step = 0; step < opt.coupled_updates; ++step) {
+      // After an attitude update the pressure must follow the new film: one whole cycle first, more only if the
+      // step's tolerance is not met by then (on tfc3 one cycle is enough at nearly every step).
+      one.tolerance = full.tolerance;
+      BearingLoads b = loads_scaled(to_att(qc), load, Pc, one, extra_scale, true);
+      rep.cycles += b.reynolds.iterations;
+      if (b.ok && !b.reynolds.converged()) {
+        b = loads_scaled(to_att(qc), load, Pc, full, extra_scale);
+        rep.cycles += b.reynolds.iterations;
+      }
+      ++rep.reynolds_solves;
+      if (!b.ok) break;
+      const Eigen::Vector3d rc = imbalance(b, load, to_att(qc), L);
+      const double imb = rc.cwiseAbs().maxCoeff();
+      rep.history.push_back(imb);
+      if (imb <= opt.load_tolerance && full.tolerance <= tight) {
+        qs = qc, Ps.swap(Pc), bs = b;
+        return true;
+      }
+      if (imb < best) best = imb, q_best = qc, P_best = Pc, stale = 0;
+      else if (++stale >= 4 || imb > 4 * best) break;
+      if (have_step && imb < prev_imb) J += (rc - r_prev - J * s_prev) * s_prev.transpose() / s_prev.squaredNorm();
+      r_prev = rc, prev_imb = imb, have_step = false;
+      if (imb > 0.5 * opt.load_tolerance) {  // otherwise the attitude stays and the next solve is the tight one
+        const Eigen::Vector3d dq = J.fullPivLu().solve(-rc);
+        s_prev = std::min(1.0, step_limit(dq)) * dq;
+        qc += s_prev;
+        have_step = true;
+      }
+      full.tolerance = imb > 0.5 * opt.load_tolerance ? std::max(tight, std::min(1e-2, 0.05 * imb)) : tight;
+    }
+    if (std::isfinite(best)) qs = q_best, Ps.swap(P_best);
+    return false;
+  };
+  // Only with a handed-over Jacobian: started from a poor attitude (tfc3's first pass, 3.0 of imbalance) the chord
+  // steps, damped and never refreshed, crawl (13 steps to 1e-2), where the Newton iteration's line search does not.
+  const bool chord_done = have_J && opt.coupled_updates > 0 && chord_iteration(q, P, base);
+  if (!chord_done && !eval(q, P, base)) {
+    rep.message = "at the initial attitude: " + base.message;
+    rep.attitude = to_att(q);
+    return rep;
+  }
+  Eigen::Vector3d r = imbalance(base, load, to_att(q), L);
   bool borrowed = have_J;  // a handed-over Jacobian gets one full step to prove itself, then finite differences
   bool fresh = false;      // J is a finite-difference Jacobian at q (no Broyden update since)
   const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
   int refreshes = 0;
-  for (int it = 0;; ++it) {
+  if (chord_done) rep.status = SteadyReport::Status::Converged;
+  for (int it = 0; !chord_done; ++it) {
     rep.imbalance = r.cwiseAbs().maxCoeff();
     rep.history.push_back(rep.imbalance);
     rep.iterations = it;
@@ -262,9 +329,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     }
     Eigen::Vector3d dq = J.fullPivLu().solve(-r);
     // Damping: at most half the spacing per update and 100 urad in the angles; backtrack until the imbalance falls.
-    double limit = 1.0;
-    limit = std::min(limit, 0.5 * std::max(std::abs(q[0]), 1.0) / std::max(std::abs(dq[0]), 1e-300));
-    limit = std::min(limit, 100.0 / std::max(std::max(std::abs(dq[1]), std::abs(dq[2])), 1e-300));
+    const double limit = step_limit(dq);
     double lambda = limit;
     bool accepted = false;
     // A Broyden-updated Jacobian that needs more than two halvings is refreshed rather than followed further.
@@ -309,6 +374,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   }
   rep.attitude = to_att(q);
   rep.loads = base;
+  if (!rep.history.empty()) rep.imbalance = rep.history.back(), rep.iterations = static_cast<int>(rep.history.size()) - 1;
   if (have_J) {
     rep.jacobian.resize(9);
     for (int i = 0; i < 3; ++i)

@@ -71,3 +71,33 @@ TEST_CASE("invalid adaptive grid options are refused before solving", "[airbeari
                                         {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, ao),
                   hdi::ConfigError);
 }
+
+TEST_CASE("the first pass runs on the initial grid halved down to first_pass_nodes", "[airbearing][steady][adaptive]") {
+  Tfc3 t;
+  auto fly = [&](std::size_t n, int first) {
+    AdaptiveSteadyOptions ao;
+    ao.passes = 1;
+    ao.first_pass_nodes = first;
+    return solve_steady_adaptive(t.surface, t.g, t.uniform(n), t.motion, standard_air_25c(),
+                                 FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw, {5e-9, 100e-6, 0.0},
+                                 t.load, SteadyOptions{}, ao);
+  };
+  using Sizes = std::vector<std::pair<std::size_t, std::size_t>>;
+  // 129 -> 65 (first pass; 33 is below 49), then the adapted 129^2
+  const auto a = fly(129, 49);
+  REQUIRE(a.report.converged());
+  CHECK(a.grids == Sizes{{65, 65}, {129, 129}});
+  // 129 -> 65 -> 33: two halvings when 33 is allowed
+  const auto b = fly(129, 33);
+  REQUIRE(b.report.converged());
+  CHECK(b.grids == Sizes{{33, 33}, {129, 129}});
+  // the adapted grids of both are good ones: within 1.5 % of each other in hm
+  CHECK(b.report.attitude.hm == Approx(a.report.attitude.hm).epsilon(0.015));
+  AdaptiveSteadyOptions bad;
+  bad.passes = 1;
+  bad.first_pass_nodes = 5;
+  CHECK_THROWS_AS(solve_steady_adaptive(t.surface, t.g, t.uniform(65), t.motion, standard_air_25c(),
+                                        FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
+                                        {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, bad),
+                  hdi::ConfigError);
+}

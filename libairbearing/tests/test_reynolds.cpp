@@ -251,6 +251,43 @@ TEST_CASE("multigrid and the direct solver agree to solver tolerance on tfc3 at 
   CHECK(fm.positive > 0);
 }
 
+TEST_CASE("min_iterations runs whole cycles even from a converged start, and reports the residual of its result",
+          "[airbearing][reynolds][multigrid]") {
+  auto t = tfc3_problem(129);
+  std::vector<double> P;
+  SolverOptions mg;
+  mg.tolerance = 1e-9;
+  REQUIRE(solve_reynolds(t.p, P, mg).converged());
+  ReynoldsOperator op(t.p);
+  const std::vector<double> ones(P.size(), 1.0);
+  const double scale = op.residual_norm(ones);
+  // a looser tolerance from the converged field: no cycle is needed, and none is run
+  SolverOptions loose = mg;
+  loose.tolerance = 1e-6;
+  auto Q = P;
+  const auto r0 = solve_reynolds(t.p, Q, loose);
+  CHECK(r0.converged());
+  CHECK(r0.iterations == 0);
+  CHECK(Q == P);
+  // one whole cycle asked for: it runs, and the residual reported is the returned field's, recomputed here
+  loose.min_iterations = loose.max_iterations = 1;
+  Q = P;
+  const auto r1 = solve_reynolds(t.p, Q, loose);
+  CHECK(r1.iterations == 1);
+  CHECK(r1.converged());
+  CHECK(Q != P);
+  CHECK(r1.residual == Approx(op.residual_norm(Q) / scale).epsilon(1e-9));
+  // from a field that is not converged, one whole cycle that misses the tolerance says so
+  std::vector<double> cold;
+  SolverOptions tight = mg;
+  tight.min_iterations = tight.max_iterations = 1;
+  tight.fallback_to_direct = false;
+  const auto r2 = solve_reynolds(t.p, cold, tight);  // the FMG pass is the one cycle
+  CHECK(r2.status == SolveReport::Status::MaxIterations);
+  CHECK(r2.residual == Approx(op.residual_norm(cold) / scale).epsilon(1e-9));
+  CHECK(r2.residual > 1e-9);
+}
+
 TEST_CASE("a closed transient bearing conserves gas mass to solver precision", "[airbearing][reynolds][transient]") {
   // All sides symmetric (closed), a film bump moving in x: the sum of A H P over the CVs must stay constant.
   const std::size_t n = 33;

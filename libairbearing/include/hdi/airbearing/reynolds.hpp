@@ -88,6 +88,10 @@ struct SolverOptions {
   Method method = Method::Multigrid;
   double tolerance = 1e-8;      ///< relative residual to reach
   int max_iterations = 60;      ///< V-cycles or Newton steps
+  /// Multigrid: at least this many whole V-cycles even if the start already meets the tolerance (the FMG pass of a
+  /// cold start counts as one). The chord iteration of the steady solver asks for 1 after each attitude update,
+  /// so that the pressure, and the loads taken from it, follow the new film.
+  int min_iterations = 0;
   int pre_smooth = 1;           ///< alternating line sweeps before the coarse correction
   int post_smooth = 1;          ///< ... and after
   int max_levels = 12;          ///< multigrid levels at most (including the finest)

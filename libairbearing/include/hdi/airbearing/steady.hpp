@@ -54,6 +54,12 @@ struct SteadyOptions {
   /// A Jacobian to start from instead of finite differences (SteadyReport::jacobian of a neighbouring solve, e.g.
   /// the same slider on a coarser grid); empty: finite differences. A start that fails is refreshed as usual.
   std::vector<double> initial_jacobian;
+  /// With an initial_jacobian, first try the chord iteration: Reynolds solves warm from the last pressure, each
+  /// only as tight as the imbalance needs, and attitude updates with that Jacobian held fixed (no finite
+  /// differences, no line search), the last solve at the requested tolerance; at most this many solves (0: off).
+  /// If it does not converge it hands its best attitude and pressure to the Newton iteration. On a fine grid
+  /// started from a coarse grid's answer it needs about half the V-cycles (tfc3 385^2 adaptive: 9 against 19).
+  int coupled_updates = 20;
 };
 
 /// Loads on the slider besides the air bearing's at one attitude, with the conventions of BearingLoads: forces
@@ -161,8 +167,10 @@ class SteadySolver {
   GasParams gas_;
   FlowFactor flow_;
   ConvectionScheme scheme_;
+  /// `partial`: a Reynolds solve that stops at options.max_iterations without reaching the tolerance still gives
+  /// the loads of the pressure it reached (the coupled iteration); otherwise that is a failure.
   BearingLoads loads_scaled(const Attitude& attitude, const SuspensionLoad& load, std::vector<double>& P,
-                            const SolverOptions& options, double extra_scale) const;
+                            const SolverOptions& options, double extra_scale, bool partial = false) const;
   SteadyReport solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& options,
                            double extra_scale) const;
   double h_ref_ = 10e-9;

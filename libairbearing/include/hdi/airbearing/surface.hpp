@@ -64,8 +64,10 @@ struct FaceMoments {
 /// Numerical parameters of the surface evaluator.
 struct SurfaceParams {
   /// Accuracy of the adaptive quadrature near walls, relative to the largest recess, per unit area. Kinks in wall
-  /// profiles converge slowly; tighten it (and raise wall_max_depth) for reference computations.
-  double wall_tolerance = 1e-4;
+  /// profiles converge slowly; tighten it (and raise wall_max_depth) for reference computations. On tfc3 3e-4
+  /// leaves the grid-summed mean offset as close to the tight value as 1e-4 did (within 0.0023 nm of 723.677 nm at
+  /// 193^2 and 385^2) and builds the adapted 385^2 grid's moments about 30 % faster (docs/geometry.md).
+  double wall_tolerance = 3e-4;
   /// Maximum adaptive subdivision depth (4^depth triangles per starting triangle). On tfc3 (tfc3 mean offset
   /// 723.677 nm with tolerance 1e-9 and depth 8), depth 2 and depth 4 both leave the grid-summed mean offset within
   /// 0.0025 nm at 193^2 and 385^2. The flying attitudes at 193^2, 385^2 and 769^2 adaptive agree to 2e-5, and
