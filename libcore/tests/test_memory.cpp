@@ -13,7 +13,7 @@
 namespace {
 // Called through a volatile pointer so that the compiler cannot drop a malloc / memset / free whose result is unused.
 void* (*volatile fill)(void*, int, std::size_t) = std::memset;
-long minor_faults() {
+[[maybe_unused]] long minor_faults() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_minflt;
@@ -35,8 +35,19 @@ TEST_CASE("BigVector keeps its values through growth; large buffers are 2 MiB al
   CHECK(w.back() == double(v.size() - 1));
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define HDI_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HDI_TEST_ASAN 1
+#endif
+#endif
+
 TEST_CASE("after reuse_freed_memory a freed large block comes back without new page faults", "[core][memory]") {
-#if defined(__GLIBC__)
+#if defined(HDI_TEST_ASAN)
+  // AddressSanitizer brings its own allocator: glibc's settings do not apply, and the call says so.
+  CHECK_FALSE(hdi::core::reuse_freed_memory());
+#elif defined(__GLIBC__)
   REQUIRE(hdi::core::reuse_freed_memory());
   const std::size_t bytes = std::size_t{24} << 20;  // 24 MiB: glibc would map it afresh by default
   auto touch = [&] {
