@@ -116,7 +116,7 @@ struct SolverOptions {
   /// before as they were when the sweep began. The cut depends on these two settings only, never on the number of
   /// threads, so the answer is the same with any thread count. 1 sweeps every level as one block.
   int sweep_blocks = 2;
-  int block_min_nodes = 16384;
+  int block_min_nodes = 4096;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
