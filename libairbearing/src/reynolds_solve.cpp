@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "hdi/airbearing/reynolds.hpp"
@@ -484,8 +485,12 @@ class Multigrid {
     }
     // Each cycle measures the residual after its pre-smoothing and stops there once below the tolerance, so the
     // residual is evaluated once per cycle (the history holds those values).
-    double rel = rep.history.empty() ? F.op->residual_norm(F.P, {}, threads_) / scale : rep.history.back();
-    if (rep.history.empty()) rep.history.push_back(rel);
+    // A warm start owed whole cycles is not measured first: nothing is decided on it (the chord iteration of the
+    // steady solver asks for one cycle per attitude update and saves a residual evaluation each time).
+    const bool measure_start = rep.history.empty() && rep.iterations >= opt_.min_iterations;
+    double rel = measure_start ? F.op->residual_norm(F.P, {}, threads_) / scale
+                               : (rep.history.empty() ? std::numeric_limits<double>::infinity() : rep.history.back());
+    if (measure_start) rep.history.push_back(rel);
     rep.residual = rel;
     if (rel <= opt_.tolerance && rep.iterations >= opt_.min_iterations) rep.status = SolveReport::Status::Converged;
     std::size_t stall_base = 1;

@@ -90,7 +90,8 @@ struct SolverOptions {
   int max_iterations = 60;      ///< V-cycles or Newton steps
   /// Multigrid: at least this many whole V-cycles even if the start already meets the tolerance (the FMG pass of a
   /// cold start counts as one). The chord iteration of the steady solver asks for 1 after each attitude update,
-  /// so that the pressure, and the loads taken from it, follow the new film.
+  /// so that the pressure, and the loads taken from it, follow the new film. A warm start is then not measured
+  /// before its first cycle (SolveReport::history begins with that cycle).
   int min_iterations = 0;
   int pre_smooth = 1;           ///< alternating line sweeps before the coarse correction
   int post_smooth = 1;          ///< ... and after
