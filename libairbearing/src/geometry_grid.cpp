@@ -8,6 +8,10 @@
 #include <mutex>
 #include <thread>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "hdi/core/error.hpp"
 
 namespace hdi::airbearing {
@@ -34,8 +38,15 @@ GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D
         if (j + 1 < ny) out.north[i + nx * j] = surface.face_moments_y(ey[j + 1], ex[i], ex[i + 1]);
       }
   };
-  // Rows are independent: split them over the hardware threads (the surface queries are const and thread-safe).
-  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 16);
+  // Rows are independent: split them over as many threads as the solver's OpenMP would use (all cores unless
+  // OMP_NUM_THREADS says less; the surface queries are const and thread-safe). Plain threads: an OpenMP loop here
+  // measured no faster.
+#ifdef _OPENMP
+  const auto wanted = static_cast<std::size_t>(std::max(omp_get_max_threads(), 1));
+#else
+  const auto wanted = static_cast<std::size_t>(std::thread::hardware_concurrency());
+#endif
+  const std::size_t threads = std::clamp<std::size_t>(wanted, 1, 16);
   if (threads == 1 || nx * ny < 4096) {
     rows(0, ny);
   } else {
