@@ -19,6 +19,8 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     auto problems = options.grid.validate(slider.length, slider.width);
     if (!problems.empty()) throw ConfigError("adaptive grid: " + problems.front());
   }
+  if (options.first_pass_nodes < 9)
+    throw ConfigError(fmt::format("adaptive solve: first_pass_nodes = {}: must be >= 9", options.first_pass_nodes));
   AdaptiveSteadyResult out;
   core::Grid2D grid = initial;
   auto every_other = [](const core::Grid1D& g) {
@@ -30,8 +32,6 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
   auto halve = [&](const core::Grid2D& g) { return core::Grid2D{every_other(g.x), every_other(g.y)}; };
   if (options.passes > 0 && options.coarse_first_pass && initial.nx() >= 33 && initial.ny() >= 33) {
     grid = halve(initial);
-    if (options.first_pass_nodes < 9)
-      throw ConfigError(fmt::format("adaptive solve: first_pass_nodes = {}: must be >= 9", options.first_pass_nodes));
     const auto least = static_cast<std::size_t>(options.first_pass_nodes);
     for (auto next = halve(grid); next.nx() >= least && next.ny() >= least; next = halve(grid)) grid = next;
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "hdi/core/error.hpp"
 
@@ -260,8 +261,17 @@ void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double
     rows(0, ny);
     return;
   }
+  std::exception_ptr failure;  // an exception may not leave an OpenMP region: kept and rethrown after it
 #pragma omp parallel for num_threads(static_cast<int>(parts)) schedule(static, 1)
-  for (std::size_t t = 0; t < parts; ++t) rows(ny * t / parts, ny * (t + 1) / parts);
+  for (std::size_t t = 0; t < parts; ++t) {
+    try {
+      rows(ny * t / parts, ny * (t + 1) / parts);
+    } catch (...) {
+#pragma omp critical(hdi_residual_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 double ReynoldsOperator::residual_norm(const std::vector<double>& P, const std::vector<double>& source,
@@ -364,7 +374,7 @@ void ReynoldsOperator::relax_block(double* P, int dir, const std::vector<double>
 void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source, int blocks,
                                    int threads) const {
   const std::size_t nl = dir == 0 ? ny() : nx();
-  const auto nb = static_cast<std::size_t>(std::clamp<long>(blocks, 1, static_cast<long>(nl / 4)));
+  const auto nb = static_cast<std::size_t>(std::clamp<long>(blocks, 1, std::max<long>(1, static_cast<long>(nl / 4))));
   if (nb <= 1) {
     relax_block(P.data(), dir, source, 0, nl);
     return;
@@ -383,21 +393,29 @@ void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::v
       for (std::size_t j = 0; j < ny(); ++j) std::copy(from + a + nx() * j, from + e + nx() * j, to + a + nx() * j);
     }
   };
+  for (std::size_t b = 1; b < nb; ++b)  // sized here: nothing may throw inside the parallel region
+    if (copies[b].size() < P.size()) copies[b].resize(P.size());  // (never shrunk: regrowing zero-fills)
   std::vector<double>* cp = copies.data();
   const int nt = std::clamp(threads, 1, static_cast<int>(nb));
+  std::exception_ptr failure;  // an exception may not leave an OpenMP region: kept and rethrown after it
 #pragma omp parallel num_threads(nt)
   {
 #pragma omp for schedule(static, 1)
-    for (std::size_t b = 1; b < nb; ++b) {  // all copies are taken before any block changes P
-      cp[b].resize(P.size());
+    for (std::size_t b = 1; b < nb; ++b)  // all copies are taken before any block changes P
       copy_lines(P.data(), cp[b].data(), first(b) - 1, std::min(first(b + 1) + 1, nl));
-    }
 #pragma omp for schedule(static, 1)
-    for (std::size_t b = 0; b < nb; ++b)
-      relax_block(b == 0 ? P.data() : cp[b].data(), dir, source, first(b), first(b + 1));
+    for (std::size_t b = 0; b < nb; ++b) {
+      try {
+        relax_block(b == 0 ? P.data() : cp[b].data(), dir, source, first(b), first(b + 1));
+      } catch (...) {
+#pragma omp critical(hdi_relax_lines_failure)
+        if (!failure) failure = std::current_exception();
+      }
+    }
 #pragma omp for schedule(static, 1)
     for (std::size_t b = 1; b < nb; ++b) copy_lines(cp[b].data(), P.data(), first(b), first(b + 1));
   }
+  if (failure) std::rethrow_exception(failure);
 }
 
 double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t i, std::size_t j,

@@ -205,10 +205,10 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       for (int k = 0; k < 3; ++k) J(i, k) = opt.initial_jacobian[static_cast<std::size_t>(3 * i + k)];
     have_J = J.allFinite() && std::abs(J.determinant()) > 0;
   }
-  // Damping of an attitude update: at most half the spacing and 100 urad in the angles.
-  auto step_limit = [&](const Eigen::Vector3d& dq) {
+  // Damping of an update dq from the attitude x: at most half the spacing and 100 urad in the angles.
+  auto step_limit = [](const Eigen::Vector3d& x, const Eigen::Vector3d& dq) {
     double limit = 1.0;
-    limit = std::min(limit, 0.5 * std::max(std::abs(q[0]), 1.0) / std::max(std::abs(dq[0]), 1e-300));
+    limit = std::min(limit, 0.5 * std::max(std::abs(x[0]), 1.0) / std::max(std::abs(dq[0]), 1e-300));
     limit = std::min(limit, 100.0 / std::max(std::max(std::abs(dq[1]), std::abs(dq[2])), 1e-300));
     return limit;
   };
@@ -257,7 +257,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       r_prev = rc, prev_imb = imb, have_step = false;
       if (imb > 0.5 * opt.load_tolerance) {  // otherwise the attitude stays and the next solve is the tight one
         const Eigen::Vector3d dq = J.fullPivLu().solve(-rc);
-        s_prev = std::min(1.0, step_limit(dq)) * dq;
+        s_prev = std::min(1.0, step_limit(qc, dq)) * dq;
         qc += s_prev;
         have_step = true;
       }
@@ -329,7 +329,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     }
     Eigen::Vector3d dq = J.fullPivLu().solve(-r);
     // Damping: at most half the spacing per update and 100 urad in the angles; backtrack until the imbalance falls.
-    const double limit = step_limit(dq);
+    const double limit = step_limit(q, dq);
     double lambda = limit;
     bool accepted = false;
     // A Broyden-updated Jacobian that needs more than two halvings is refreshed rather than followed further.

@@ -113,12 +113,30 @@ TEST_CASE("the line sweeps cut into blocks give the same answer with one thread 
     op.relax_lines(c, dir, {}, 1, 1);
     CHECK(a == b);
     CHECK(a != c);  // the blocks do change the sweep (the check above is not trivially met)
+    // the first block is exactly the sequential sweep over its lines
+    const std::size_t nl = dir == 0 ? op.ny() : op.nx(), first_end = nl / 3;
+    bool same_first = true;
+    for (std::size_t l = 0; l < first_end; ++l)
+      for (std::size_t k = 0; k < (dir == 0 ? op.nx() : op.ny()); ++k) {
+        const std::size_t n = dir == 0 ? k + op.nx() * l : l + op.nx() * k;
+        same_first = same_first && a[n] == c[n];
+      }
+    CHECK(same_first);
     // the blocked sweep is still a relaxation of the same equations: it lowers the residual like the plain one
     CHECK(op.residual_norm(a) < 0.9 * op.residual_norm(start));
     std::vector<double> r1, r2;
     op.residual(a, r1, {}, 1);
     op.residual(a, r2, {}, 2);
     CHECK(r1 == r2);
+  }
+
+  // More blocks than lines allow (at least 4 lines a block): clamped, still the same with any thread count.
+  {
+    auto a = start, b = start;
+    op.relax_lines(a, 0, {}, 1000, 1);
+    op.relax_lines(b, 0, {}, 1000, 2);
+    CHECK(a == b);
+    CHECK(op.residual_norm(a) < op.residual_norm(start));
   }
 
   // Whole solves: 2 blocks on every level of at least 1024 nodes, 1 and 2 threads, against one block.
@@ -141,4 +159,22 @@ TEST_CASE("the line sweeps cut into blocks give the same answer with one thread 
   double worst = 0;
   for (std::size_t k = 0; k < p0.size(); ++k) worst = std::max(worst, std::abs(p1[k] - p0[k]) / p0[k]);
   CHECK(worst < 1e-6);
+}
+
+TEST_CASE("a sweep of a grid with fewer lines than a block needs is one block", "[airbearing][reynolds][threads]") {
+  // 3 x 3 nodes, one unknown: the sweep must solve its equation whatever the blocks asked for.
+  ReynoldsProblem p;
+  p.grid = {hdi::core::make_uniform_grid(0, 1, 3), hdi::core::make_uniform_grid(0, 1, 3)};
+  p.film = film_from_nodes(p.grid, hdi::core::Field2D(3, 3, 1.0));
+  p.set_uniform_bearing_number(0.0, 0.0);
+  p.source.assign(9, 0.0);
+  p.source[4] = 1e-3;  // a source at the middle node
+  const ReynoldsOperator op(p);
+  for (int dir : {0, 1}) {
+    std::vector<double> a(9, 1.0), b(9, 1.0);
+    op.relax_lines(a, dir, {}, 8, 2);
+    op.relax_lines(b, dir, {}, 1, 1);
+    CHECK(a == b);
+    CHECK(a[4] > 1.0);
+  }
 }

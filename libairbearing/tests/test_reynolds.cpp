@@ -275,6 +275,7 @@ TEST_CASE("min_iterations runs whole cycles even from a converged start, and rep
   const auto r1 = solve_reynolds(t.p, Q, loose);
   CHECK(r1.iterations == 1);
   CHECK(r1.converged());
+  CHECK(r1.history.size() == 2);  // the start is not measured: the cycle's measure point and the result
   CHECK(Q != P);
   CHECK(r1.residual == Approx(op.residual_norm(Q) / scale).epsilon(1e-9));
   // from a field that is not converged, one whole cycle that misses the tolerance says so
@@ -284,6 +285,7 @@ TEST_CASE("min_iterations runs whole cycles even from a converged start, and rep
   tight.fallback_to_direct = false;
   const auto r2 = solve_reynolds(t.p, cold, tight);  // the FMG pass is the one cycle
   CHECK(r2.status == SolveReport::Status::MaxIterations);
+  CHECK(r2.iterations == 1);
   CHECK(r2.residual == Approx(op.residual_norm(cold) / scale).epsilon(1e-9));
   CHECK(r2.residual > 1e-9);
 }

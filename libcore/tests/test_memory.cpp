@@ -7,6 +7,10 @@
 #include <cstring>
 #include <numeric>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "hdi/core/big_vector.hpp"
 #include "hdi/core/memory.hpp"
 
@@ -48,11 +52,18 @@ TEST_CASE("after reuse_freed_memory a freed large block comes back without new p
   // AddressSanitizer brings its own allocator: glibc's settings do not apply, and the call says so.
   CHECK_FALSE(hdi::core::reuse_freed_memory());
 #elif defined(__GLIBC__)
+  const std::size_t bytes = std::size_t{24} << 20;  // 24 MiB: glibc maps a block of this size afresh by default
+  {
+    void* p = std::malloc(bytes);  // before the setting: a mapping of its own (whatever the page size)
+    REQUIRE(p != nullptr);
+    CHECK(mallinfo2().hblks >= 1);
+    std::free(p);
+  }
   REQUIRE(hdi::core::reuse_freed_memory());
-  const std::size_t bytes = std::size_t{24} << 20;  // 24 MiB: glibc would map it afresh by default
   auto touch = [&] {
     char* p = static_cast<char*>(std::malloc(bytes));
     REQUIRE(p != nullptr);
+    CHECK(mallinfo2().hblks == 0);  // from the heap now
     fill(p, 1, bytes);
     const long sum = p[0] + p[bytes - 1];
     std::free(p);

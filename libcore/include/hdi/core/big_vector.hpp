@@ -22,6 +22,7 @@ void deallocate_big(void* p, std::size_t bytes) noexcept;
 
 template <class T>
 struct HugePageAllocator {
+  static_assert(alignof(T) <= alignof(std::max_align_t), "small blocks come from malloc: no over-aligned types");
   using value_type = T;
   HugePageAllocator() noexcept = default;
   template <class U>
