@@ -232,8 +232,9 @@ void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double
   R.resize(nx * ny);
   const double c = time_coefficient();
   const double* Pd = P.data();
-  // Row by row: the east faces of row j, and the north faces between rows j - 1 and j and between j and j + 1,
-  // each north face evaluated by both rows it joins (so that rows are independent and can go to threads).
+  // Row by row: the east faces of row j and the north faces above it, each evaluated once; the north faces below a
+  // row come from the row before, except at the first row of a block of rows, which evaluates them itself (so that
+  // blocks are independent and can go to threads, with the same values).
   thread_local std::vector<double> below;  // north fluxes between rows j - 1 and j
   auto rows = [&](std::size_t j0, std::size_t j1) {
     below.resize(nx);

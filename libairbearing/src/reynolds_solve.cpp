@@ -502,11 +502,15 @@ class Multigrid {
         rep.status = rel <= opt_.tolerance ? SolveReport::Status::Converged : SolveReport::Status::MaxIterations;
         break;
       }
-      // The cycles owed to min_iterations run whole (their coarse correction is what they are for); convergence is
-      // then judged at the next cycle's measure point, on the pressure it returns.
+      // The cycles owed to min_iterations run whole (their coarse correction is what they are for), and the
+      // pressure such a cycle returns is measured: the history gets the cycle's measure point and then that.
       const bool whole = rep.iterations < opt_.min_iterations;
       rel = cycle(0, whole ? 0.0 : opt_.tolerance, scale);
       ++rep.iterations;
+      if (whole && std::isfinite(rel)) {
+        rep.history.push_back(rel);
+        rel = F.op->residual_norm(F.P, {}, threads_) / scale;
+      }
       rep.history.push_back(rel);
       rep.residual = rel;
       if (!std::isfinite(rel)) {
@@ -514,11 +518,11 @@ class Multigrid {
         rep.message = "the residual is not finite";
         break;
       }
-      if (rel <= opt_.tolerance && !whole) rep.status = SolveReport::Status::Converged;
+      if (rel <= opt_.tolerance) rep.status = SolveReport::Status::Converged;
       // A cycle (not the first after the FMG pass) that gains less than a factor 2 gets more smoothing from then on (up to 3 more sweeps each side):
       // on some fine grids one sweep is not enough and V(1,1) would stall where V(2,2) converges.
       const std::size_t hn = rep.history.size();
-      if (hn >= 3 && rep.history[hn - 1] > 0.5 * rep.history[hn - 2] && extra_smooth_ < 3) {
+      if (!whole && hn >= 3 && rep.history[hn - 1] > 0.5 * rep.history[hn - 2] && extra_smooth_ < 3) {
         ++extra_smooth_;
         if (rep.message.empty()) rep.message = "smoothing raised";
         stall_base = hn;  // judge stagnation afresh with the stronger cycle

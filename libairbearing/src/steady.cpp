@@ -39,7 +39,7 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
 }
 
 BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
-                                        const SolverOptions& options, double extra_scale, bool partial) const {
+                                        const SolverOptions& options, double extra_scale) const {
   BearingLoads out;
   ReynoldsProblem problem;
   try {
@@ -70,9 +70,7 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
   }
   const ReynoldsOperator& op = *opp;
   out.reynolds = solve_reynolds(op, P, options);
-  const bool stopped = partial && out.reynolds.status == SolveReport::Status::MaxIterations &&
-                       std::isfinite(out.reynolds.residual) && P.size() == op.nx() * op.ny();
-  if (!out.reynolds.converged() && !stopped) {
+  if (!out.reynolds.converged()) {
     out.message = fmt::format("Reynolds solve {}: {}", to_string(out.reynolds.status), out.reynolds.message);
     P.clear();
     return out;
@@ -225,23 +223,18 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     SolverOptions full = opt.reynolds;
     full.fallback_to_direct = false;
     full.tolerance = std::max(tight, 1e-2);
-    SolverOptions one = full;  // one whole V-cycle (the FMG pass when cold), then the residual of its result
-    one.min_iterations = one.max_iterations = 1;
+    // After an attitude update the pressure must follow the new film: one whole V-cycle (the FMG pass when cold)
+    // whatever the start's residual, more only if the step's tolerance is not met by then (on tfc3 one is enough at
+    // nearly every step).
+    full.min_iterations = 1;
     Eigen::Vector3d qc = qs, q_best = qs, r_prev = Eigen::Vector3d::Zero(), s_prev = Eigen::Vector3d::Zero();
     std::vector<double> Pc = Ps, P_best;
     double best = std::numeric_limits<double>::infinity(), prev_imb = best;
     int stale = 0;
     bool have_step = false;
     for (int step = 0; step < opt.coupled_updates; ++step) {
-      // After an attitude update the pressure must follow the new film: one whole cycle first, more only if the
-      // step's tolerance is not met by then (on tfc3 one cycle is enough at nearly every step).
-      one.tolerance = full.tolerance;
-      BearingLoads b = loads_scaled(to_att(qc), load, Pc, one, extra_scale, true);
+      const BearingLoads b = loads_scaled(to_att(qc), load, Pc, full, extra_scale);
       rep.cycles += b.reynolds.iterations;
-      if (b.ok && !b.reynolds.converged()) {
-        b = loads_scaled(to_att(qc), load, Pc, full, extra_scale);
-        rep.cycles += b.reynolds.iterations;
-      }
       ++rep.reynolds_solves;
       if (!b.ok) break;
       const Eigen::Vector3d rc = imbalance(b, load, to_att(qc), L);

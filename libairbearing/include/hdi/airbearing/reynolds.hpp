@@ -89,9 +89,10 @@ struct SolverOptions {
   double tolerance = 1e-8;      ///< relative residual to reach
   int max_iterations = 60;      ///< V-cycles or Newton steps
   /// Multigrid: at least this many whole V-cycles even if the start already meets the tolerance (the FMG pass of a
-  /// cold start counts as one). The chord iteration of the steady solver asks for 1 after each attitude update,
-  /// so that the pressure, and the loads taken from it, follow the new film. A warm start is then not measured
-  /// before its first cycle (SolveReport::history begins with that cycle).
+  /// cold start counts as one); the pressure each of them returns is measured and may end the solve. The chord
+  /// iteration of the steady solver asks for 1 after each attitude update, so that the pressure, and the loads taken
+  /// from it, follow the new film. A warm start is then not measured before its first cycle (SolveReport::history
+  /// holds, for such a cycle, its measure point after pre-smoothing and then the residual of its result).
   int min_iterations = 0;
   int pre_smooth = 1;           ///< alternating line sweeps before the coarse correction
   int post_smooth = 1;          ///< ... and after

@@ -167,10 +167,8 @@ class SteadySolver {
   GasParams gas_;
   FlowFactor flow_;
   ConvectionScheme scheme_;
-  /// `partial`: a Reynolds solve that stops at options.max_iterations without reaching the tolerance still gives
-  /// the loads of the pressure it reached (the coupled iteration); otherwise that is a failure.
   BearingLoads loads_scaled(const Attitude& attitude, const SuspensionLoad& load, std::vector<double>& P,
-                            const SolverOptions& options, double extra_scale, bool partial = false) const;
+                            const SolverOptions& options, double extra_scale) const;
   SteadyReport solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& options,
                            double extra_scale) const;
   double h_ref_ = 10e-9;
