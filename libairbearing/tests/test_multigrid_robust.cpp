@@ -9,12 +9,27 @@
 
 using namespace hdi::airbearing;
 
+namespace {
+// tfc3 at the reference attitude of ../shared/cases/tfc3 (27 mm, 5.5 deg, 10000 rpm, FK, standard air).
+struct Tfc3 {
+  SliderGeometry g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
+  SurfaceModel surface{g};
+  DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
+                    g.width / 2};
+  Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
+  ReynoldsProblem problem(const hdi::core::Grid2D& grid) const {
+    return make_bearing_problem(build_grid_geometry(surface, grid), g, att, motion, standard_air_25c(),
+                                FlowModel::FukuiKaneko, att.hm);
+  }
+  hdi::core::Grid2D uniform(std::size_t nx, std::size_t ny) const {
+    return {hdi::core::make_uniform_grid(0, g.length, nx), hdi::core::make_uniform_grid(0, g.width, ny)};
+  }
+};
+}  // namespace
+
 TEST_CASE("multigrid alone converges on tfc3 for many grid sizes", "[airbearing][reynolds][multigrid]") {
-  const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
-  SurfaceModel surface(g);
-  const DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
-                          g.width / 2};
-  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};  // ../shared/cases/tfc3 reference attitude
+  const Tfc3 t;
+  const auto& g = t.g;
   for (std::size_t nx : {40u, 65u, 97u, 130u, 161u, 200u}) {
     const std::size_t ny = nx * 3 / 4 + 1;  // not square, odd and even sizes
     hdi::core::GeometricSeriesSpec sx;
@@ -24,8 +39,7 @@ TEST_CASE("multigrid alone converges on tfc3 for many grid sizes", "[airbearing]
     sx.ratios = {1.0, 1.0};  // finer behind 0.8 L
     const hdi::core::Grid2D grid{hdi::core::make_geometric_series_grid(0, g.length, sx),
                                  hdi::core::make_uniform_grid(0, g.width, ny)};
-    auto gg = build_grid_geometry(surface, grid);
-    auto problem = make_bearing_problem(gg, g, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm);
+    auto problem = t.problem(grid);
     SolverOptions mg;
     mg.tolerance = 1e-8;
     mg.fallback_to_direct = false;
@@ -46,15 +60,8 @@ TEST_CASE("local relaxation removes tfc3's concentrated residual faster, and the
           "[airbearing][reynolds][multigrid]") {
   // On fine tfc3 grids the residual left after a few cycles sits on a handful of nodes at an oblique corner of the
   // deep recess (docs/reynolds.md); the local relaxation works on them. Same discrete equations, same tolerance.
-  const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
-  SurfaceModel surface(g);
-  const DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
-                          g.width / 2};
-  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
-  const hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, g.length, 385),
-                               hdi::core::make_uniform_grid(0, g.width, 385)};
-  auto gg = build_grid_geometry(surface, grid);
-  const ReynoldsOperator op(make_bearing_problem(gg, g, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm));
+  const Tfc3 t;
+  const ReynoldsOperator op(t.problem(t.uniform(385, 385)));
   auto run = [&](double share, std::vector<double>& P) {
     SolverOptions mg;
     mg.tolerance = 1e-9;
@@ -91,15 +98,8 @@ TEST_CASE("the line sweeps cut into blocks give the same answer with one thread 
   // Blocks of lines are relaxed concurrently, each from the pressures the sweep began with at its first line; the
   // cut depends on the options only, so the thread count must not change a single bit. And the blocked sweep must
   // solve the same discrete equations as the sequential one.
-  const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
-  SurfaceModel surface(g);
-  const DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
-                          g.width / 2};
-  const Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};
-  const hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, g.length, 201),
-                               hdi::core::make_uniform_grid(0, g.width, 157)};
-  auto gg = build_grid_geometry(surface, grid);
-  const ReynoldsOperator op(make_bearing_problem(gg, g, att, motion, standard_air_25c(), FlowModel::FukuiKaneko, att.hm));
+  const Tfc3 t;
+  const ReynoldsOperator op(t.problem(t.uniform(201, 157)));
 
   // One sweep each way from a rough field, 3 blocks, on 1 and on 2 threads; and the residual on 1 and 2 threads.
   std::vector<double> start(op.nx() * op.ny(), 1.0);
