@@ -73,7 +73,13 @@ namespace {
 void abramowitz(double z, double T[3]) {
   const double h = 0.02;
   double s[3] = {0, 0, 0};
-  for (double u = -40.0; u <= 4.0; u += h) {
+  // Where t < z / 745 the exponent is below -745 (exp underflows to 0), so the sum starts at the last grid point
+  // before that; the points and the sum are those of the whole grid from u = -40.
+  int k0 = 0;
+  if (z > 0) k0 = std::max(0, static_cast<int>(std::floor((std::log(z / 745.0) + 40.0) / h)) - 1);
+  double u = -40.0;
+  for (int k = 0; k < k0; ++k) u += h;  // the same sequence of u as stepping from -40
+  for (; u <= 4.0; u += h) {
     const double t = std::exp(u);
     const double e = -t * t - z / t;
     if (e < -745) continue;
