@@ -76,7 +76,10 @@ void abramowitz(double z, double T[3]) {
   // Where t < z / 745 the exponent is below -745 (exp underflows to 0), so the sum starts at the last grid point
   // before that; the points and the sum are those of the whole grid from u = -40.
   int k0 = 0;
-  if (z > 0) k0 = std::max(0, static_cast<int>(std::floor((std::log(z / 745.0) + 40.0) / h)) - 1);
+  if (z > 0) {  // clamped before the conversion (an infinite z would overflow it)
+    const double k = std::floor((std::log(z / 745.0) + 40.0) / h) - 1;
+    k0 = static_cast<int>(std::clamp(k, 0.0, 44.0 / h + 1));
+  }
   double u = -40.0;
   for (int k = 0; k < k0; ++k) u += h;  // the same sequence of u as stepping from -40
   for (; u <= 4.0; u += h) {
@@ -215,7 +218,12 @@ const RefTable& ref_table() {
 }  // namespace
 
 double fukui_kaneko_qp_exact(double D) {
-  if (!(D > 0)) throw ConfigError(fmt::format("Fukui-Kaneko flow rate needs D > 0, got {:g}", D));
+  // Outside this range the closed form loses its digits in double precision (the -1/z and z^4 terms cancel): at
+  // D = 1e-8 it gives 8.5 where the asymptote gives about 10.75, and from 1e8 on it drifts from D/6 + 1.016.
+  if (!(D >= kFkExactMin && D <= kFkExactMax))
+    throw ConfigError(fmt::format("Fukui-Kaneko closed form: D = {:g} is outside [{:g}, {:g}], where it holds in double "
+                                  "precision (FlowFactor continues it by its asymptotes)",
+                                  D, kFkExactMin, kFkExactMax));
   return qp_closed_form(D);
 }
 

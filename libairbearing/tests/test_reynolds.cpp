@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 
 #include "hdi/airbearing/bearing.hpp"
@@ -459,6 +460,16 @@ TEST_CASE("the Fukui-Kaneko flow rate matches the published closed-form values",
     fk.q_and_derivative(D[i], q, dq);
     CHECK(dq == Approx((fk.q(D[i] * 1.0001) - fk.q(D[i] * 0.9999)) / (D[i] * 2e-4)).epsilon(1e-4));
   }
+  // The ends of the closed form's range follow its asymptotes (physics.md): -ln(D)/sqrt(pi) + c for small D (a
+  // decade adds ln(10)/sqrt(pi)), D/6 + 1.0162 for large D. Beyond them it is refused, not extrapolated.
+  CHECK(fukui_kaneko_qp_exact(1e-6) - fukui_kaneko_qp_exact(1e-5) == Approx(std::log(10.0) / std::sqrt(kPi)).margin(1e-3));
+  CHECK(fukui_kaneko_qp_exact(1e7) == Approx(1e7 / 6 + 1.0162).margin(2e-2));
+  for (double bad : {0.0, -1.0, 1e-7, 1e8, std::numeric_limits<double>::infinity(), std::nan("")})
+    CHECK_THROWS_AS(fukui_kaneko_qp_exact(bad), hdi::ConfigError);
+  // The solver's evaluation continues beyond that range by the asymptotes, finite and monotone.
+  CHECK(std::isfinite(fk.q(1e-9)));
+  CHECK(fk.q(1e-9) * 1e-9 / 6 > fk.q(1e-8) * 1e-8 / 6);
+  CHECK(fk.q(1e9) * 1e9 / 6 == Approx(1e9 / 6 + 1.0162).epsilon(1e-6));
   CHECK(FlowFactor(FlowModel::FirstOrderSlip).q(0.5 * std::sqrt(kPi) / 0.1) == Approx(1.6));  // 1 + 6 Kn
   CHECK(FlowFactor(FlowModel::SecondOrderSlip).q(0.5 * std::sqrt(kPi) / 0.1) == Approx(1.66));
 }
