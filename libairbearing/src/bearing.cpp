@@ -8,9 +8,11 @@
 
 namespace hdi::airbearing {
 
+Point2 DiskMotion::spindle_centre() const { return {x_ref - radius * std::sin(skew), y_ref - radius * std::cos(skew)}; }
+
 Point2 DiskMotion::velocity(double x, double y) const {
-  const double cx = x_ref - radius * std::sin(skew), cy = y_ref - radius * std::cos(skew);
-  return {omega * (y - cy), -omega * (x - cx)};
+  const Point2 c = spindle_centre();
+  return {omega * (y - c.y), -omega * (x - c.x)};
 }
 
 FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double length, double width, double hm) {
@@ -65,12 +67,15 @@ void set_bearing_numbers(ReynoldsProblem& p, const core::Grid2D& grid, const Dis
   const auto ex = grid.x.dual_edges(), ey = grid.y.dual_edges();
   p.lambda_x.resize((nx - 1) * ny);
   p.lambda_y.resize(nx * (ny - 1));
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i + 1 < nx; ++i)
-      p.lambda_x[i + (nx - 1) * j] = scale * m.velocity(ex[i + 1], 0.5 * (ey[j] + ey[j + 1])).x;
+  // The rigid rotation's U_x depends on y only and U_y on x only: one value per row of east faces and per column
+  // of north faces, the same arithmetic as DiskMotion::velocity (its sine and cosine once, not per face).
+  const Point2 c = m.spindle_centre();
+  for (std::size_t j = 0; j < ny; ++j) {
+    const double lx = scale * (m.omega * (0.5 * (ey[j] + ey[j + 1]) - c.y));
+    for (std::size_t i = 0; i + 1 < nx; ++i) p.lambda_x[i + (nx - 1) * j] = lx;
+  }
   for (std::size_t j = 0; j + 1 < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      p.lambda_y[i + nx * j] = scale * m.velocity(0.5 * (ex[i] + ex[i + 1]), ey[j + 1]).y;
+    for (std::size_t i = 0; i < nx; ++i) p.lambda_y[i + nx * j] = scale * (-m.omega * (0.5 * (ex[i] + ex[i + 1]) - c.x));
 }
 
 ReynoldsProblem make_bearing_problem(const GridGeometry& geometry, const SliderGeometry& slider,

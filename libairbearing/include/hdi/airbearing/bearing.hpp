@@ -21,6 +21,8 @@ struct DiskMotion {
   double y_ref = 0.0;   ///< reference point y [m]
   /// Disk surface velocity at (x, y) [m/s].
   Point2 velocity(double x, double y) const;
+  /// The spindle centre C in the slider frame [m].
+  Point2 spindle_centre() const;
 };
 
 /// Normalized film data of a grid at an attitude: H = h / hm from the exact cell and face moments.
