@@ -564,9 +564,39 @@ SolveReport solve_reynolds(const ReynoldsProblem& problem, std::vector<double>& 
   return rep;
 }
 
+std::vector<std::string> SolverOptions::validate() const {
+  std::vector<std::string> p;
+  auto count = [&](const char* name, int v, int lo, int hi) {
+    if (v < lo || v > hi) p.push_back(fmt::format("{} = {}: must be in [{}, {}]", name, v, lo, hi));
+  };
+  if (!(tolerance > 0) || !std::isfinite(tolerance))
+    p.push_back(fmt::format("tolerance = {:g}: must be finite and > 0", tolerance));
+  count("max_iterations", max_iterations, 1, 100000);
+  count("min_iterations", min_iterations, 0, 100000);
+  count("pre_smooth", pre_smooth, 0, 100);
+  count("post_smooth", post_smooth, 0, 100);
+  if (pre_smooth + post_smooth < 1) p.push_back("pre_smooth + post_smooth = 0: a cycle must smooth at least once");
+  count("max_levels", max_levels, 1, 64);
+  count("cycle_index", cycle_index, 1, 2);  // W-cycles at most: higher indices cost cycle_index^levels
+  count("coarsest_nodes", coarsest_nodes, 3, 1 << 20);
+  if (!(local_share >= 0) || !std::isfinite(local_share))
+    p.push_back(fmt::format("local_share = {:g}: must be finite and >= 0", local_share));
+  count("local_centres", local_centres, 0, 1 << 20);
+  count("local_steps", local_steps, 0, 100);
+  count("threads", threads, 0, 1024);
+  count("sweep_blocks", sweep_blocks, 1, 1 << 20);
+  count("block_min_nodes", block_min_nodes, 0, 1 << 30);
+  return p;
+}
+
 SolveReport solve_reynolds(const ReynoldsOperator& fine, std::vector<double>& P, const SolverOptions& options) {
   const auto t0 = Clock::now();
   SolveReport rep;
+  if (auto problems = options.validate(); !problems.empty()) {
+    rep.status = SolveReport::Status::Invalid;
+    rep.message = "solver options: " + problems.front();
+    return rep;
+  }
   const ReynoldsProblem& problem = fine.problem();
   const std::size_t n = problem.grid.nx() * problem.grid.ny();
   bool cold = P.empty();
@@ -576,6 +606,18 @@ SolveReport solve_reynolds(const ReynoldsOperator& fine, std::vector<double>& P,
     rep.message = fmt::format("initial pressure has {} values, the grid {}", P.size(), n);
     return rep;
   }
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(P[k] > 0) || !std::isfinite(P[k])) {
+      rep.status = SolveReport::Status::Invalid;
+      rep.message = fmt::format("initial pressure at node {} (i {}, j {}) is {:g}: must be finite and > 0 (P = p / pa)",
+                                k, k % problem.grid.nx(), k / problem.grid.nx(), P[k]);
+      return rep;
+    }
+  // The ambient sides hold P = 1 whatever the start says (the residual leaves them out, so a start with other
+  // values there would converge to the answer of other boundary pressures).
+  for (std::size_t j = 0; j < fine.ny(); ++j)
+    for (std::size_t i = 0; i < fine.nx(); ++i)
+      if (fine.fixed(i, j)) P[i + fine.nx() * j] = 1.0;
   if (!cold) {
     cold = true;
     for (double v : P)
@@ -587,9 +629,6 @@ SolveReport solve_reynolds(const ReynoldsOperator& fine, std::vector<double>& P,
       const ReynoldsOperator& op = fine;
       double scale = op.residual_norm(ones);
       if (!(scale > 0)) scale = 1.0;
-      for (std::size_t j = 0; j < op.ny(); ++j)
-        for (std::size_t i = 0; i < op.nx(); ++i)
-          if (op.fixed(i, j)) P[i + op.nx() * j] = 1.0;
       rep = newton_direct(op, P, {}, scale, options.tolerance, options.max_iterations);
     } else {
       Multigrid mg(fine, options);

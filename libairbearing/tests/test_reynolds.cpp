@@ -209,6 +209,52 @@ TEST_CASE("multigrid and the direct solver agree on a wedge bearing", "[airbeari
   CHECK(b.W == Approx(a.W).epsilon(1e-8));
 }
 
+TEST_CASE("a warm start's values on the ambient sides do not change the answer; bad starts and options are refused",
+          "[airbearing][reynolds][multigrid][errors]") {
+  // A pad slider, ambient on all four sides (33^2, continuum).
+  auto sl = hdi::test::bare_slider(1.25e-3, 1e-3, 2e-6);
+  sl.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.1e-3, 1.2e-3, 0.9e-3, 0.0));
+  SurfaceModel surface(sl);
+  const Grid2D grid{hdi::core::make_uniform_grid(0, sl.length, 33), hdi::core::make_uniform_grid(0, sl.width, 33)};
+  const auto gg = build_grid_geometry(surface, grid);
+  const DiskMotion m{7200 * 2 * kPi / 60, 0.02, 0, 0.625e-3, 0.5e-3};
+  const Attitude att{20e-9, 100e-6, 0};
+  ReynoldsOperator op(make_bearing_problem(gg, sl, att, m, GasParams{}, FlowModel::Continuum, 10e-9));
+  SolverOptions opt;
+  opt.tolerance = 1e-10;
+  std::vector<double> cold;
+  REQUIRE(solve_reynolds(op, cold, opt).converged());
+  const double W = pressure_forces(op, cold).total;
+  REQUIRE(W > 0.1);
+  // P = 2 everywhere, the sides included: the sides are ambient (P = 1) whatever the start holds.
+  std::vector<double> warm(cold.size(), 2.0);
+  auto rep = solve_reynolds(op, warm, opt);
+  INFO(rep.message);
+  REQUIRE(rep.converged());
+  CHECK(pressure_forces(op, warm).total == Approx(W).epsilon(1e-7));
+  CHECK(warm.front() == 1.0);
+  for (double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    std::vector<double> P(cold.size(), 1.5);
+    P[P.size() / 2] = bad;
+    auto r = solve_reynolds(op, P, opt);
+    CHECK(r.status == SolveReport::Status::Invalid);
+    CHECK(r.message.find("initial pressure") != std::string::npos);
+  }
+  for (int index : {0, 3, 100}) {  // cycle_index 100 used to run for hours (cost cycle_index^levels)
+    SolverOptions o = opt;
+    o.cycle_index = index;
+    std::vector<double> P;
+    auto r = solve_reynolds(op, P, o);
+    CHECK(r.status == SolveReport::Status::Invalid);
+    CHECK(r.message.find("cycle_index") != std::string::npos);
+  }
+  SolverOptions o = opt;
+  o.tolerance = std::nan("");
+  std::vector<double> P;
+  CHECK(solve_reynolds(op, P, o).status == SolveReport::Status::Invalid);
+  CHECK(SolverOptions{}.validate().empty());
+}
+
 namespace {
 struct Tfc3 {
   SliderGeometry g;

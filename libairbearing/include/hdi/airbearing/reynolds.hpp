@@ -119,6 +119,8 @@ struct SolverOptions {
   /// threads, so the answer is the same with any thread count. 1 sweeps every level as one block.
   int sweep_blocks = 2;
   int block_min_nodes = 4096;
+  /// What is wrong with the settings (empty if nothing): solve_reynolds refuses such options as Invalid.
+  std::vector<std::string> validate() const;
 };
 
 /// Discrete operator of a problem: residuals, Jacobian, forces. Shared by both solvers.
