@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "hdi/core/error.hpp"
@@ -237,6 +238,10 @@ FlowFactor::FlowFactor(FlowModel model, std::vector<double> polynomial, double s
 }
 
 void FlowFactor::q_and_derivative_slow(double D, double& q, double& dq) const {
+  if (std::isnan(D)) {  // a NaN film or pressure: NaN out (the solver reports it), not a table index from NaN
+    q = dq = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   D = std::max(D, 1e-12);
   const double kn = 0.5 * kSqrtPi / D, dkn = -kn / D;  // Kn and dKn/dD
   switch (model_) {

@@ -11,7 +11,13 @@
 namespace hdi::airbearing {
 
 double WallProfile::at(double d) const {
-  if (d <= distance.front()) return recess.front();
+  if (distance.empty() || distance.size() != recess.size())
+    throw ConfigError(fmt::format("wall profile: {} distances and {} recesses (it needs at least one of each, as many "
+                                  "of one as of the other)", distance.size(), recess.size()));
+  if (!(d > distance.front())) {
+    if (std::isnan(d)) throw ConfigError("wall profile: looked up at a NaN distance");
+    return recess.front();
+  }
   if (d >= distance.back()) return recess.back();
   auto it = std::upper_bound(distance.begin(), distance.end(), d);
   std::size_t i = static_cast<std::size_t>(it - distance.begin()) - 1;

@@ -226,8 +226,18 @@ inline void ReynoldsOperator::add_node_terms(const double* P, std::size_t n,
   else if (!p_.source.empty()) r -= p_.source[n];
 }
 
+void ReynoldsOperator::check_field(const std::vector<double>& P, const std::vector<double>& source,
+                                   const char* who) const {
+  const std::size_t n = nx_ * ny_;
+  if (P.size() != n)
+    throw ConfigError(fmt::format("{}: the pressure has {} values, the {} x {} grid {}", who, P.size(), nx_, ny_, n));
+  if (!source.empty() && source.size() != n)
+    throw ConfigError(fmt::format("{}: the source has {} values, the {} x {} grid {}", who, source.size(), nx_, ny_, n));
+}
+
 void ReynoldsOperator::residual(const std::vector<double>& P, std::vector<double>& R,
                                 const std::vector<double>& source, int threads) const {
+  check_field(P, source, "residual");
   const std::size_t nx = this->nx(), ny = this->ny();
   R.resize(nx * ny);
   const double c = time_coefficient();
@@ -374,6 +384,8 @@ void ReynoldsOperator::relax_block(double* P, int dir, const std::vector<double>
 
 void ReynoldsOperator::relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source, int blocks,
                                    int threads) const {
+  check_field(P, source, "line relaxation");
+  if (dir != 0 && dir != 1) throw ConfigError(fmt::format("line relaxation: dir = {}: must be 0 (x) or 1 (y)", dir));
   const std::size_t nl = dir == 0 ? ny() : nx();
   const auto nb = static_cast<std::size_t>(std::clamp<long>(blocks, 1, std::max<long>(1, static_cast<long>(nl / 4))));
   if (nb <= 1) {
@@ -446,6 +458,7 @@ double ReynoldsOperator::node_residual(const std::vector<double>& P, std::size_t
 
 void ReynoldsOperator::jacobian(const std::vector<double>& P, std::vector<int>& rows, std::vector<int>& cols,
                                 std::vector<double>& vals) const {
+  check_field(P, {}, "jacobian");
   const std::size_t nx = this->nx(), ny = this->ny();
   rows.clear(), cols.clear(), vals.clear();
   auto add = [&](std::size_t r, std::size_t c, double v) {
@@ -477,6 +490,7 @@ void ReynoldsOperator::jacobian(const std::vector<double>& P, std::vector<int>& 
 }
 
 double ReynoldsOperator::boundary_outflow(const std::vector<double>& P) const {
+  check_field(P, {}, "boundary outflow");
   const std::size_t nx = this->nx(), ny = this->ny();
   // Flux leaving the unknown region through the faces into fixed nodes, plus nothing through symmetry sides.
   double out = 0;
@@ -498,6 +512,7 @@ double ReynoldsOperator::boundary_outflow(const std::vector<double>& P) const {
 }
 
 PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P) {
+  op.check_field(P, {}, "pressure forces");
   const auto& grid = op.problem().grid;
   PressureForces f;
   double px = 0, py = 0, nxm = 0, nym = 0;
@@ -533,6 +548,7 @@ inline FaceShear face_shear(const ReynoldsProblem& p, double lambda, double h, d
 }  // namespace
 
 FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P) {
+  op.check_field(P, {}, "flow fields");
   const auto& p = op.problem();
   const std::size_t nx = op.nx(), ny = op.ny();
   const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();
@@ -559,6 +575,7 @@ FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P)
 }
 
 SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P) {
+  op.check_field(P, {}, "slider drag");
   const auto& p = op.problem();
   const std::size_t nx = op.nx(), ny = op.ny();
   const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();

@@ -28,6 +28,9 @@ void SteadySolver::set_extra_loads(ExtraLoadModel model, ExtraLoadSettings setti
 }
 
 double SteadySolver::min_spacing(const Attitude& att) const {
+  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll))
+    throw ConfigError(fmt::format("minimum spacing: the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)",
+                                  att.hm, att.pitch, att.roll));
   double m = 1e300;
   for (const auto& c : grid_.cells) m = std::min(m, c.mean_h(1, att, slider_.length, slider_.width));
   return m;
@@ -41,6 +44,11 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
 BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
                                         const SolverOptions& options, double extra_scale) const {
   BearingLoads out;
+  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll)) {
+    out.message = fmt::format("the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)", att.hm,
+                              att.pitch, att.roll);
+    return out;
+  }
   ReynoldsProblem problem;
   try {
     problem = make_bearing_problem(grid_, slider_, att, motion_, gas_, FlowModel::Continuum, h_ref_);
@@ -166,10 +174,42 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
   return stage;
 }
 
+std::vector<std::string> SteadyOptions::validate() const {
+  std::vector<std::string> p;
+  if (!(load_tolerance > 0) || !std::isfinite(load_tolerance))
+    p.push_back(fmt::format("load_tolerance = {:g}: must be finite and > 0", load_tolerance));
+  if (max_iterations < 0 || max_iterations > 100000)
+    p.push_back(fmt::format("max_iterations = {}: must be in [0, 100000]", max_iterations));
+  if (!(step_hm > 0) || !std::isfinite(step_hm))
+    p.push_back(fmt::format("step_hm = {:g} m: the finite-difference step must be finite and > 0", step_hm));
+  if (!(step_angle > 0) || !std::isfinite(step_angle))
+    p.push_back(fmt::format("step_angle = {:g} rad: the finite-difference step must be finite and > 0", step_angle));
+  if (coupled_updates < 0) p.push_back(fmt::format("coupled_updates = {}: must be >= 0", coupled_updates));
+  if (!initial_jacobian.empty() && initial_jacobian.size() != 9)
+    p.push_back(fmt::format("initial_jacobian has {} values: give 9 (3 x 3, row by row) or none", initial_jacobian.size()));
+  for (auto& r : reynolds.validate()) p.push_back("reynolds." + r);
+  return p;
+}
+
+namespace {
+bool finite_attitude(const Attitude& a) { return std::isfinite(a.hm) && std::isfinite(a.pitch) && std::isfinite(a.roll); }
+std::string attitude_text(const Attitude& a) {
+  return fmt::format("hm {:g} m, pitch {:g} rad, roll {:g} rad", a.hm, a.pitch, a.roll);
+}
+}  // namespace
+
 SteadyReport SteadySolver::solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt,
                                        double extra_scale) const {
   const auto t0 = std::chrono::steady_clock::now();
   SteadyReport rep;
+  if (auto problems = opt.validate(); !problems.empty()) {
+    rep.message = "steady options: " + problems.front();
+    return rep;
+  }
+  if (!finite_attitude(initial)) {
+    rep.message = "the initial attitude is not finite (" + attitude_text(initial) + ")";
+    return rep;
+  }
   if (!(load.force > 0)) {
     rep.message = fmt::format("the suspension load must be > 0 N, got {:g}", load.force);
     return rep;
@@ -380,6 +420,8 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
 
 Stiffness SteadySolver::stiffness(const Attitude& att, const SuspensionLoad& load, std::vector<double> P,
                                   const SteadyOptions& opt) const {
+  if (auto problems = opt.validate(); !problems.empty()) throw ConfigError("stiffness: steady options: " + problems.front());
+  if (!finite_attitude(att)) throw ConfigError("stiffness: the attitude is not finite (" + attitude_text(att) + ")");
   Stiffness K{};
   const double steps[3] = {opt.step_hm, opt.step_angle, opt.step_angle};
   const double to_cols[3] = {1e-9, 1e-6, 1e-6};  // per nm, per urad

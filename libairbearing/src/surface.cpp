@@ -35,14 +35,23 @@ const MomentIndex& moment_index() {
 }
 }  // namespace
 
-int CellMoments::index(int i, int j, int k) { return moment_index().cell[i][j][k]; }
-int FaceMoments::index(int i, int k) { return moment_index().face[i][k]; }
+int CellMoments::index(int i, int j, int k) {
+  if (i < 0 || j < 0 || k < 0 || i + j + k > 3)
+    throw ConfigError(fmt::format("cell moment ({}, {}, {}): the orders must be >= 0 with i + j + k <= 3", i, j, k));
+  return moment_index().cell[i][j][k];
+}
+int FaceMoments::index(int i, int k) {
+  if (i < 0 || k < 0 || i + k > 3)
+    throw ConfigError(fmt::format("face moment ({}, {}): the orders must be >= 0 with i + k <= 3", i, k));
+  return moment_index().face[i][k];
+}
 
 namespace {
 constexpr double kFact[4] = {1, 1, 2, 6};
 }  // namespace
 
 double CellMoments::mean_h(int n, const Attitude& att, double length, double width) const {
+  if (n < 0 || n > 3) throw ConfigError(fmt::format("cell mean of h^{}: the moments give n = 0..3 only", n));
   // h = A + B xi + C eta + g in the cell's scaled coordinates; multinomial expansion with powers by products.
   const double xc = 0.5 * (rect.x0 + rect.x1), yc = 0.5 * (rect.y0 + rect.y1);
   const double a = 0.5 * (rect.x1 - rect.x0), b = 0.5 * (rect.y1 - rect.y0);
@@ -62,6 +71,7 @@ double CellMoments::mean_h(int n, const Attitude& att, double length, double wid
 }
 
 double FaceMoments::mean_h(int n, const Attitude& att, double length, double width) const {
+  if (n < 0 || n > 3) throw ConfigError(fmt::format("face mean of h^{}: the moments give n = 0..3 only", n));
   const double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1);
   const double A = att.hm + att.pitch * (length - xc) + att.roll * (0.5 * width - yc);
   // tau runs along the face: along x for horizontal faces, along y for vertical ones.
@@ -787,7 +797,7 @@ CellMoments SurfaceModel::cell_moments(const Rect& rect) const {
 FaceMoments SurfaceModel::face_moments_x(double x, double y0, double y1) const {
   const auto& g = impl_->g;
   y0 = std::max(y0, 0.0), y1 = std::min(y1, g.width);
-  if (!(y1 > y0) || x < 0 || x > g.length)
+  if (!(y1 > y0) || !(x >= 0 && x <= g.length))
     throw ConfigError(fmt::format("face x = {:g} m, y in [{:g}, {:g}] m is not inside the slider", x, y0, y1));
   const double d = 1e-10 * g.length;
   FaceAcc acc{0.5 * (y0 + y1), 2.0 / (y1 - y0), false};
@@ -807,7 +817,7 @@ FaceMoments SurfaceModel::face_moments_x(double x, double y0, double y1) const {
 FaceMoments SurfaceModel::face_moments_y(double y, double x0, double x1) const {
   const auto& g = impl_->g;
   x0 = std::max(x0, 0.0), x1 = std::min(x1, g.length);
-  if (!(x1 > x0) || y < 0 || y > g.width)
+  if (!(x1 > x0) || !(y >= 0 && y <= g.width))
     throw ConfigError(fmt::format("face y = {:g} m, x in [{:g}, {:g}] m is not inside the slider", y, x0, x1));
   const double d = 1e-10 * g.width;
   FaceAcc acc{0.5 * (x0 + x1), 2.0 / (x1 - x0), true};
@@ -853,6 +863,9 @@ std::vector<LevelArea> SurfaceModel::level_areas() const {
 std::size_t SurfaceModel::piece_count() const { return impl_->traps.size(); }
 
 SurfaceModel::MinSpacing SurfaceModel::min_spacing(const Attitude& att) const {
+  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll))
+    throw ConfigError(fmt::format("minimum spacing: the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)",
+                                  att.hm, att.pitch, att.roll));
   const auto& I = *impl_;
   const auto& g = I.g;
   const double L = g.length, W = g.width;

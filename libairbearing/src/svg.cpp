@@ -153,8 +153,16 @@ std::string pressure_svg(const SliderGeometry& g, const core::Grid2D& grid, std:
   if (P.size() != nx * ny)
     throw ConfigError(fmt::format("pressure_svg: {} pressure values for a {} x {} grid", P.size(), nx, ny));
   if (opt.max_raster < 2) throw ConfigError(fmt::format("pressure_svg: max_raster = {}: must be >= 2", opt.max_raster));
+  if (nx < 2 || ny < 2) throw ConfigError(fmt::format("pressure_svg: a {} x {} grid: need at least 2 x 2 nodes", nx, ny));
   const double L = g.length, Wd = g.width;
+  if (!(L > 0 && Wd > 0 && std::isfinite(L) && std::isfinite(Wd)))
+    throw ConfigError(fmt::format("pressure_svg: slider {:g} x {:g} m: length and width must be finite and > 0", L, Wd));
+  if (!std::isfinite(opt.pixels_per_metre) || opt.pixels_per_metre < 0)
+    throw ConfigError(fmt::format("pressure_svg: pixels_per_metre = {:g}: must be finite (0: the default)",
+                                  opt.pixels_per_metre));
   const double ppm = opt.pixels_per_metre > 0 ? opt.pixels_per_metre : 900.0 / L;
+  if (!(L * ppm <= 1e5 && Wd * ppm <= 1e5))
+    throw ConfigError(fmt::format("pressure_svg: {:g} x {:g} pixels: more than 100000 a side", L * ppm, Wd * ppm));
 
   // Colour scale: v = P - 1; [0, vmax] viridis on the upper palette, [vmin, 0) reds on the lower one.
   constexpr std::size_t nneg = pressure_negative_levels, npos = 256 - nneg;

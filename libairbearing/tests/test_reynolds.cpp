@@ -7,6 +7,8 @@
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/reynolds.hpp"
+#include "hdi/airbearing/steady.hpp"
+#include "hdi/airbearing/svg.hpp"
 #include "hdi/core/error.hpp"
 #include "test_util.hpp"
 
@@ -673,4 +675,60 @@ TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure'
   CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * W / 2).epsilon(1e-4));   // the same solution's load
   CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * 0.026481 * lambda / 2).epsilon(5e-4));  // analytic
   CHECK(std::abs(slider_drag(op, P).y) < 1e-12);
+}
+
+TEST_CASE("whole-field functions, moment indices, tables and steady options refuse what they cannot use",
+          "[airbearing][reynolds][errors]") {
+  auto sl = hdi::test::bare_slider(1.25e-3, 1e-3, 2e-6);
+  sl.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.1e-3, 1.2e-3, 0.9e-3, 0.0));
+  SurfaceModel surface(sl);
+  const Grid2D grid{hdi::core::make_uniform_grid(0, sl.length, 17), hdi::core::make_uniform_grid(0, sl.width, 17)};
+  const auto gg = build_grid_geometry(surface, grid);
+  const DiskMotion m{7200 * 2 * kPi / 60, 0.02, 0, 0.625e-3, 0.5e-3};
+  const Attitude att{20e-9, 100e-6, 0};
+  ReynoldsOperator op(make_bearing_problem(gg, sl, att, m, GasParams{}, FlowModel::Continuum, 10e-9));
+  const std::vector<double> short_P(10, 1.0), empty;
+  std::vector<double> R, P(17 * 17, 1.0);
+  CHECK_THROWS_AS(op.residual(empty, R), hdi::ConfigError);
+  CHECK_THROWS_AS(op.residual(P, R, short_P), hdi::ConfigError);  // a source of the wrong size
+  CHECK_THROWS_AS(pressure_forces(op, short_P), hdi::ConfigError);
+  CHECK_THROWS_AS(slider_drag(op, empty), hdi::ConfigError);
+  CHECK_THROWS_AS(flow_fields(op, short_P), hdi::ConfigError);
+  CHECK_THROWS_AS(op.boundary_outflow(short_P), hdi::ConfigError);
+  CHECK_THROWS_AS(op.relax_lines(P, 2, {}), hdi::ConfigError);
+  CHECK_NOTHROW(pressure_forces(op, P));
+  // moments exist for orders i + j + k <= 3 only
+  CHECK_THROWS_AS(CellMoments::index(4, 0, 0), hdi::ConfigError);
+  CHECK_THROWS_AS(CellMoments::index(3, 3, 3), hdi::ConfigError);
+  CHECK_THROWS_AS(FaceMoments::index(5, 0), hdi::ConfigError);
+  CHECK_THROWS_AS(gg.cells[0].mean_h(4, att, sl.length, sl.width), hdi::ConfigError);
+  CHECK(CellMoments::index(0, 0, 0) != CellMoments::index(1, 1, 1));
+  CHECK_THROWS_AS(surface.face_moments_x(std::nan(""), 0, 1e-4), hdi::ConfigError);
+  CHECK_THROWS_AS(surface.min_spacing({std::nan(""), 0, 0}), hdi::ConfigError);
+  CHECK_THROWS_AS(build_grid_geometry(surface, Grid2D{}), hdi::ConfigError);
+  // look-ups at NaN: an error, or NaN out for the solver's flow factor (no index computed from NaN)
+  WallProfile w;
+  w.distance = {0, 1e-6}, w.recess = {0, 1e-7};
+  CHECK(w.at(0.5e-6) == Approx(0.5e-7));
+  CHECK_THROWS_AS(w.at(std::nan("")), hdi::ConfigError);
+  CHECK_THROWS_AS(WallProfile{}.at(0), hdi::ConfigError);
+  CHECK(std::isnan(FlowFactor(FlowModel::FukuiKaneko).q(std::nan(""))));
+  CHECK(std::isnan(FlowFactor(FlowModel::FukuiKanekoTable).q(std::nan(""))));
+  // steady options
+  SteadyOptions so;
+  CHECK(so.validate().empty());
+  so.step_hm = 0;
+  CHECK_FALSE(so.validate().empty());
+  SteadySolver solver(gg, sl, m, GasParams{}, FlowFactor(FlowModel::Continuum), ConvectionScheme::PowerLaw);
+  SuspensionLoad load;
+  load.force = 1e-3, load.x = 0.65e-3, load.y = 0.5e-3;
+  auto rep = solver.solve(att, load, so);
+  CHECK_FALSE(rep.converged());
+  CHECK(rep.message.find("step_hm") != std::string::npos);
+  CHECK_THROWS_AS(solver.stiffness(att, load, {}, so), hdi::ConfigError);
+  rep = solver.solve({std::nan(""), 0, 0}, load, SteadyOptions{});
+  CHECK_FALSE(rep.converged());
+  CHECK(rep.message.find("not finite") != std::string::npos);
+  // the picture needs a slider with a size
+  CHECK_THROWS_AS(pressure_svg(SliderGeometry{}, grid, P), hdi::ConfigError);
 }

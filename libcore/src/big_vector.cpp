@@ -1,6 +1,7 @@
 #include "hdi/core/big_vector.hpp"
 
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #if defined(__linux__)
@@ -16,6 +17,7 @@ void* allocate_big(std::size_t bytes) {
     if (!p) throw std::bad_alloc();
     return p;
   }
+  if (bytes > std::numeric_limits<std::size_t>::max() - kHugePage) throw std::bad_alloc();  // rounding would wrap
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (!p) throw std::bad_alloc();

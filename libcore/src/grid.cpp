@@ -19,13 +19,19 @@ Grid1D::Grid1D(std::vector<double> nodes) : nodes_(std::move(nodes)) {
   }
 }
 
+double Grid1D::empty_grid() {
+  throw ConfigError("grid: it has no nodes (a default-constructed Grid1D; give at least 2 nodes)");
+}
+
 std::size_t Grid1D::locate(double x) const {
+  if (nodes_.size() < 2) empty_grid();
   auto it = std::upper_bound(nodes_.begin(), nodes_.end(), x);
   std::ptrdiff_t i = (it - nodes_.begin()) - 1;
   return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(nodes_.size()) - 2));
 }
 
 std::vector<double> Grid1D::dual_edges() const {
+  if (nodes_.size() < 2) empty_grid();
   std::vector<double> e(nodes_.size() + 1);
   e.front() = nodes_.front();
   e.back() = nodes_.back();

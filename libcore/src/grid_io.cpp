@@ -6,6 +6,8 @@
 #include "hdi/core/error.hpp"
 #include "hdi/core/text_reader.hpp"
 
+#include <limits>
+
 namespace hdi::core {
 
 Grid1D read_grid_file(const std::string& path, double length) {
@@ -49,6 +51,8 @@ void write_matrix_file(const std::string& path, const Field2D& field, double sca
 }
 
 Field2D read_matrix_file(const std::string& path, std::size_t nx, std::size_t ny) {
+  if (nx == 0 || ny == 0 || nx > static_cast<std::size_t>(std::numeric_limits<int>::max()) || ny > (std::size_t{1} << 31))
+    throw ConfigError(fmt::format("{}: a matrix of {} x {} values cannot be read (1 to 2^31 - 1 per row)", path, nx, ny));
   auto reader = TextReader::from_file(path);
   Field2D f(nx, ny);
   for (std::size_t j = 0; j < ny; ++j) {

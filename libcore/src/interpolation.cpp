@@ -23,7 +23,11 @@ LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std:
 }
 
 double LinearTable::operator()(double x) const {
-  if (x <= x_.front()) return y_.front();
+  if (x_.empty()) throw ConfigError("table: it has no samples (a default-constructed LinearTable)");
+  if (!(x > x_.front())) {
+    if (std::isnan(x)) throw ConfigError("table: looked up at NaN");
+    return y_.front();
+  }
   if (x >= x_.back()) return y_.back();
   auto it = std::upper_bound(x_.begin(), x_.end(), x);
   std::size_t i = static_cast<std::size_t>(it - x_.begin()) - 1;
@@ -32,6 +36,10 @@ double LinearTable::operator()(double x) const {
 }
 
 double interpolate_bilinear(const Grid2D& grid, const Field2D& field, double x, double y) {
+  if (field.nx() != grid.nx() || field.ny() != grid.ny())
+    throw ConfigError(fmt::format("bilinear interpolation: the field is {} x {} but the grid {} x {}", field.nx(),
+                                  field.ny(), grid.nx(), grid.ny()));
+  if (std::isnan(x) || std::isnan(y)) throw ConfigError("bilinear interpolation: looked up at NaN");
   x = std::clamp(x, grid.x.front(), grid.x.back());
   y = std::clamp(y, grid.y.front(), grid.y.back());
   std::size_t i = grid.x.locate(x), j = grid.y.locate(y);

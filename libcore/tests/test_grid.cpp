@@ -83,3 +83,25 @@ TEST_CASE("bilinear interpolation is exact for bilinear fields", "[core][interpo
     for (std::size_t i = 0; i < grid.nx(); ++i) f(i, j) = fn(grid.x[i], grid.y[j]);
   CHECK(interpolate_bilinear(grid, f, 0.37, 1.21) == Approx(fn(0.37, 1.21)).epsilon(1e-13));
 }
+
+TEST_CASE("empty grids and tables, NaN look-ups and mismatched fields are errors, not reads past the end",
+          "[core][grid][errors]") {
+  const Grid1D empty;
+  CHECK_THROWS_AS(empty.front(), hdi::ConfigError);
+  CHECK_THROWS_AS(empty.back(), hdi::ConfigError);
+  CHECK_THROWS_AS(empty.locate(0.0), hdi::ConfigError);
+  CHECK_THROWS_AS(empty.dual_edges(), hdi::ConfigError);
+  CHECK_THROWS_AS(LinearTable{}(0.5), hdi::ConfigError);
+  const LinearTable t({0.0, 1.0, 2.0}, {0.0, 10.0, 0.0});
+  CHECK(t(0.25) == Approx(2.5));
+  CHECK(t(-1.0) == 0.0);  // end values held outside
+  CHECK_THROWS_AS(t(std::nan("")), hdi::ConfigError);
+  const Grid2D g{make_uniform_grid(0, 1, 5), make_uniform_grid(0, 1, 5)};
+  Field2D f(5, 5, 2.0);
+  CHECK(interpolate_bilinear(g, f, 0.3, 0.7) == Approx(2.0));
+  CHECK_THROWS_AS(interpolate_bilinear(g, Field2D(2, 2), 0.3, 0.7), hdi::ConfigError);
+  CHECK_THROWS_AS(interpolate_bilinear(g, f, std::nan(""), 0.7), hdi::ConfigError);
+  CHECK_THROWS_AS(interpolate_bilinear(Grid2D{}, Field2D{}, 0.3, 0.7), hdi::ConfigError);
+  CHECK_THROWS_AS(Field2D(std::size_t{1} << 33, std::size_t{1} << 31), std::length_error);
+  CHECK_THROWS_AS(read_matrix_file("none.dat", std::size_t{1} << 32, std::size_t{1} << 32), hdi::ConfigError);
+}

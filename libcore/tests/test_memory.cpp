@@ -80,3 +80,10 @@ TEST_CASE("after reuse_freed_memory a freed large block comes back without new p
   CHECK_FALSE(hdi::core::reuse_freed_memory());
 #endif
 }
+
+TEST_CASE("a huge-page request too large to round up to whole pages is refused, not wrapped to a small block",
+          "[core][memory][errors]") {
+  hdi::core::HugePageAllocator<char> a;
+  CHECK_THROWS_AS(a.allocate(SIZE_MAX - 100), std::bad_alloc);
+  CHECK_THROWS_AS(hdi::core::detail::allocate_big(SIZE_MAX), std::bad_alloc);
+}

@@ -375,6 +375,9 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   require(finite(f.hm) && std::abs(f.hm) < 1e-3, "hm", "an initial spacing below 1 mm in size", f.hm);
   require(finite(f.pitch) && std::abs(f.pitch) < 0.1, "pitch", "an initial pitch below 0.1 rad in size", f.pitch);
   require(finite(f.roll) && std::abs(f.roll) < 0.1, "roll", "an initial roll below 0.1 rad in size", f.roll);
+  require(!f.radii.empty(), "irad", "at least one radius", 0);
+  require(f.skews_deg.size() == f.radii.size(), "skews", fmt::format("one skew per radius ({})", f.radii.size()),
+          static_cast<double>(f.skews_deg.size()));
   for (double v : f.radii) require(finite(v) && v > 0, "radii", "radii > 0 m", v);
   for (double v : f.skews_deg) require(finite(v) && std::abs(v) < 90.0, "skews", "skews in (-90, 90) deg", v);
   for (double v : f.rpms) require(finite(v) && v > 0, "rpms", "disk speeds > 0 rpm", v);
@@ -415,6 +418,9 @@ RunFile read_run_file(const std::string& path) {
 }
 
 std::string format_run_file(const RunFile& f) {
+  if (f.radii.empty() || f.skews_deg.size() != f.radii.size())
+    throw ConfigError(fmt::format("run.dat: {} radii and {} skews: give at least one radius and one skew per radius",
+                                  f.radii.size(), f.skews_deg.size()));
   auto R = airbearing::format_cml_real;
   auto row = [&](const std::vector<double>& v) {
     std::string s;

@@ -286,3 +286,17 @@ TEST_CASE("asperity friction and air drag turn about the load point through the 
   CHECK(friction_x / b.friction_force > 0.98);
   CHECK(friction_x / b.friction_force < 1.0 + 1e-9);
 }
+
+TEST_CASE("contact loads refuse a grid that does not cover the slider in metres, and a non-finite attitude",
+          "[simulation][contact][errors]") {
+  FlatSlider f;
+  ContactLoadParams p;
+  p.surface_forces = true;
+  // The same grid normalized by the length (a common slip): [0, 1] x [0, 0.8] instead of metres.
+  const core::Grid2D normalized{core::make_uniform_grid(0, 1.0, 33), core::make_uniform_grid(0, 0.8, 25)};
+  CHECK_THROWS_AS(ContactLoads(*f.surface, normalized, p), ConfigError);
+  CHECK_THROWS_AS(ContactLoads(*f.surface, core::Grid2D{}, p), ConfigError);
+  ContactLoads cl(*f.surface, f.grid, p);
+  CHECK_THROWS_AS(cl.evaluate(Attitude{std::nan(""), 0, 0}, 0.5e-3, 0.4e-3), ConfigError);
+  CHECK_THROWS_AS(cl.evaluate(Attitude{5e-9, 0, 0}, std::nan(""), 0.4e-3), ConfigError);
+}

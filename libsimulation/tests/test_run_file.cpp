@@ -287,3 +287,16 @@ TEST_CASE("run.dat round trip keeps every field of a file that sets them all", "
   CHECK(b.humidity == 30.25);
   CHECK(b.comments == a.comments);
 }
+
+TEST_CASE("a RunFile with a skew count unlike its radius count is refused by the check and the writer",
+          "[simulation][run][errors]") {
+  RunFile f = parse_run_file("tfc3", slurp(src("examples/tfc3/run.dat")));
+  f.radii.push_back(30e-3);  // two radii, one skew: the file written would not read back
+  CHECK_THROWS_AS(check_run_values(f, "made.dat", {}), hdi::InputError);
+  CHECK_THROWS_AS(format_run_file(f), hdi::ConfigError);
+  f.skews_deg.push_back(6.0);
+  CHECK_NOTHROW(check_run_values(f, "made.dat", {}));
+  const RunFile back = parse_run_file("back.dat", format_run_file(f));
+  CHECK(back.radii.size() == 2);
+  CHECK(back.skews_deg.size() == 2);
+}

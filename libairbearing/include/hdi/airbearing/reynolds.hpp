@@ -150,8 +150,14 @@ class ReynoldsOperator {
   /// the sweep began. The result depends on `blocks`, not on `threads`.
   void relax_lines(std::vector<double>& P, int dir, const std::vector<double>& source, int blocks = 1,
                    int threads = 1) const;
+  /// Throws ConfigError unless P has nx * ny values and `source` is empty or has as many: the functions above and
+  /// below that take whole fields (residual, relax_lines, jacobian, boundary_outflow, pressure_forces, flow_fields,
+  /// slider_drag) check this on entry.
+  void check_field(const std::vector<double>& P, const std::vector<double>& source, const char* who) const;
   /// Residual of one unknown node (as `residual` gives it) and its derivatives with respect to that node's P
-  /// (d[0]) and to its west, east, south and north neighbours' (d[1..4], 0 where there is none).
+  /// (d[0]) and to its west, east, south and north neighbours' (d[1..4], 0 where there is none). For inner loops:
+  /// i < nx, j < ny and the sizes of P and source are the caller's to keep (not checked; nor in east_flux and
+  /// north_flux, whose face (i, j) needs i + 1 < nx, respectively j + 1 < ny).
   double node_residual(const std::vector<double>& P, std::size_t i, std::size_t j, const std::vector<double>& source,
                        double d[5]) const;
   /// Jacobian in triplet form (row, col, value), fixed rows are identity.

@@ -60,6 +60,9 @@ struct SteadyOptions {
   /// If it does not converge it hands its best attitude and pressure to the Newton iteration. On a fine grid
   /// started from a coarse grid's answer it needs about half the V-cycles (tfc3 385^2 adaptive: 9 against 19).
   int coupled_updates = 20;
+  /// What is wrong with the settings (empty if nothing; the Reynolds options included). solve and stiffness
+  /// refuse such options.
+  std::vector<std::string> validate() const;
 };
 
 /// Loads on the slider besides the air bearing's at one attitude, with the conventions of BearingLoads: forces

@@ -1,6 +1,8 @@
 #pragma once
 /// \file A 2-D field of doubles on a tensor grid, stored with x index fastest.
 #include <cassert>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 namespace hdi::core {
@@ -9,7 +11,8 @@ namespace hdi::core {
 class Field2D {
  public:
   Field2D() = default;
-  Field2D(std::size_t nx, std::size_t ny, double value = 0.0) : nx_(nx), ny_(ny), data_(nx * ny, value) {}
+  /// Throws std::length_error if nx * ny overflows (rather than allocating the wrapped product).
+  Field2D(std::size_t nx, std::size_t ny, double value = 0.0) : nx_(nx), ny_(ny), data_(checked_size(nx, ny), value) {}
   std::size_t nx() const noexcept { return nx_; }
   std::size_t ny() const noexcept { return ny_; }
   std::size_t size() const noexcept { return data_.size(); }
@@ -28,6 +31,11 @@ class Field2D {
   void fill(double v) { data_.assign(data_.size(), v); }
 
  private:
+  static std::size_t checked_size(std::size_t nx, std::size_t ny) {
+    if (nx != 0 && ny > std::numeric_limits<std::size_t>::max() / sizeof(double) / nx)
+      throw std::length_error("Field2D: nx * ny values do not fit in memory's address range");
+    return nx * ny;
+  }
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<double> data_;
 };

@@ -14,9 +14,11 @@ class Grid1D {
   std::size_t size() const noexcept { return nodes_.size(); }
   double operator[](std::size_t i) const { return nodes_[i]; }
   const std::vector<double>& nodes() const noexcept { return nodes_; }
-  double front() const { return nodes_.front(); }
-  double back() const { return nodes_.back(); }
-  double length() const { return nodes_.back() - nodes_.front(); }
+  /// The first / last node; a default-constructed (empty) grid throws ConfigError here, in length(), locate() and
+  /// dual_edges(), instead of reading nothing.
+  double front() const { return nodes_.empty() ? empty_grid() : nodes_.front(); }
+  double back() const { return nodes_.empty() ? empty_grid() : nodes_.back(); }
+  double length() const { return back() - front(); }
   /// Spacing x[i+1] - x[i].
   double spacing(std::size_t i) const { return nodes_[i + 1] - nodes_[i]; }
   /// Index i with x[i] <= x < x[i+1], clamped to [0, size-2].
@@ -25,6 +27,7 @@ class Grid1D {
   std::vector<double> dual_edges() const;
 
  private:
+  [[noreturn]] static double empty_grid();
   std::vector<double> nodes_;
 };
 
