@@ -45,7 +45,8 @@ FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double 
 }
 
 std::size_t clamp_film(FilmField& f, double floor) {
-  if (!(floor > 0)) throw ConfigError(fmt::format("film floor must be > 0, got {:g}", floor));
+  if (!(floor > 0) || !std::isfinite(floor))
+    throw ConfigError(fmt::format("film floor must be finite and > 0, got {:g}", floor));
   std::size_t n = 0;
   const double floor3 = floor * floor * floor;
   auto raise = [&](std::vector<double>& v, double lo) {
@@ -63,6 +64,9 @@ std::size_t clamp_film(FilmField& f, double floor) {
 void set_bearing_numbers(ReynoldsProblem& p, const core::Grid2D& grid, const DiskMotion& m, const GasParams& gas,
                          double hm, double length) {
   const std::size_t nx = grid.nx(), ny = grid.ny();
+  if (!(hm > 0) || !std::isfinite(hm) || !(length > 0) || !std::isfinite(length))
+    throw ConfigError(fmt::format("bearing numbers: hm {:g} m and length {:g} m must be finite and > 0", hm, length));
+  if (auto problems = gas.validate(); !problems.empty()) throw ConfigError("bearing numbers: " + problems.front());
   const double scale = 6.0 * gas.viscosity * length / (gas.pressure * hm * hm);
   const auto ex = grid.x.dual_edges(), ey = grid.y.dual_edges();
   p.lambda_x.resize((nx - 1) * ny);

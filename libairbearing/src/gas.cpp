@@ -28,6 +28,8 @@ std::vector<std::string> GasParams::validate() const {
 GasParams standard_air_25c() { return {101325.0, 68.63e-9, 1.8372e-5}; }
 
 GasParams standard_atmosphere(double altitude, double sea_level_mfp) {
+  if (!(sea_level_mfp > 0) || !std::isfinite(sea_level_mfp))
+    throw ConfigError(fmt::format("sea-level mean free path must be finite and > 0 m, got {:g}", sea_level_mfp));
   if (!(altitude >= -500.0 && altitude <= 11000.0))
     throw ConfigError(fmt::format("altitude must lie in [-500, 11000] m (troposphere), got {:g} m", altitude));
   const double T = 288.15 - 0.0065 * altitude;
@@ -232,7 +234,11 @@ FlowFactor::FlowFactor(FlowModel model, std::vector<double> polynomial, double s
     : model_(model), poly_(std::move(polynomial)), slip_(slip) {
   if (model_ == FlowModel::Polynomial && poly_.empty())
     throw ConfigError("polynomial flow factor: give at least one coefficient (Q = sum c_k Kn^k)");
-  if (!(slip_ > 0)) throw ConfigError(fmt::format("slip coefficient must be > 0, got {:g}", slip_));
+  if (!(slip_ > 0) || !std::isfinite(slip_))
+    throw ConfigError(fmt::format("slip coefficient must be finite and > 0, got {:g}", slip_));
+  for (std::size_t k = 0; k < poly_.size(); ++k)
+    if (!std::isfinite(poly_[k]))
+      throw ConfigError(fmt::format("polynomial flow factor: coefficient {} is {:g}: must be finite", k, poly_[k]));
   if (model_ == FlowModel::FukuiKaneko) fast_ = fast_q().c.data();
   if (model_ == FlowModel::FukuiKanekoTable) (void)ref_table();
 }

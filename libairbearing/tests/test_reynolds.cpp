@@ -732,3 +732,20 @@ TEST_CASE("whole-field functions, moment indices, tables and steady options refu
   // the picture needs a slider with a size
   CHECK_THROWS_AS(pressure_svg(SliderGeometry{}, grid, P), hdi::ConfigError);
 }
+
+TEST_CASE("air, flow-factor and film settings that are not finite and positive are refused", "[airbearing][gas][errors]") {
+  CHECK_THROWS_AS(standard_atmosphere(0.0, -1.0), hdi::ConfigError);
+  CHECK_THROWS_AS(standard_atmosphere(0.0, std::nan("")), hdi::ConfigError);
+  CHECK(standard_atmosphere(0.0, 65e-9).mean_free_path == Approx(65e-9));
+  CHECK_THROWS_AS(FlowFactor(FlowModel::FirstOrderSlip, {}, std::numeric_limits<double>::infinity()), hdi::ConfigError);
+  CHECK_THROWS_AS(FlowFactor(FlowModel::Polynomial, {1.0, std::nan("")}), hdi::ConfigError);
+  FilmField f;
+  f.cell = {1.0};
+  CHECK_THROWS_AS(clamp_film(f, std::numeric_limits<double>::infinity()), hdi::ConfigError);
+  ReynoldsProblem p;
+  const Grid2D g{hdi::core::make_uniform_grid(0, 1e-3, 5), hdi::core::make_uniform_grid(0, 1e-3, 5)};
+  const DiskMotion m{1000, 0.02, 0, 0.5e-3, 0.5e-3};
+  CHECK_THROWS_AS(set_bearing_numbers(p, g, m, GasParams{}, 0.0, 1e-3), hdi::ConfigError);
+  CHECK_THROWS_AS(set_bearing_numbers(p, g, m, GasParams{0.0, 65e-9, 1.8e-5}, 10e-9, 1e-3), hdi::ConfigError);
+  CHECK_NOTHROW(set_bearing_numbers(p, g, m, GasParams{}, 10e-9, 1e-3));
+}

@@ -15,6 +15,7 @@ std::string SensitivityCase::label() const {
 }
 
 SliderGeometry with_base_recess(const SliderGeometry& slider, double new_recess, bool proportional) {
+  if (!std::isfinite(new_recess)) throw ConfigError(fmt::format("base recess {:g} m: must be finite", new_recess));
   SliderGeometry s = slider;
   const double old = slider.base_recess;
   s.base_recess = new_recess;
@@ -43,6 +44,7 @@ std::vector<SensitivityCase> sensitivity_cases(const RunFile& run, const SliderG
   base.slider = slider, base.f0 = run.f0, base.xfs = run.xfs, base.yfs = run.yfs;
   out.push_back(base);
   auto add = [&](const char* name, double inc, auto apply) {
+    if (!std::isfinite(inc)) throw ConfigError(fmt::format("sensitivity increment of {} is {:g}: must be finite", name, inc));
     if (inc == 0.0) return;
     for (int sign : {+1, -1}) {
       SensitivityCase c = base;
