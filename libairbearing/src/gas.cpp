@@ -76,8 +76,8 @@ namespace {
 void abramowitz(double z, double T[3]) {
   const double h = 0.02;
   double s[3] = {0, 0, 0};
-  // Where t < z / 745 the exponent is below -745 (exp underflows to 0), so the sum starts at the last grid point
-  // before that; the points and the sum are those of the whole grid from u = -40.
+  // Where t < z / 745 the exponent is below -745 (exp underflows to 0), so the sum starts two grid points before
+  // that; the points and the sum are those of the whole grid from u = -40.
   int k0 = 0;
   if (z > 0) {  // clamped before the conversion (an infinite z would overflow it)
     const double k = std::floor((std::log(z / 745.0) + 40.0) / h) - 1;
@@ -121,16 +121,14 @@ struct FkTable {
     }
   }
   void eval(double D, double& qp, double& dqp) const {
-    if (D <= lo) {
-      const double slope0 = (q[1] - q[0]) / (lnD[1] - lnD[0]);
-      qp = q[0] + slope0 * (std::log(D) - lnD[0]);
-      dqp = slope0 / D;
+    if (D <= lo) {  // Qp ~ -ln(D)/sqrt(pi) + c: continue with the asymptote's slope (the end chord's is 2.5 % less)
+      qp = q[0] - (std::log(D) - lnD[0]) / kSqrtPi;
+      dqp = -1 / (kSqrtPi * D);
       return;
     }
-    if (D >= hi) {  // Qp ~ D/6 + c: continue linearly in D with the end slope
-      const double dlast = (q[n - 1] - q[n - 2]) / (std::exp(lnD[n - 1]) - std::exp(lnD[n - 2]));
-      qp = q[n - 1] + dlast * (D - hi);
-      dqp = dlast;
+    if (D >= hi) {  // Qp ~ D/6 + c: continue with the asymptote's slope 1/6 (the end chord's fell short of it
+      qp = q[n - 1] + (D - hi) / 6;  // by 1e-8, 11 at D = 1e9)
+      dqp = 1.0 / 6;
       return;
     }
     const double x = std::log(D);
@@ -221,8 +219,9 @@ const RefTable& ref_table() {
 }  // namespace
 
 double fukui_kaneko_qp_exact(double D) {
-  // Outside this range the closed form loses its digits in double precision (the -1/z and z^4 terms cancel): at
-  // D = 1e-8 it gives 8.5 where the asymptote gives about 10.75, and from 1e8 on it drifts from D/6 + 1.016.
+  // Outside this range the closed form loses its digits in double precision (the -1/z and z^4 terms cancel): against
+  // a 60-digit evaluation it is off by 7e-8 at D = 1e-5, 1.1e-4 at 1e-6, 2.7e-3 at 1e-7 and about 2 at 1e-8; at
+  // 1e7 by 3e-7, and from 1e8 on by more than 0.05.
   if (!(D >= kFkExactMin && D <= kFkExactMax))
     throw ConfigError(fmt::format("Fukui-Kaneko closed form: D = {:g} is outside [{:g}, {:g}], where it holds in double "
                                   "precision (FlowFactor continues it by its asymptotes)",

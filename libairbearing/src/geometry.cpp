@@ -15,7 +15,7 @@ double WallProfile::at(double d) const {
     throw ConfigError(fmt::format("wall profile: {} distances and {} recesses (it needs at least one of each, as many "
                                   "of one as of the other)", distance.size(), recess.size()));
   if (!(d > distance.front())) {
-    if (std::isnan(d)) throw ConfigError("wall profile: looked up at a NaN distance");
+    if (std::isnan(d)) throw ConfigError("wall profile: looked up at a NaN distance (expected a number)");
     return recess.front();
   }
   if (d >= distance.back()) return recess.back();

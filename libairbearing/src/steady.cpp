@@ -214,6 +214,14 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     rep.message = fmt::format("the suspension load must be > 0 N, got {:g}", load.force);
     return rep;
   }
+  for (auto [v, name] : {std::pair{load.x, "load point x"}, {load.y, "load point y"}, {load.pitch_torque, "pitch torque"},
+                         {load.roll_torque, "roll torque"}, {load.pitch_stiffness, "pitch stiffness"},
+                         {load.roll_stiffness, "roll stiffness"}, {load.pitch_static, "static pitch"},
+                         {load.roll_static, "static roll"}})
+    if (!std::isfinite(v)) {
+      rep.message = fmt::format("the suspension's {} is {:g}: must be finite", name, v);
+      return rep;
+    }
   if (!std::isfinite(load.pivot_height)) {
     rep.message = fmt::format("the pivot height must be finite, got {:g}", load.pivot_height);
     return rep;

@@ -158,7 +158,7 @@ std::string pressure_svg(const SliderGeometry& g, const core::Grid2D& grid, std:
   if (!(L > 0 && Wd > 0 && std::isfinite(L) && std::isfinite(Wd)))
     throw ConfigError(fmt::format("pressure_svg: slider {:g} x {:g} m: length and width must be finite and > 0", L, Wd));
   if (!std::isfinite(opt.pixels_per_metre) || opt.pixels_per_metre < 0)
-    throw ConfigError(fmt::format("pressure_svg: pixels_per_metre = {:g}: must be finite (0: the default)",
+    throw ConfigError(fmt::format("pressure_svg: pixels_per_metre = {:g}: must be finite and >= 0 (0: the default)",
                                   opt.pixels_per_metre));
   const double ppm = opt.pixels_per_metre > 0 ? opt.pixels_per_metre : 900.0 / L;
   if (!(L * ppm <= 1e5 && Wd * ppm <= 1e5))

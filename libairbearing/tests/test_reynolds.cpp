@@ -508,16 +508,18 @@ TEST_CASE("the Fukui-Kaneko flow rate matches the published closed-form values",
     fk.q_and_derivative(D[i], q, dq);
     CHECK(dq == Approx((fk.q(D[i] * 1.0001) - fk.q(D[i] * 0.9999)) / (D[i] * 2e-4)).epsilon(1e-4));
   }
-  // The ends of the closed form's range follow its asymptotes (physics.md): -ln(D)/sqrt(pi) + c for small D (a
-  // decade adds ln(10)/sqrt(pi)), D/6 + 1.0162 for large D. Beyond them it is refused, not extrapolated.
-  CHECK(fukui_kaneko_qp_exact(1e-6) - fukui_kaneko_qp_exact(1e-5) == Approx(std::log(10.0) / std::sqrt(kPi)).margin(1e-3));
-  CHECK(fukui_kaneko_qp_exact(1e7) == Approx(1e7 / 6 + 1.0162).margin(2e-2));
-  for (double bad : {0.0, -1.0, 1e-7, 1e8, std::numeric_limits<double>::infinity(), std::nan("")})
+  // The ends of the closed form's double-precision range, against the same closed form evaluated with 60 digits
+  // (mpmath, a separate implementation, 2026-12-17): Qp(1e-5) = 6.85374155, Qp(1e7) = 1666667.673970. Beyond the
+  // range it is refused, not extrapolated (at 1e-7 it is off by 2.7e-3, at 1e-8 by 2).
+  CHECK(fukui_kaneko_qp_exact(1e-5) == Approx(6.85374155).epsilon(0).margin(1e-6));
+  CHECK(fukui_kaneko_qp_exact(1e7) == Approx(1666667.673970).epsilon(0).margin(1e-5));
+  for (double bad : {0.0, -1.0, 1e-6, 1e8, std::numeric_limits<double>::infinity(), std::nan("")})
     CHECK_THROWS_AS(fukui_kaneko_qp_exact(bad), hdi::ConfigError);
-  // The solver's evaluation continues beyond that range by the asymptotes, finite and monotone.
+  // The solver's evaluation continues beyond its table by the asymptotes (physics.md): finite and growing like
+  // -ln(D)/sqrt(pi) for small D, Qp - D/6 tending to the slip constant (1.0162 in physics.md) for large D.
   CHECK(std::isfinite(fk.q(1e-9)));
-  CHECK(fk.q(1e-9) * 1e-9 / 6 > fk.q(1e-8) * 1e-8 / 6);
-  CHECK(fk.q(1e9) * 1e9 / 6 == Approx(1e9 / 6 + 1.0162).epsilon(1e-6));
+  CHECK(fk.q(1e-9) * 1e-9 / 6 - fk.q(1e-8) * 1e-8 / 6 == Approx(std::log(10.0) / std::sqrt(kPi)).epsilon(0).margin(1e-2));
+  CHECK(fk.q(1e9) * 1e9 / 6 - 1e9 / 6 == Approx(1.0162).epsilon(0).margin(2e-2));
   CHECK(FlowFactor(FlowModel::FirstOrderSlip).q(0.5 * std::sqrt(kPi) / 0.1) == Approx(1.6));  // 1 + 6 Kn
   CHECK(FlowFactor(FlowModel::SecondOrderSlip).q(0.5 * std::sqrt(kPi) / 0.1) == Approx(1.66));
 }
@@ -729,6 +731,11 @@ TEST_CASE("whole-field functions, moment indices, tables and steady options refu
   rep = solver.solve({std::nan(""), 0, 0}, load, SteadyOptions{});
   CHECK_FALSE(rep.converged());
   CHECK(rep.message.find("not finite") != std::string::npos);
+  SuspensionLoad bad = load;
+  bad.x = std::nan("");  // reaches the contact model unchecked otherwise
+  rep = solver.solve(att, bad, SteadyOptions{});
+  CHECK_FALSE(rep.converged());
+  CHECK(rep.message.find("load point x") != std::string::npos);
   // the picture needs a slider with a size
   CHECK_THROWS_AS(pressure_svg(SliderGeometry{}, grid, P), hdi::ConfigError);
 }

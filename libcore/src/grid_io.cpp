@@ -51,8 +51,10 @@ void write_matrix_file(const std::string& path, const Field2D& field, double sca
 }
 
 Field2D read_matrix_file(const std::string& path, std::size_t nx, std::size_t ny) {
-  if (nx == 0 || ny == 0 || nx > static_cast<std::size_t>(std::numeric_limits<int>::max()) || ny > (std::size_t{1} << 31))
-    throw ConfigError(fmt::format("{}: a matrix of {} x {} values cannot be read (1 to 2^31 - 1 per row)", path, nx, ny));
+  constexpr auto most = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (nx == 0 || ny == 0 || nx > most || ny > most || nx > (std::size_t{1} << 40) / ny)
+    throw ConfigError(fmt::format("{}: a matrix of {} x {} values cannot be read (expected 1 to {} columns and rows, "
+                                  "at most 2^40 values)", path, nx, ny, most));
   auto reader = TextReader::from_file(path);
   Field2D f(nx, ny);
   for (std::size_t j = 0; j < ny; ++j) {

@@ -25,7 +25,7 @@ LinearTable::LinearTable(std::vector<double> x, std::vector<double> y) : x_(std:
 double LinearTable::operator()(double x) const {
   if (x_.empty()) throw ConfigError("table: it has no samples (a default-constructed LinearTable)");
   if (!(x > x_.front())) {
-    if (std::isnan(x)) throw ConfigError("table: looked up at NaN");
+    if (std::isnan(x)) throw ConfigError("table: looked up at NaN (expected a number)");
     return y_.front();
   }
   if (x >= x_.back()) return y_.back();
@@ -39,7 +39,8 @@ double interpolate_bilinear(const Grid2D& grid, const Field2D& field, double x, 
   if (field.nx() != grid.nx() || field.ny() != grid.ny())
     throw ConfigError(fmt::format("bilinear interpolation: the field is {} x {} but the grid {} x {}", field.nx(),
                                   field.ny(), grid.nx(), grid.ny()));
-  if (std::isnan(x) || std::isnan(y)) throw ConfigError("bilinear interpolation: looked up at NaN");
+  if (std::isnan(x) || std::isnan(y))
+    throw ConfigError(fmt::format("bilinear interpolation: looked up at ({:g}, {:g}) (expected numbers)", x, y));
   x = std::clamp(x, grid.x.front(), grid.x.back());
   y = std::clamp(y, grid.y.front(), grid.y.back());
   std::size_t i = grid.x.locate(x), j = grid.y.locate(y);

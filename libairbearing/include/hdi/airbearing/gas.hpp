@@ -46,7 +46,7 @@ FlowModel flow_model_from_string(const std::string& name);
 
 /// Fukui-Kaneko Poiseuille flow rate Qp(D) from the closed form with the Abramowitz functions (physics.md), for
 /// D in [kFkExactMin, kFkExactMax], where the form holds in double precision; ConfigError outside.
-inline constexpr double kFkExactMin = 1e-6, kFkExactMax = 1e7;
+inline constexpr double kFkExactMin = 1e-5, kFkExactMax = 1e7;
 double fukui_kaneko_qp_exact(double D);
 
 /// Evaluates Q(D) and dQ/dD for one model. Construction is cheap except for the FK models, which build their

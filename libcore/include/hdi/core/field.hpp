@@ -3,6 +3,7 @@
 #include <cassert>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace hdi::core {
@@ -33,7 +34,8 @@ class Field2D {
  private:
   static std::size_t checked_size(std::size_t nx, std::size_t ny) {
     if (nx != 0 && ny > std::numeric_limits<std::size_t>::max() / sizeof(double) / nx)
-      throw std::length_error("Field2D: nx * ny values do not fit in memory's address range");
+      throw std::length_error("Field2D: " + std::to_string(nx) + " x " + std::to_string(ny) +
+                              " values do not fit in memory's address range");
     return nx * ny;
   }
   std::size_t nx_ = 0, ny_ = 0;
