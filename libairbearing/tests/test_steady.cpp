@@ -137,7 +137,7 @@ TEST_CASE("the stiffness predicts the loads of a combined move about the load po
   };
   const Attitude up = moved(1), down = moved(-1);
   // the kinematics against the surface model's own spacing
-  CHECK(surface_spacing_change(*f.surface, a, up, load) == Approx(-ds).margin(1e-15));
+  CHECK(surface_spacing_change(*f.surface, a, up, load) == Approx(-ds).epsilon(0).margin(1e-15));
   std::vector<double> P1 = P, P2 = P;
   const auto bu = solver.loads_at(up, load, P1, opt.reynolds), bd = solver.loads_at(down, load, P2, opt.reynolds);
   REQUIRE(bu.ok);

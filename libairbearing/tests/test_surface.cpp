@@ -362,5 +362,5 @@ TEST_CASE("with crown camber and twist no grid point lies below the exact minimu
     for (int j = 0; j <= 400; ++j) grid_min = std::min(grid_min, s.spacing(att, g.length * i / 400, g.width * j / 400));
   CHECK(m.h <= grid_min + 1e-18);
   CHECK(m.h > grid_min - 0.2e-9);  // the exact minimum lies within a grid cell's slope of the sampled one
-  CHECK(s.spacing(att, m.x, m.y) == Approx(m.h).margin(1e-15));
+  CHECK(s.spacing(att, m.x, m.y) == Approx(m.h).epsilon(0).margin(1e-15));
 }

@@ -53,7 +53,7 @@ TEST_CASE("a mirrored half grid is symmetric about its last node", "[core][grid]
   const auto g = mirror_grid(half);
   REQUIRE(g.size() == 7);
   const double expected[] = {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0};
-  for (std::size_t i = 0; i < 7; ++i) CHECK(g[i] == Approx(expected[i]).margin(1e-15));
+  for (std::size_t i = 0; i < 7; ++i) CHECK(g[i] == Approx(expected[i]).epsilon(0).margin(1e-15));
   CHECK(mirror_grid(Grid1D(std::vector<double>{2.0, 3.0})).nodes() == std::vector<double>{2.0, 3.0, 4.0});
 }
 

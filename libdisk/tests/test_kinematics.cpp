@@ -56,10 +56,10 @@ TEST_CASE("Skew and radius from the actuator geometry satisfy the law of cosines
     const double r = s.radius;
     // the pivot angle changes by the arm angle; + dact (toward the ID) shortens the radius
     const double gamma = std::acos((D2 + L * L - r * r) / (2 * D * L));
-    CHECK(std::abs(gamma - gamma0) == Approx(std::abs(dact)).margin(1e-9));  // acos near 0.5 rad: 1e-9
+    CHECK(std::abs(gamma - gamma0) == Approx(std::abs(dact)).epsilon(0).margin(1e-9));  // acos near 0.5 rad: 1e-9
     if (dact > 0) CHECK(r < R0);
     if (dact < 0) CHECK(r > R0);
-    CHECK(std::sin(s.skew) == Approx((D2 - r * r - L * L) / (2 * r * L)).margin(1e-12));
+    CHECK(std::sin(s.skew) == Approx((D2 - r * r - L * L) / (2 * r * L)).epsilon(0).margin(1e-12));
     CHECK(s.polar_angle == Approx(0.0).margin(1e-15));  // measured from the position at t = 0
   }
 }
@@ -93,7 +93,7 @@ TEST_CASE("Seek kinematics match the analytic integrals of a trapezoidal acceler
     double a, w, th;
     expect(t, a, w, th);
     auto s = act.state(t);
-    CHECK(s.angular_acceleration == Approx(a).margin(1e-9));  // rad/s^2 values ~1e3: rounding ~1e-13
+    CHECK(s.angular_acceleration == Approx(a).epsilon(0).margin(1e-9));  // rad/s^2 values ~1e3: rounding ~1e-13
     CHECK(s.angular_velocity == Approx(w).epsilon(1e-12).margin(1e-15));
     CHECK(s.angle == Approx(th).epsilon(1e-12));
   }

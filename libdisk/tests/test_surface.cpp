@@ -100,7 +100,7 @@ TEST_CASE("Waviness exists only between its start and end radius", "[disk][surfa
   DiskSurface disk(p);
   auto q = pose_at(3e-4);
   // rings: cos(2 pi (radius - r0) / 50 um) with the radius exact on the zero-skew axis through the centre
-  CHECK(disk.height(q, q.centre_x, q.centre_y + 12.5 * um) == Approx(0.0).margin(1e-9 * nm));  // cos(pi/2) with a radius rounded to 1e-18 m
+  CHECK(disk.height(q, q.centre_x, q.centre_y + 12.5 * um) == Approx(0.0).epsilon(0).margin(1e-9 * nm));  // cos(pi/2) with a radius rounded to 1e-18 m
   CHECK(disk.height(q, q.centre_x, q.centre_y + 25 * um) == Approx(-3 * nm).epsilon(1e-9));
   CHECK(disk.height(q, q.centre_x, q.centre_y + 50 * um) == Approx(3 * nm).epsilon(1e-9));
   CHECK(disk.height(q, q.centre_x, q.centre_y + 0.15e-3) == 0.0);  // radius 20.15 mm: outside the band
@@ -119,7 +119,7 @@ TEST_CASE("A circumferential wave passes the slider at the disk surface speed", 
     auto q = pose_at(t, 0.1);
     // along-track coordinate of the gravity centre is -r0 omega t
     CHECK(disk.height(q, q.centre_x, q.centre_y) ==
-          Approx(2 * nm * std::cos(2 * pi * r0 * omega * t / 300e-6)).margin(1e-9 * nm));  // phase ~1e3 rad
+          Approx(2 * nm * std::cos(2 * pi * r0 * omega * t / 300e-6)).epsilon(0).margin(1e-9 * nm));  // phase ~1e3 rad
   }
 }
 
@@ -224,7 +224,7 @@ TEST_CASE("Slider topography places waves and asperities in the slider frame", "
   p.waves = {w};
   SliderTopography s(p);
   CHECK(s.height(0.505e-3, 0.303e-3) == Approx(4 * nm + 1 * nm * std::cos(2 * pi * 5.05)).epsilon(1e-9));
-  CHECK(s.height(0.525e-3, 0.3e-3) == Approx(1 * nm * std::cos(2 * pi * 5.25)).margin(1e-9 * nm));
+  CHECK(s.height(0.525e-3, 0.3e-3) == Approx(1 * nm * std::cos(2 * pi * 5.25)).epsilon(0).margin(1e-9 * nm));
   p.asperities[0].shape = FeatureShape::Profile;
   CHECK_THROWS_AS(SliderTopography(p), hdi::ConfigError);
 }

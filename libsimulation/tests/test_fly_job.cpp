@@ -112,12 +112,12 @@ TEST_CASE("isymm = 1 mirrors the first half of the y series across the centre li
   run_fly_job(opt);
   const auto gy = hdi::core::read_grid_file((dir / "y.dat").string(), 0.85e-3);
   REQUIRE(gy.size() == 33);
-  CHECK(gy[16] == Approx(0.35e-3).margin(1e-12));                 // node (ny + 1) / 2 on the centre line
-  CHECK(gy[8] == Approx(0.1e-3).margin(1e-12));                   // the control point at its index
-  CHECK(gy[24] == Approx(0.7e-3 - 0.1e-3).margin(1e-12));         // and its mirror image
+  CHECK(gy[16] == Approx(0.35e-3).epsilon(0).margin(1e-12));                 // node (ny + 1) / 2 on the centre line
+  CHECK(gy[8] == Approx(0.1e-3).epsilon(0).margin(1e-12));                   // the control point at its index
+  CHECK(gy[24] == Approx(0.7e-3 - 0.1e-3).epsilon(0).margin(1e-12));         // and its mirror image
   CHECK(gy.spacing(0) == Approx(0.1e-3 / 8).epsilon(1e-9));       // uniform first section
   CHECK(gy.spacing(15) / gy.spacing(14) == Approx(1.2).epsilon(1e-9));  // the series grows toward the centre
-  for (std::size_t j = 0; j < 33; ++j) CHECK(gy[j] + gy[32 - j] == Approx(0.7e-3).margin(1e-12));
+  for (std::size_t j = 0; j < 33; ++j) CHECK(gy[j] + gy[32 - j] == Approx(0.7e-3).epsilon(0).margin(1e-12));
 
   run.ny = 32;  // no centre node to mirror about
   write_run_file((dir / "run.dat").string(), run);
@@ -499,7 +499,7 @@ TEST_CASE("ioldg = 1 starts from the x.dat and y.dat in the case folder", "[simu
   REQUIRE(res.cases[0].ok);
   const auto back = hdi::core::read_grid_file((dir / "x.dat").string(), L);
   REQUIRE(back.nodes().size() == 21);
-  for (std::size_t i = 0; i < 21; ++i) CHECK(back.nodes()[i] == Approx(x[i]).margin(1e-12));
+  for (std::size_t i = 0; i < 21; ++i) CHECK(back.nodes()[i] == Approx(x[i]).epsilon(0).margin(1e-12));
   const auto p = hdi::core::read_matrix_file((dir / "press01.dat").string(), 21, 17);
   CHECK(p.values().size() == 21u * 17u);
   // a missing grid file is an input error naming it

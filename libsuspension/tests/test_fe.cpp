@@ -238,7 +238,7 @@ TEST_CASE("Modal suspension follows the analytic step response of a single mode"
   // q'' + w^2 q = phi F: q = phi F (1 - cos w t) / w^2, z = phi q
   const double exact = 400.0 * 400.0 * 1e-3 * (1 - std::cos(w * t)) / (w * w);
   // Newmark phase error (w dt)^2 w t / 12 = 5e-7 rad on the amplitude phi^2 F / w^2
-  CHECK(s.motion().displacement[idx(SliderDof::Z)] == Approx(exact).margin(1e-5 * 400.0 * 400.0 * 1e-3 / (w * w)));
+  CHECK(s.motion().displacement[idx(SliderDof::Z)] == Approx(exact).epsilon(0).margin(1e-5 * 400.0 * 400.0 * 1e-3 / (w * w)));
 }
 
 TEST_CASE("ABAQUS style mode files are read at the slider node", "[suspension][modal][files]") {

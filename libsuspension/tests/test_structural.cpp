@@ -98,8 +98,8 @@ TEST_CASE("Spring damper suspension follows the analytic damped free response", 
   const double wp = std::sqrt(p.pitch_stiffness / p.pitch_inertia);
   const double exact_p = p.static_pitch + (p0 - p.static_pitch) * std::cos(wp * t);
   // Newmark phase error (w dt)^2 w t / 12: z 1.3e-4 rad, pitch 2e-3 rad; times the amplitudes 1e-6 m and 1e-4 rad
-  CHECK(s.motion().displacement[idx(SliderDof::Z)] == Approx(exact_z).margin(3e-10));
-  CHECK(s.motion().displacement[idx(SliderDof::Pitch)] == Approx(exact_p).margin(3e-7));
+  CHECK(s.motion().displacement[idx(SliderDof::Z)] == Approx(exact_z).epsilon(0).margin(3e-10));
+  CHECK(s.motion().displacement[idx(SliderDof::Pitch)] == Approx(exact_p).epsilon(0).margin(3e-7));
 }
 
 TEST_CASE("Spring damper suspension reaches the harmonic steady state amplitude", "[suspension][springdamper]") {
