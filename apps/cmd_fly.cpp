@@ -1,6 +1,9 @@
 // hdi fly: solve a case (a CML folder with rail.dat + run.dat, a run.dat, or a TOML case) and write its results.
 #include <fmt/core.h>
 
+#include <exception>
+#include <string>
+
 #include "commands.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
@@ -18,7 +21,8 @@ Action add_fly_command(CLI::App& app) {
       "write result.dat, result.csv, result.json, x.dat, y.dat, geom.dat, a picture pressNN.svg per run (and\n"
       "pressNN.dat, cprssNN.dat, imfNN.dat, mflowNN.dat with isave = 1; CShear/PShear files with output_shear = 1)\n"
       "there. Asperity contact (icmodel) and intermolecular forces (use_imf) of run.dat's Partial Contact section\n"
-      "enter the load balance. Exit status: 0 all runs converged, 1 input error, 4 a run failed, 5 out of memory.\n"
+      "enter the load balance. Exit status: 0 all runs converged, 1 input error, 2 command-line error, 4 a run failed,\n"
+      "5 out of memory.\n"
       "Run in the folder (like the reference solver) or give it.\n"
       "Examples: hdi fly examples/tfc3 --out out/fly\n"
       "          hdi fly examples/tfc3/case.toml --out out/toml\n"
@@ -37,7 +41,18 @@ Action add_fly_command(CLI::App& app) {
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
   auto* tol = cmd->add_option("--tolerance", opt->solver.tolerance,
-                               "relative residual of the Reynolds solve (default: run.dat's akmax)");
+                               "relative residual of the Reynolds solve (default: run.dat's akmax)")
+                  ->check(CLI::Validator(
+                      [](std::string& s) -> std::string {
+                        try {
+                          std::size_t used = 0;
+                          const double v = std::stod(s, &used);
+                          if (used == s.size() && v > 0 && v < 1) return {};
+                        } catch (const std::exception&) {
+                        }
+                        return "expected a relative residual in (0, 1), found '" + s + "'";
+                      },
+                      "in (0, 1)"));
   return [opt, att, direct, tol]() {
     if (tol->count() > 0) opt->tolerance_from_run = false;
     if (att->size() == 3) {

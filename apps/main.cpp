@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other command-line error is a usage error, exit status 2
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     if (app.got_subcommand("geometry")) return geometry();

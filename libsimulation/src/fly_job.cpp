@@ -231,6 +231,10 @@ std::string row_label(const FlyCaseResult& c) {
 namespace {
 FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   FlyJobResult res;
+  // The job's own solver settings (the command line's), before any file is read: a bad one is the job's error, not
+  // a failed row per run.
+  if (auto problems = opt.solver.validate(); !problems.empty())
+    throw ConfigError("fly job: Reynolds solver options: " + problems.front());
   // Inputs: a folder holding rail.dat + run.dat (the reference's way), a run.dat, or a TOML case naming its rail.
   fs::path folder(opt.folder);
   CaseFile cf;
