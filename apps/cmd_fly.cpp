@@ -1,6 +1,7 @@
 // hdi fly: solve a case (a CML folder with rail.dat + run.dat, a run.dat, or a TOML case) and write its results.
 #include <fmt/core.h>
 
+#include <cmath>
 #include <exception>
 #include <string>
 
@@ -38,7 +39,19 @@ Action add_fly_command(CLI::App& app) {
       ->check(CLI::Range(0, 10));
   cmd->add_flag("--fixed-attitude", opt->force_fixed_attitude, "solve at the attitude even if run.dat says isolv != 0");
   cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
-  cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")->expected(3);
+  cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")
+      ->expected(3)
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            try {
+              std::size_t used = 0;
+              const double v = std::stod(s, &used);
+              if (used == s.size() && std::isfinite(v) && std::abs(v) < 1e6) return {};
+            } catch (const std::exception&) {
+            }
+            return "expected three finite numbers (hm nm, pitch urad, roll urad), found '" + s + "'";
+          },
+          "finite"));
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
   auto* tol = cmd->add_option("--tolerance", opt->solver.tolerance,
                                "relative residual of the Reynolds solve (default: run.dat's akmax)")
