@@ -1,6 +1,10 @@
 // hdi geometry: summary of a rail.dat, geom.dat / x.dat / y.dat on a grid, and a picture of the rails.
 #include <fmt/core.h>
 
+#include <cmath>
+#include <exception>
+#include <string>
+
 #include "commands.hpp"
 #include "hdi/simulation/geometry_job.hpp"
 
@@ -17,13 +21,33 @@ Action add_geometry_command(CLI::App& app) {
   cmd->add_option("rail", opt->rail_path, "the rail.dat file")->required();
   cmd->add_option("-o,--out", opt->output_dir, "folder for the output files")->capture_default_str();
   cmd->add_option("--grid", [opt](const CLI::results_t& r) {
-        if (r.size() != 2) return false;
-        opt->nx = std::stoul(r[0]), opt->ny = std::stoul(r[1]);
-        return opt->nx >= 2 && opt->ny >= 2;
-      }, "nodes in x and y of the geom.dat grid (uniform, default 193 193)")->expected(2)->type_name("NX NY");
-  cmd->add_option("--length", (*dims)[0], "slider length [mm] (quick300 files only: they store none)");
-  cmd->add_option("--width", (*dims)[1], "slider width [mm] (quick300 files only)");
-  cmd->add_option("--thickness", (*dims)[2], "slider thickness [mm] (quick300 files only, optional)");
+        // whole numbers of nodes in [2, 100000] a side, digits only (std::stoul took "-5" as 2^64 - 5)
+        auto count = [](const std::string& t, std::size_t& n) {
+          if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+          n = static_cast<std::size_t>(std::stoul(t));
+          return n >= 2 && n <= 100000;
+        };
+        return r.size() == 2 && count(r[0], opt->nx) && count(r[1], opt->ny);
+      }, "nodes in x and y of the geom.dat grid (uniform, 2 to 100000 a side; default 193 193)")
+      ->expected(2)
+      ->type_name("NX NY");
+  auto size_mm = [](bool zero_ok) {
+    return CLI::Validator(
+        [zero_ok](std::string& t) -> std::string {
+          try {
+            std::size_t used = 0;
+            const double v = std::stod(t, &used);
+            if (used == t.size() && std::isfinite(v) && (v > 0 || (zero_ok && v == 0)) && v <= 100) return {};
+          } catch (const std::exception&) {
+          }
+          return std::string("expected a size in mm, ") + (zero_ok ? "0" : "above 0") + " to 100, found '" + t + "'";
+        },
+        "mm");
+  };
+  cmd->add_option("--length", (*dims)[0], "slider length [mm] (quick300 files only: they store none)")->check(size_mm(false));
+  cmd->add_option("--width", (*dims)[1], "slider width [mm] (quick300 files only)")->check(size_mm(false));
+  cmd->add_option("--thickness", (*dims)[2], "slider thickness [mm] (quick300 files only, optional)")
+      ->check(size_mm(true));
   cmd->add_option("--convert", opt->convert_layout, "also write the geometry as rail_<layout>.dat")
       ->check(CLI::IsMember({"quick300", "quick400", "cml7"}));
   cmd->add_flag("--no-files", *no_files, "print the summary only");

@@ -19,6 +19,18 @@ execute_process(COMMAND ${HDI} fly ${SRC} --out ${WORK}/bad_cli --fixed-attitude
 if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--attitude: expected three finite numbers")
   message(FATAL_ERROR "--attitude nan: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
 endif()
+foreach(bad "abc;5" "-5;5" "1;5" "5;1000001")
+  execute_process(COMMAND ${HDI} geometry ${SRC}/rail.dat --no-files --grid ${bad} RESULT_VARIABLE rc ERROR_VARIABLE err
+                  OUTPUT_VARIABLE out)
+  if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--grid")
+    message(FATAL_ERROR "geometry --grid ${bad}: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
+  endif()
+endforeach()
+execute_process(COMMAND ${HDI} geometry ${SRC}/rail.dat --no-files --length -1 RESULT_VARIABLE rc ERROR_VARIABLE err
+                OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--length: expected a size in mm, above 0 to 100, found '-1'")
+  message(FATAL_ERROR "geometry --length -1: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
+endif()
 execute_process(COMMAND ${HDI} fly --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "--help: expected exit code 0, got ${rc}")
