@@ -242,7 +242,7 @@ TEST_CASE("a warm start's values on the ambient sides do not change the answer; 
     CHECK(r.status == SolveReport::Status::Invalid);
     CHECK(r.message.find("initial pressure") != std::string::npos);
   }
-  for (int index : {0, 3, 100}) {  // cycle_index 100 used to run for hours (cost cycle_index^levels)
+  for (int index : {0, 3, 100}) {  // cycle_index 100 did not finish in 120 s (its cost grows as cycle_index^levels)
     SolverOptions o = opt;
     o.cycle_index = index;
     std::vector<double> P;
