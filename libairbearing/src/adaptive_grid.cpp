@@ -9,6 +9,7 @@
 #include <numeric>
 #include <utility>
 
+#include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/surface.hpp"
 #include "hdi/core/error.hpp"
 
@@ -429,15 +430,9 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   if (nx < 2 || ny < 2) problems.push_back(fmt::format("the first grid must have at least 2 x 2 nodes, got {} x {}", nx, ny));
   if (nx_new < 2 || ny_new < 2)
     problems.push_back(fmt::format("the new grid must have at least 2 x 2 nodes, got {} x {}", nx_new, ny_new));
-  if (problems.empty()) {
-    const double tol = 1e-9 * std::max(slider.length, slider.width);
-    if (std::abs(grid.x.front()) > tol || std::abs(grid.x.back() - slider.length) > tol ||
-        std::abs(grid.y.front()) > tol || std::abs(grid.y.back() - slider.width) > tol)
-      problems.push_back(fmt::format(
-          "the first grid spans [{:g}, {:g}] x [{:g}, {:g}] m but the slider is {:g} x {:g} m (give the grid in "
-          "metres, not normalized by the length)",
-          grid.x.front(), grid.x.back(), grid.y.front(), grid.y.back(), slider.length, slider.width));
-  }
+  if (problems.empty())
+    if (auto problem = grid_coverage_problem(grid, slider.length, slider.width); !problem.empty())
+      problems.push_back("the first grid: " + problem);
   const bool need_p = options.adapt_mode_x == 1 || options.adapt_mode_y == 1;
   if (problems.empty() && (need_p || !P.empty())) {
     if (P.size() != nx * ny)

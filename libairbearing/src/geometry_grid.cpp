@@ -17,13 +17,21 @@
 
 namespace hdi::airbearing {
 
+std::string grid_coverage_problem(const core::Grid2D& grid, double length, double width) {
+  if (grid.nx() < 2 || grid.ny() < 2) return fmt::format("the grid has {} x {} nodes: need at least 2 x 2", grid.nx(), grid.ny());
+  const double tol = 1e-9 * std::max(length, width);
+  if (std::abs(grid.x.front()) > tol || std::abs(grid.x.back() - length) > tol || std::abs(grid.y.front()) > tol ||
+      std::abs(grid.y.back() - width) > tol)
+    return fmt::format("the grid spans [{:g}, {:g}] x [{:g}, {:g}] m but the slider is {:g} x {:g} m (give the grid in "
+                       "metres over the whole slider, not normalized by the length)",
+                       grid.x.front(), grid.x.back(), grid.y.front(), grid.y.back(), length, width);
+  return {};
+}
+
 GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D& grid, int threads_wanted) {
   const auto& g = surface.geometry();
-  const double tol = 1e-9 * g.length;
-  if (std::abs(grid.x.front()) > tol || std::abs(grid.x.back() - g.length) > tol ||
-      std::abs(grid.y.front()) > tol || std::abs(grid.y.back() - g.width) > tol)
-    throw ConfigError(fmt::format("grid spans [{:g}, {:g}] x [{:g}, {:g}] m but the slider is {:g} x {:g} m",
-                                  grid.x.front(), grid.x.back(), grid.y.front(), grid.y.back(), g.length, g.width));
+  if (auto problem = grid_coverage_problem(grid, g.length, g.width); !problem.empty())
+    throw ConfigError("grid geometry: " + problem);
   GridGeometry out;
   out.grid = grid;
   const std::size_t nx = grid.nx(), ny = grid.ny();

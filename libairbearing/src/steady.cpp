@@ -28,9 +28,7 @@ void SteadySolver::set_extra_loads(ExtraLoadModel model, ExtraLoadSettings setti
 }
 
 double SteadySolver::min_spacing(const Attitude& att) const {
-  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll))
-    throw ConfigError(fmt::format("minimum spacing: the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)",
-                                  att.hm, att.pitch, att.roll));
+  require_finite(att, "minimum spacing");
   double m = 1e300;
   for (const auto& c : grid_.cells) m = std::min(m, c.mean_h(1, att, slider_.length, slider_.width));
   return m;
@@ -44,9 +42,8 @@ BearingLoads SteadySolver::loads_at(const Attitude& att, const SuspensionLoad& l
 BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoad& load, std::vector<double>& P,
                                         const SolverOptions& options, double extra_scale) const {
   BearingLoads out;
-  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll)) {
-    out.message = fmt::format("the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)", att.hm,
-                              att.pitch, att.roll);
+  if (!att.finite()) {
+    out.message = "the attitude is not finite (" + to_string(att) + ")";
     return out;
   }
   ReynoldsProblem problem;
@@ -191,13 +188,6 @@ std::vector<std::string> SteadyOptions::validate() const {
   return p;
 }
 
-namespace {
-bool finite_attitude(const Attitude& a) { return std::isfinite(a.hm) && std::isfinite(a.pitch) && std::isfinite(a.roll); }
-std::string attitude_text(const Attitude& a) {
-  return fmt::format("hm {:g} m, pitch {:g} rad, roll {:g} rad", a.hm, a.pitch, a.roll);
-}
-}  // namespace
-
 SteadyReport SteadySolver::solve_stage(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt,
                                        double extra_scale) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -206,8 +196,8 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     rep.message = "steady options: " + problems.front();
     return rep;
   }
-  if (!finite_attitude(initial)) {
-    rep.message = "the initial attitude is not finite (" + attitude_text(initial) + ")";
+  if (!initial.finite()) {
+    rep.message = "the initial attitude is not finite (" + to_string(initial) + ")";
     return rep;
   }
   if (!(load.force > 0)) {
@@ -429,7 +419,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
 Stiffness SteadySolver::stiffness(const Attitude& att, const SuspensionLoad& load, std::vector<double> P,
                                   const SteadyOptions& opt) const {
   if (auto problems = opt.validate(); !problems.empty()) throw ConfigError("stiffness: steady options: " + problems.front());
-  if (!finite_attitude(att)) throw ConfigError("stiffness: the attitude is not finite (" + attitude_text(att) + ")");
+  require_finite(att, "stiffness");
   Stiffness K{};
   const double steps[3] = {opt.step_hm, opt.step_angle, opt.step_angle};
   const double to_cols[3] = {1e-9, 1e-6, 1e-6};  // per nm, per urad

@@ -35,6 +35,16 @@ const MomentIndex& moment_index() {
 }
 }  // namespace
 
+bool Attitude::finite() const { return std::isfinite(hm) && std::isfinite(pitch) && std::isfinite(roll); }
+
+std::string to_string(const Attitude& a) {
+  return fmt::format("hm {:g} m, pitch {:g} rad, roll {:g} rad", a.hm, a.pitch, a.roll);
+}
+
+void require_finite(const Attitude& a, const char* who) {
+  if (!a.finite()) throw ConfigError(fmt::format("{}: the attitude is not finite ({})", who, to_string(a)));
+}
+
 int CellMoments::index(int i, int j, int k) {
   if (i < 0 || j < 0 || k < 0 || i + j + k > 3)
     throw ConfigError(fmt::format("cell moment ({}, {}, {}): the orders must be >= 0 with i + j + k <= 3", i, j, k));
@@ -863,9 +873,7 @@ std::vector<LevelArea> SurfaceModel::level_areas() const {
 std::size_t SurfaceModel::piece_count() const { return impl_->traps.size(); }
 
 SurfaceModel::MinSpacing SurfaceModel::min_spacing(const Attitude& att) const {
-  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll))
-    throw ConfigError(fmt::format("minimum spacing: the attitude is not finite (hm {:g} m, pitch {:g} rad, roll {:g} rad)",
-                                  att.hm, att.pitch, att.roll));
+  require_finite(att, "minimum spacing");
   const auto& I = *impl_;
   const auto& g = I.g;
   const double L = g.length, W = g.width;

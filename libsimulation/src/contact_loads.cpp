@@ -147,14 +147,8 @@ ContactLoads::ContactLoads(const airbearing::SurfaceModel& surface, const core::
   m.params = std::move(params);
   m.grid = grid;
   m.length = surface.geometry().length, m.width = surface.geometry().width;
-  {  // the grid in metres over the whole slider, as build_grid_geometry requires
-    const double tol = 1e-9 * m.length;
-    if (std::abs(grid.x.front()) > tol || std::abs(grid.x.back() - m.length) > tol || std::abs(grid.y.front()) > tol ||
-        std::abs(grid.y.back() - m.width) > tol)
-      throw ConfigError(fmt::format("contact loads: the grid spans [{:g}, {:g}] x [{:g}, {:g}] m but the slider is "
-                                    "{:g} x {:g} m (give the grid in metres over the whole slider)",
-                                    grid.x.front(), grid.x.back(), grid.y.front(), grid.y.back(), m.length, m.width));
-  }
+  if (auto problem = airbearing::grid_coverage_problem(grid, m.length, m.width); !problem.empty())
+    throw ConfigError("contact loads: " + problem);
   if (m.params.asperity) m.asperity.emplace(m.params.asperity_params);
   if (m.params.surface_forces) m.surface.emplace(m.params.surface_params);
   std::vector<double> t, w;
@@ -211,10 +205,9 @@ airbearing::ExtraLoadModel ContactLoads::model() const {
 }
 
 ContactEvaluation ContactLoads::evaluate(const Attitude& att, double xl, double yl, bool fields) const {
-  if (!std::isfinite(att.hm) || !std::isfinite(att.pitch) || !std::isfinite(att.roll) || !std::isfinite(xl) ||
-      !std::isfinite(yl))
-    throw ConfigError(fmt::format("contact loads: attitude (hm {:g} m, pitch {:g} rad, roll {:g} rad) or load point "
-                                  "({:g}, {:g}) m not finite", att.hm, att.pitch, att.roll, xl, yl));
+  airbearing::require_finite(att, "contact loads");
+  if (!std::isfinite(xl) || !std::isfinite(yl))
+    throw ConfigError(fmt::format("contact loads: the load point ({:g}, {:g}) m is not finite", xl, yl));
   const auto& m = *impl_;
   ContactEvaluation r;
   const std::size_t nx = m.grid.nx(), ny = m.grid.ny(), ncell = nx * ny, per = m.per_cell;

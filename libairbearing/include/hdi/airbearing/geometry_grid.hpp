@@ -23,6 +23,10 @@ struct GridGeometry {
   const CellMoments& cell(std::size_t i, std::size_t j) const { return cells[i + grid.nx() * j]; }
 };
 
+/// What is wrong with a grid meant to cover a slider of length x width exactly, in metres (empty if nothing):
+/// at least 2 x 2 nodes, from 0 to the length and the width (to 1e-9 of the larger).
+std::string grid_coverage_problem(const core::Grid2D& grid, double length, double width);
+
 /// Computes every cell and face moment of the grid (the grid must cover the slider exactly), on `threads` threads
 /// (0: OpenMP's count, all cores unless OMP_NUM_THREADS says less); the moments do not depend on the count.
 GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D& grid, int threads = 0);

@@ -17,6 +17,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "hdi/airbearing/geometry.hpp"
@@ -28,7 +29,12 @@ struct Attitude {
   double hm = 0.0;     ///< spacing at the nominal trailing-edge centre (x = L, y = W/2, zero recess) [m]
   double pitch = 0.0;  ///< [rad], positive: leading edge spacing larger
   double roll = 0.0;   ///< [rad], positive: inner edge (y = 0) spacing larger
+  bool finite() const;  ///< all three values finite
 };
+/// "hm ... m, pitch ... rad, roll ... rad", for messages.
+std::string to_string(const Attitude& a);
+/// Throws ConfigError "<who>: the attitude is not finite (...)" unless a.finite().
+void require_finite(const Attitude& a, const char* who);
 
 /// An axis-aligned rectangle [x0, x1] x [y0, y1] [m].
 struct Rect {
