@@ -2,8 +2,6 @@
 #include <fmt/core.h>
 
 #include <cmath>
-#include <exception>
-#include <string>
 
 #include "commands.hpp"
 #include "hdi/simulation/fly_job.hpp"
@@ -41,31 +39,13 @@ Action add_fly_command(CLI::App& app) {
   cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")
       ->expected(3)
-      ->check(CLI::Validator(
-          [](std::string& s) -> std::string {
-            try {
-              std::size_t used = 0;
-              const double v = std::stod(s, &used);
-              if (used == s.size() && std::isfinite(v) && std::abs(v) < 1e6) return {};
-            } catch (const std::exception&) {
-            }
-            return "expected three finite numbers (hm nm, pitch urad, roll urad), found '" + s + "'";
-          },
-          "finite"));
+      ->check(number_check([](double v) { return std::abs(v) < 1e6; },
+                           "three finite numbers (hm nm, pitch urad, roll urad)", "finite"));
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
   auto* tol = cmd->add_option("--tolerance", opt->solver.tolerance,
                                "relative residual of the Reynolds solve (default: run.dat's akmax)")
-                  ->check(CLI::Validator(
-                      [](std::string& s) -> std::string {
-                        try {
-                          std::size_t used = 0;
-                          const double v = std::stod(s, &used);
-                          if (used == s.size() && v > 0 && v < 1) return {};
-                        } catch (const std::exception&) {
-                        }
-                        return "expected a relative residual in (0, 1), found '" + s + "'";
-                      },
-                      "in (0, 1)"));
+                  ->check(number_check([](double v) { return v > 0 && v < 1; }, "a relative residual in (0, 1)",
+                                       "in (0, 1)"));
   return [opt, att, direct, tol]() {
     if (tol->count() > 0) opt->tolerance_from_run = false;
     if (att->size() == 3) {

@@ -1,8 +1,6 @@
 // hdi geometry: summary of a rail.dat, geom.dat / x.dat / y.dat on a grid, and a picture of the rails.
 #include <fmt/core.h>
 
-#include <cmath>
-#include <exception>
 #include <string>
 
 #include "commands.hpp"
@@ -32,17 +30,8 @@ Action add_geometry_command(CLI::App& app) {
       ->expected(2)
       ->type_name("NX NY");
   auto size_mm = [](bool zero_ok) {
-    return CLI::Validator(
-        [zero_ok](std::string& t) -> std::string {
-          try {
-            std::size_t used = 0;
-            const double v = std::stod(t, &used);
-            if (used == t.size() && std::isfinite(v) && (v > 0 || (zero_ok && v == 0)) && v <= 100) return {};
-          } catch (const std::exception&) {
-          }
-          return std::string("expected a size in mm, ") + (zero_ok ? "0" : "above 0") + " to 100, found '" + t + "'";
-        },
-        "mm");
+    return number_check([zero_ok](double v) { return (v > 0 || (zero_ok && v == 0)) && v <= 100; },
+                        zero_ok ? "a size in mm, 0 to 100" : "a size in mm, above 0 to 100", "mm");
   };
   cmd->add_option("--length", (*dims)[0], "slider length [mm] (quick300 files only: they store none)")->check(size_mm(false));
   cmd->add_option("--width", (*dims)[1], "slider width [mm] (quick300 files only)")->check(size_mm(false));

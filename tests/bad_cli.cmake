@@ -1,36 +1,25 @@
-# Runs hdi fly with a bad command-line value and an unknown option: exit status 2 and a message naming the option.
-execute_process(COMMAND ${HDI} fly ${SRC} --out ${WORK}/bad_cli --tolerance -1 RESULT_VARIABLE rc ERROR_VARIABLE err
-                OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 2)
-  message(FATAL_ERROR "--tolerance -1: expected exit code 2, got ${rc}: ${err}${out}")
-endif()
-if(NOT "${err}${out}" MATCHES "--tolerance: expected a relative residual in \\(0, 1\\), found '-1'")
-  message(FATAL_ERROR "--tolerance -1: unexpected message: ${err}${out}")
-endif()
-execute_process(COMMAND ${HDI} fly ${SRC} --no-such-option RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 2)
-  message(FATAL_ERROR "--no-such-option: expected exit code 2, got ${rc}: ${err}${out}")
-endif()
-if(NOT "${err}${out}" MATCHES "--no-such-option")
-  message(FATAL_ERROR "--no-such-option: unexpected message: ${err}${out}")
-endif()
-execute_process(COMMAND ${HDI} fly ${SRC} --out ${WORK}/bad_cli --fixed-attitude --attitude nan 100 0
-                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--attitude: expected three finite numbers")
-  message(FATAL_ERROR "--attitude nan: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
-endif()
-foreach(bad "abc;5" "-5;5" "1;5" "5;1000001")
-  execute_process(COMMAND ${HDI} geometry ${SRC}/rail.dat --no-files --grid ${bad} RESULT_VARIABLE rc ERROR_VARIABLE err
-                  OUTPUT_VARIABLE out)
-  if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--grid")
-    message(FATAL_ERROR "geometry --grid ${bad}: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
+# Runs hdi with bad command-line values and an unknown option: each ends with exit status 2 and a message naming the
+# option; --help still exits 0.
+
+# expect_usage_error(<regex the message must match> <hdi arguments...>)
+function(expect_usage_error pattern)
+  execute_process(COMMAND ${HDI} ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+  if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "${pattern}")
+    message(FATAL_ERROR "hdi ${ARGN}: expected exit code 2 and a message matching '${pattern}', got ${rc}: ${err}${out}")
   endif()
+endfunction()
+
+expect_usage_error("--tolerance: expected a relative residual in \\(0, 1\\), found '-1'"
+                   fly ${SRC} --out ${WORK}/bad_cli --tolerance -1)
+expect_usage_error("--no-such-option" fly ${SRC} --no-such-option)
+expect_usage_error("--attitude: expected three finite numbers"
+                   fly ${SRC} --out ${WORK}/bad_cli --fixed-attitude --attitude nan 100 0)
+foreach(bad "abc;5" "-5;5" "1;5" "5;1000001")
+  expect_usage_error("--grid" geometry ${SRC}/rail.dat --no-files --grid ${bad})
 endforeach()
-execute_process(COMMAND ${HDI} geometry ${SRC}/rail.dat --no-files --length -1 RESULT_VARIABLE rc ERROR_VARIABLE err
-                OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 2 OR NOT "${err}${out}" MATCHES "--length: expected a size in mm, above 0 to 100, found '-1'")
-  message(FATAL_ERROR "geometry --length -1: expected exit code 2 and the option named, got ${rc}: ${err}${out}")
-endif()
+expect_usage_error("--length: expected a size in mm, above 0 to 100, found '-1'"
+                   geometry ${SRC}/rail.dat --no-files --length -1)
+
 execute_process(COMMAND ${HDI} fly --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "--help: expected exit code 0, got ${rc}")
