@@ -205,6 +205,28 @@ TEST_CASE("manufactured solutions converge at each scheme's design order on stre
   }
 }
 
+namespace {
+// A pad slider (one flat rail on a 2 um base recess), continuum flow, on an n x n uniform grid at 20 nm / 100 urad.
+struct PadBearing {
+  SliderGeometry sl = pad_slider();
+  SurfaceModel surface{sl};
+  Grid2D grid;
+  GridGeometry gg;
+  DiskMotion m{7200 * 2 * kPi / 60, 0.02, 0, 0.625e-3, 0.5e-3};
+  Attitude att{20e-9, 100e-6, 0};
+  ReynoldsOperator op;
+  explicit PadBearing(std::size_t n)
+      : grid{hdi::core::make_uniform_grid(0, sl.length, n), hdi::core::make_uniform_grid(0, sl.width, n)},
+        gg(build_grid_geometry(surface, grid)),
+        op(make_bearing_problem(gg, sl, att, m, GasParams{}, FlowModel::Continuum, 10e-9)) {}
+  static SliderGeometry pad_slider() {
+    auto g = hdi::test::bare_slider(1.25e-3, 1e-3, 2e-6);
+    g.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.1e-3, 1.2e-3, 0.9e-3, 0.0));
+    return g;
+  }
+};
+}  // namespace
+
 TEST_CASE("multigrid and the direct solver agree on a wedge bearing", "[airbearing][reynolds][multigrid]") {
   auto p = wide_problem(te_clustered(257, 2.0), wedge(1.0), 100, FlowModel::FukuiKaneko, 0.5 * std::sqrt(kPi) / 0.1);
   auto a = solve_1d(p, SolverOptions::Method::Direct), b = solve_1d(p, SolverOptions::Method::Multigrid);
@@ -213,15 +235,8 @@ TEST_CASE("multigrid and the direct solver agree on a wedge bearing", "[airbeari
 
 TEST_CASE("a warm start's values on the ambient sides do not change the answer; bad starts and options are refused",
           "[airbearing][reynolds][multigrid][errors]") {
-  // A pad slider, ambient on all four sides (33^2, continuum).
-  auto sl = hdi::test::bare_slider(1.25e-3, 1e-3, 2e-6);
-  sl.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.1e-3, 1.2e-3, 0.9e-3, 0.0));
-  SurfaceModel surface(sl);
-  const Grid2D grid{hdi::core::make_uniform_grid(0, sl.length, 33), hdi::core::make_uniform_grid(0, sl.width, 33)};
-  const auto gg = build_grid_geometry(surface, grid);
-  const DiskMotion m{7200 * 2 * kPi / 60, 0.02, 0, 0.625e-3, 0.5e-3};
-  const Attitude att{20e-9, 100e-6, 0};
-  ReynoldsOperator op(make_bearing_problem(gg, sl, att, m, GasParams{}, FlowModel::Continuum, 10e-9));
+  const PadBearing pad(33);  // ambient on all four sides
+  const ReynoldsOperator& op = pad.op;
   SolverOptions opt;
   opt.tolerance = 1e-10;
   std::vector<double> cold;
@@ -681,14 +696,14 @@ TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure'
 
 TEST_CASE("whole-field functions, moment indices, tables and steady options refuse what they cannot use",
           "[airbearing][reynolds][errors]") {
-  auto sl = hdi::test::bare_slider(1.25e-3, 1e-3, 2e-6);
-  sl.rails.push_back(hdi::test::rect_rail(0.1e-3, 0.1e-3, 1.2e-3, 0.9e-3, 0.0));
-  SurfaceModel surface(sl);
-  const Grid2D grid{hdi::core::make_uniform_grid(0, sl.length, 17), hdi::core::make_uniform_grid(0, sl.width, 17)};
-  const auto gg = build_grid_geometry(surface, grid);
-  const DiskMotion m{7200 * 2 * kPi / 60, 0.02, 0, 0.625e-3, 0.5e-3};
-  const Attitude att{20e-9, 100e-6, 0};
-  ReynoldsOperator op(make_bearing_problem(gg, sl, att, m, GasParams{}, FlowModel::Continuum, 10e-9));
+  const PadBearing pad(17);
+  const auto& sl = pad.sl;
+  const auto& gg = pad.gg;
+  const auto& surface = pad.surface;
+  const auto& grid = pad.grid;
+  const auto& m = pad.m;
+  const auto& att = pad.att;
+  const ReynoldsOperator& op = pad.op;
   const std::vector<double> short_P(10, 1.0), empty;
   std::vector<double> R, P(17 * 17, 1.0);
   CHECK_THROWS_AS(op.residual(empty, R), hdi::ConfigError);
