@@ -29,7 +29,7 @@ FilmField film_from_geometry(const GridGeometry& g, const Attitude& att, double 
     const auto u = static_cast<std::size_t>(k);
     f.cell[u] = g.cells[u].mean_h(1, att, length, width) * i1;
   }
-  auto faces = [&](const core::BigVector<FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
+  auto faces = [&](const core::BigBuffer<FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
     h.resize(src.size()), h3.resize(src.size());
     const auto n = static_cast<std::ptrdiff_t>(src.size());
 #pragma omp parallel for schedule(static) if (threaded)

@@ -36,15 +36,20 @@ GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D
   out.grid = grid;
   const std::size_t nx = grid.nx(), ny = grid.ny();
   const auto ex = grid.x.dual_edges(), ey = grid.y.dual_edges();
+  // Buffers whose elements are constructed below, each by the thread that computes it (the first touch of the
+  // fresh pages is spread over the threads instead of a serial memset: about 0.06 s at 385^2 on this machine).
+  // If a computation throws, out is dropped unread.
   out.cells.resize(nx * ny);
   out.east.resize((nx - 1) * ny);
   out.north.resize(nx * (ny - 1));
   auto rows = [&](std::size_t j0, std::size_t j1) {
     for (std::size_t j = j0; j < j1; ++j)
       for (std::size_t i = 0; i < nx; ++i) {
-        out.cells[i + nx * j] = surface.cell_moments({ex[i], ex[i + 1], ey[j], ey[j + 1]});
-        if (i + 1 < nx) out.east[i + (nx - 1) * j] = surface.face_moments_x(ex[i + 1], ey[j], ey[j + 1]);
-        if (j + 1 < ny) out.north[i + nx * j] = surface.face_moments_y(ey[j + 1], ex[i], ex[i + 1]);
+        ::new (&out.cells[i + nx * j]) CellMoments(surface.cell_moments({ex[i], ex[i + 1], ey[j], ey[j + 1]}));
+        if (i + 1 < nx)
+          ::new (&out.east[i + (nx - 1) * j]) FaceMoments(surface.face_moments_x(ex[i + 1], ey[j], ey[j + 1]));
+        if (j + 1 < ny)
+          ::new (&out.north[i + nx * j]) FaceMoments(surface.face_moments_y(ey[j + 1], ex[i], ex[i + 1]));
       }
   };
   // Rows are independent: split them over as many threads as the solver's OpenMP would use (all cores unless

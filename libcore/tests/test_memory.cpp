@@ -87,3 +87,22 @@ TEST_CASE("a huge-page request too large to round up to whole pages is refused, 
   CHECK_THROWS_AS(a.allocate(SIZE_MAX - 100), std::bad_alloc);
   CHECK_THROWS_AS(hdi::core::detail::allocate_big(SIZE_MAX), std::bad_alloc);
 }
+
+TEST_CASE("a BigBuffer's resize touches no page: the elements are constructed in place by their owner",
+          "[core][memory]") {
+  // 128 MiB, more than any block the tests before this one freed, so that most of it is fresh memory: its first
+  // touch faults (checked below, so the check of the resize cannot pass vacuously on reused memory).
+  const std::size_t n = (std::size_t{128} << 20) / sizeof(double);
+  hdi::core::BigBuffer<double> b;
+  const long f0 = minor_faults();
+  b.resize(n);
+  const long on_resize = minor_faults() - f0;
+  for (std::size_t k = 0; k < n; ++k) ::new (&b[k]) double(0.5 * double(k));
+  const long on_fill = minor_faults() - f0 - on_resize;
+  CHECK(on_fill >= 32);    // fresh memory: 64 faults of 2 MiB pages or 32768 of 4 KiB pages (more than a quarter)
+  CHECK(on_resize <= 2);   // a value-initializing resize (BigVector's) faults in every page
+  CHECK(b[n - 1] == 0.5 * double(n - 1));
+  const auto c = b;  // copies construct their elements as usual
+  CHECK(c[12345] == 6172.5);
+  CHECK(c.size() == n);
+}

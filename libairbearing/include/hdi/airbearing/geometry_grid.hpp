@@ -16,10 +16,11 @@ namespace hdi::airbearing {
 /// spanning control volume j in y. North face (i, j), j < ny - 1: y = (y_j + y_{j+1})/2, spanning i in x.
 struct GridGeometry {
   core::Grid2D grid;
-  // Large on fine grids (320 bytes a node: 47 MB at 385^2), hence on huge pages (core/big_vector.hpp).
-  core::BigVector<CellMoments> cells;  ///< index i + nx j
-  core::BigVector<FaceMoments> east;   ///< index i + (nx - 1) j
-  core::BigVector<FaceMoments> north;  ///< index i + nx j
+  // Large on fine grids (320 bytes a node: 47 MB at 385^2), hence on huge pages, filled in place by the threads
+  // of build_grid_geometry (core/big_vector.hpp).
+  core::BigBuffer<CellMoments> cells;  ///< index i + nx j
+  core::BigBuffer<FaceMoments> east;   ///< index i + (nx - 1) j
+  core::BigBuffer<FaceMoments> north;  ///< index i + nx j
   const CellMoments& cell(std::size_t i, std::size_t j) const { return cells[i + grid.nx() * j]; }
 };
 
