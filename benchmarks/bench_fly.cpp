@@ -22,12 +22,13 @@ using namespace hdi::airbearing;
 namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
-    "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners]\n"
+    "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--per-pass]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
     "  thickness, 0 for a planar balance), D and T the wall quadrature's depth and tolerance (SurfaceParams);\n"
     "  grids default to 129 193 257 385 513; R, D, G: the adaptive grid's Max/Min, decay and geometry weight\n"
-    "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1)\n";
+    "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1); --per-pass: each pass's grid, solve time,\n"
+    "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation\n";
 
 int bench_main(int argc, char** argv) {
   std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
@@ -35,6 +36,7 @@ int bench_main(int argc, char** argv) {
   double pivot_um = -1;  // load point height above the ABS (drag moment arm); negative: the slider thickness
   SurfaceParams sp;
   AdaptiveGridOptions grid_opts;  // run.dat's tfc3 values are the defaults (Max/Min 100 / 40, decay 50)
+  bool per_pass = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--passes") pass_counts.push_back(static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a)));
@@ -43,6 +45,7 @@ int bench_main(int argc, char** argv) {
       sp.wall_max_depth = static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a));
     else if (a == "--wall-tolerance") sp.wall_tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--round-corners") sp.round_wall_corners = true;
+    else if (a == "--per-pass") per_pass = true;
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-y") grid_opts.difmax_y = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--decay-x") grid_opts.decay_x = bench::to_number(bench::option_value(argc, argv, i), a);
@@ -92,6 +95,15 @@ int bench_main(int argc, char** argv) {
                  surface.spacing(rep.attitude, p.x, p.y) * 1e9, res.geometry_seconds, rep.seconds,
                  rep.reynolds_solves, rep.cycles, static_cast<double>(u.ru_maxrss) / 1024.0,
                  rep.converged() ? "" : "(not converged)");
+      if (per_pass)  // the grids solved on are the coarse start grids (if any), then one per pass
+        for (std::size_t k = 0; k < res.passes.size(); ++k) {
+          const auto& pr = res.passes[k];
+          const auto [px, py] = res.grids[res.grids.size() - res.passes.size() + k];
+          std::string hist;
+          for (double v : pr.history) hist += fmt::format(" {:.1e}", v);
+          fmt::print("{:>22} {}: {}x{}, solve {:.3f} s, {} solves, {} cycles; imbalance{}\n", "pass", k, px, py,
+                     pr.seconds, pr.reynolds_solves, pr.cycles, hist);
+        }
       std::fflush(stdout);
     }
   return 0;

@@ -60,11 +60,11 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     solves += st.report.reynolds_solves, cycles += st.report.cycles, seconds += st.report.seconds;
     return st;
   };
-  // Nested start: the attitude (and its Jacobian) from ever coarser copies of the first grid, down to ~65 nodes a
+  // Nested start: the attitude (and its Jacobian) from ever coarser copies of the first grid, down to 49-95 nodes a
   // side, so that the first real solve starts next to its answer. A failed coarse solve is simply skipped.
   if (options.passes > 0 && options.coarse_first_pass) {
     std::vector<core::Grid2D> chain;
-    for (core::Grid2D g = grid; g.nx() >= 129 && g.ny() >= 129;) {
+    for (core::Grid2D g = grid; g.nx() >= 97 && g.ny() >= 97;) {
       g = halve(g);
       chain.insert(chain.begin(), g);
     }
