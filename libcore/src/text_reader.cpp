@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -124,6 +125,24 @@ bool TextReader::parse_int(std::string_view token, long& value) {
   return true;
 }
 
+namespace {
+// A Fortran list-directed repeat count "r*c" (r copies of c): r and the value token, or r = 0 if there is none.
+// "r*" alone (r null values) gives r with an empty value token.
+std::size_t repeat_count(std::string_view token, std::string_view& value) {
+  const auto star = token.find('*');
+  if (star == std::string_view::npos || star == 0) return 0;
+  std::size_t r = 0;
+  for (std::size_t k = 0; k < star; ++k) {
+    if (token[k] < '0' || token[k] > '9') return 0;
+    r = 10 * r + static_cast<std::size_t>(token[k] - '0');
+    if (r > 100000000) return 0;  // not a count: reported as the bad value it is
+  }
+  if (r == 0) return 0;  // "0*c" is no count: reported as the bad value it is
+  value = token.substr(star + 1);
+  return r;
+}
+}  // namespace
+
 template <class T, class Parse>
 std::vector<T> TextReader::read_record(int n, const std::function<std::string(int)>& field, const char* expected,
                                        Parse parse) {
@@ -140,10 +159,19 @@ std::vector<T> TextReader::read_record(int n, const std::function<std::string(in
       if (token == "/") {  // Fortran: a slash ends the record, leaving the remaining fields unset
         throw error(field(static_cast<int>(values.size())), fmt::format("record ended by '/' (expected {})", expected));
       }
+      std::string_view value = token;
+      const std::size_t r = repeat_count(token, value);
+      const auto left = static_cast<std::size_t>(n) - values.size();
+      if (r > 0 && value.empty())
+        throw error(field(static_cast<int>(values.size())),
+                    fmt::format("'{}' leaves {} value(s) unset (null values): expected {}", show(token), r, expected));
+      if (r > left)
+        throw error(field(static_cast<int>(values.size())),
+                    fmt::format("repeat count '{}' gives {} values where {} remain in the record", show(token), r, left));
       T v{};
-      if (!parse(token, v))
+      if (!parse(value, v))
         throw error(field(static_cast<int>(values.size())), fmt::format("expected {}, found '{}'", expected, show(token)));
-      values.push_back(v);
+      values.insert(values.end(), std::max<std::size_t>(r, 1), v);
     }
   }
   return values;
@@ -168,11 +196,14 @@ std::vector<double> TextReader::read_real_line(const std::string& field, int min
   auto tokens = read_tokens(field);
   std::vector<double> values;
   for (std::size_t i = 0; i < tokens.size(); ++i) {
+    std::string_view value = tokens[i];
+    const std::size_t r = repeat_count(tokens[i], value);
     double v = 0;
-    if (!parse_real(tokens[i], v))
-      throw error(fmt::format("{} [{}]", field, i + 1),
-                  fmt::format("expected a finite real number, found '{}'", show(tokens[i])));
-    values.push_back(v);
+    if (r > 100000 || !parse_real(value, v))
+      throw error(fmt::format("{} [{}]", field, values.size() + 1),
+                  fmt::format("expected a finite real number{}, found '{}'", r > 0 ? " or a repeat count r*value" : "",
+                              show(tokens[i])));
+    values.insert(values.end(), std::max<std::size_t>(r, 1), v);
   }
   if (static_cast<int>(values.size()) < min_count)
     throw error(field, fmt::format("expected at least {} values on the line, found {}", min_count, values.size()));

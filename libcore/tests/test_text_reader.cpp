@@ -65,3 +65,27 @@ TEST_CASE("CRLF line ends and commas separate values", "[core][reader]") {
   CHECK(r.read_reals({"a", "b"}) == std::vector<double>{1, 2});
   CHECK(r.read_real("c") == 3);
 }
+
+TEST_CASE("a Fortran repeat count r*c stands for r copies of c; null values and overflowing counts are refused",
+          "[core][reader]") {
+  TextReader r("run.dat", "3*0.5 2\n2*7 1\n");
+  CHECK(r.read_reals({"a", "b", "c", "d"}) == std::vector<double>{0.5, 0.5, 0.5, 2});
+  CHECK(r.read_ints({"i", "j", "k"}) == std::vector<long>{7, 7, 1});
+  TextReader line("t.dat", "2*1.5 3 1*4\n");
+  CHECK(line.read_real_line("v") == std::vector<double>{1.5, 1.5, 3, 4});
+  auto message = [](const std::string& text, int n) {
+    TextReader t("run.dat", text);
+    try {
+      t.read_reals(n, [](int i) { return "x" + std::to_string(i + 1); });
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(message("1 4*0.0\n", 3) == "run.dat:1: field 'x2': repeat count '4*0.0' gives 4 values where 2 remain in the "
+                                   "record");
+  CHECK(message("3*\n", 3) ==
+        "run.dat:1: field 'x1': '3*' leaves 3 value(s) unset (null values): expected a finite real number");
+  CHECK(message("0*2 1\n", 2) == "run.dat:1: field 'x1': expected a finite real number, found '0*2'");
+  CHECK(message("2*x\n", 2) == "run.dat:1: field 'x1': expected a finite real number, found '2*x'");
+}

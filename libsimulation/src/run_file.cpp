@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -23,12 +24,21 @@ bool is_section(std::string_view line) {
   auto t = TextReader::split(line);
   return !t.empty() && t[0].size() >= 3 && t[0][0] == '*';
 }
-// Label lines start with a letter (hm(m), irad, xnt(i), ...); anything else is a value line, even a malformed one,
-// so that a bad number is reported as such rather than skipped as text.
+// Label lines start with a word (hm(m), irad, xnt(i), p0(pa), vis(nsm^-2), ...). A line is a value line, even a
+// malformed one, so that a bad number is reported as such rather than skipped as text, when its first token starts
+// with anything but a letter, or reads as a number (NaN, Inf), or holds more digits than letters (O.3200E+000,
+// e.7000E-002: a mistyped number, where the labels have at most one digit to several letters).
 bool starts_numeric(std::string_view line) {
   auto t = TextReader::split(line);
   if (t.empty()) return false;
-  return !std::isalpha(static_cast<unsigned char>(t[0][0]));
+  const std::string first(t[0]);
+  if (!std::isalpha(static_cast<unsigned char>(first[0]))) return true;
+  char* end = nullptr;
+  (void)std::strtod(first.c_str(), &end);
+  if (end == first.c_str() + first.size()) return true;
+  int digits = 0, letters = 0;
+  for (char c : first) digits += std::isdigit(static_cast<unsigned char>(c)) != 0, letters += std::isalpha(static_cast<unsigned char>(c)) != 0;
+  return digits > letters;
 }
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -115,6 +115,34 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
     CHECK(e.line() == 22);
     CHECK(e.field() == "p0");
   }
+  // Mistyped numbers that start with a letter are values, not label lines: the error names their own line, field
+  // and token (they used to be taken for a label, and the error named the next section header instead).
+  struct Typo {
+    std::string from, to, field;
+    int line;
+  };
+  for (const Typo& t : {Typo{"1.0135E+005", "NaN", "p0", 22}, Typo{"3.2000E-001", "O.3200E+000", "xfs", 27},
+                        Typo{"2.7000E-002", "e.7000E-002", "radius 1", 13}}) {
+    std::string typo = slurp(src("examples/tfc3/run.dat"));
+    typo.replace(typo.find(t.from), t.from.size(), t.to);
+    try {
+      parse_run_file("typo.dat", typo);
+      FAIL("expected an InputError for " + t.to);
+    } catch (const hdi::InputError& e) {
+      CHECK(e.line() == t.line);
+      CHECK(e.field() == t.field);
+      CHECK(std::string(e.what()).find("found '" + t.to + "'") != std::string::npos);
+    }
+  }
+  // A Fortran repeat count reads as the values it stands for.
+  std::string repeated = slurp(src("examples/tfc3/run.dat"));
+  const std::string sens = "0.0000E+000    0.0000E+000    0.0000E+000   \ntlnginc";
+  REQUIRE(repeated.find(sens) != std::string::npos);
+  repeated.replace(repeated.find(sens), sens.size(), "2*1.5E-9 0.0\ntlnginc");
+  const auto rf = parse_run_file("repeat.dat", repeated);
+  CHECK(rf.crowninc == 1.5e-9);
+  CHECK(rf.camberinc == 1.5e-9);
+  CHECK(rf.twistinc == 0.0);
   std::string missing = slurp(src("examples/tfc3/run.dat"));
   missing.erase(missing.find("***************Air Parameters"), 0);
   auto cut = missing.find("***************Air Parameters");
