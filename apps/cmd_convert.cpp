@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "hdi/core/error.hpp"
 #include "hdi/simulation/case_file.hpp"
 
 namespace hdi::app {
@@ -53,6 +54,13 @@ Action add_convert_command(CLI::App& app) {
   return [opt]() {
     auto c = simulation::read_case(opt->input);
     for (const auto& w : c.run.warnings) fmt::print(stderr, "hdi: warning: {}\n", w);
+    // The output's folder is made if it is missing (as hdi fly --out does).
+    if (const fs::path dir = fs::path(opt->output).parent_path(); !dir.empty()) {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec)
+        throw hdi::InputError(dir.string(), 0, "", fmt::format("cannot create the output folder: {}", ec.message()));
+    }
     if (simulation::is_toml_name(opt->output)) {
       c.rail_file = opt->rail.empty() ? rail_relative_to(c.rail_path, opt->output) : opt->rail;
       simulation::write_case_toml(opt->output, c);

@@ -30,7 +30,8 @@ Action add_fly_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-o,--out", opt->output_dir, "folder for the outputs (default: the case folder)");
   cmd->add_option("--rail", opt->rail_path, "rail.dat to use instead of <folder>/rail.dat");
-  cmd->add_option("--run", opt->run_path, "run.dat or .toml case to use instead of <folder>/run.dat");
+  cmd->add_option("--run", opt->run_path, "run.dat or .toml case to use instead of <folder>/run.dat (the rail stays <folder>/rail.dat "
+                  "unless --rail or the TOML case names another)");
   cmd->add_option("--adapt-passes", opt->adapt_passes,
                   "with run.dat iadpt = 1: grid adaptations per run after the first solve (0: keep the initial grid)")
       ->capture_default_str()

@@ -239,9 +239,10 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   fs::path folder(opt.folder);
   CaseFile cf;
   std::string run_path;
-  if (!opt.run_path.empty()) {
+  if (!opt.run_path.empty()) {  // instead of <folder>/run.dat: a run.dat's rail is still <folder>/rail.dat
     run_path = opt.run_path;
     cf = read_case(run_path);
+    if (!is_toml_name(run_path)) cf.rail_path = (folder / "rail.dat").string();
   } else if (fs::is_regular_file(folder)) {
     run_path = folder.string();
     cf = read_case(run_path);

@@ -71,6 +71,23 @@ TEST_CASE("a missing case ends with a clear error", "[simulation][fly][errors]")
   }
 }
 
+TEST_CASE("a run.dat given instead of the folder's keeps the folder's rail.dat", "[simulation][fly][runpath]") {
+  // The case folder holds rail.dat; the run.dat given instead of its own lies in a folder without one.
+  auto dir = tfc3_case("run_elsewhere", 33);
+  const fs::path other = dir / "other";
+  fs::create_directories(other);
+  fs::rename(dir / "run.dat", other / "run.dat");
+  REQUIRE_FALSE(fs::exists(other / "rail.dat"));
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  opt.run_path = (other / "run.dat").string();
+  opt.force_fixed_attitude = true;
+  auto res = run_fly_job(opt);  // read other/rail.dat before (an InputError: no such file)
+  REQUIRE(res.cases.size() == 1);
+  CHECK(res.cases[0].ok);
+  CHECK(fs::exists(dir / "result.dat"));  // outputs go to the folder, as without --run
+}
+
 TEST_CASE("isolv = 2 (geometry only) writes the grid, geom.dat and the spacings, and solves nothing",
           "[simulation][fly]") {
   auto dir = tfc3_case("isolv", 33);

@@ -16,7 +16,8 @@ struct FlyJobOptions {
   std::string folder = ".";        ///< case folder (reads rail.dat and run.dat there), or a case file: a TOML
                                    ///< case (which names its rail file) or a run.dat (rail.dat beside it)
   std::string rail_path;           ///< overrides folder/rail.dat
-  std::string run_path;            ///< overrides folder/run.dat
+  std::string run_path;            ///< overrides folder/run.dat (a run.dat's rail stays folder/rail.dat unless
+                                   ///< rail_path says otherwise; a TOML case names its own)
   std::string output_dir;          ///< where outputs go (default: the folder, as the reference does)
   bool force_fixed_attitude = false;  ///< treat isolv as 0 (fixed attitude) whatever the file says
   bool fly_height = false;         ///< solve for the attitude (isolv = 1) whatever the file says
