@@ -306,6 +306,26 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     return rep;
   }
   Eigen::Vector3d r = imbalance(base, load, to_att(q), L);
+  // A start far above the disk, in the suction regime: the bearing carries less than half the load, and less still
+  // at half the spacing. The Newton iteration alone runs away from there: on tfc3 the net force at 500 nm is -1.9
+  // times the load (the suction pads) and rises as the slider climbs, and the steps went up and into -1900 urad of
+  // roll. So hm is halved at the angles given (the suspension would push the slider down) until the bearing carries
+  // at least half the load, the slider would touch the disk, or ten halvings are done. Where the first halving
+  // raises the load (the ordinary regime, e.g. tfc3 from 50 nm and 500 urad), the start is kept for Newton.
+  if (!chord_done && r[0] < -0.5) {
+    for (int k = 0; k < 10 && r[0] < -0.5; ++k) {
+      Eigen::Vector3d qn = q;
+      qn[0] *= 0.5;
+      std::vector<double> Pn = P;
+      BearingLoads bn;
+      if (!eval(qn, Pn, bn)) break;
+      const Eigen::Vector3d rn = imbalance(bn, load, to_att(qn), L);
+      if (k == 0 && rn[0] >= r[0]) break;
+      q = qn, P.swap(Pn), base = bn, r = rn;
+      rep.history.push_back(r.cwiseAbs().maxCoeff());
+      have_J = false;  // whatever Jacobian was handed over belongs to another attitude
+    }
+  }
   bool borrowed = have_J;  // a handed-over Jacobian gets one full step to prove itself, then finite differences
   bool fresh = false;      // J is a finite-difference Jacobian at q (no Broyden update since)
   const Eigen::Vector3d steps(opt.step_hm / scale[0], opt.step_angle / scale[1], opt.step_angle / scale[2]);
@@ -398,7 +418,8 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       have_J = fresh = false;
       if (++refreshes > 3) {
         rep.status = SteadyReport::Status::Failed;
-        rep.message = "the attitude iteration cannot reduce the load imbalance (a load the bearing cannot carry?)";
+        rep.message = "the attitude iteration cannot reduce the load imbalance (a load the bearing cannot carry, or a start "
+                      "too far from the flying attitude?)";
         break;
       }
     }

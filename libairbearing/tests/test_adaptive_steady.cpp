@@ -101,3 +101,23 @@ TEST_CASE("the first pass runs on the initial grid halved down to first_pass_nod
                                         {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, bad),
                   hdi::ConfigError);
 }
+
+TEST_CASE("tfc3 started far above the disk, where its suction pads outweigh the lift, finds the same attitude",
+          "[airbearing][steady][start]") {
+  Tfc3 t;
+  const auto gg = build_grid_geometry(t.surface, t.uniform(65));
+  const SteadySolver solver(gg, t.g, t.motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko));
+  SteadyOptions opt;
+  opt.load_tolerance = 1e-5;
+  const auto near = solver.solve({5e-9, 100e-6, 0.0}, t.load, opt);  // run.dat's start
+  REQUIRE(near.converged());
+  for (const Attitude far : {Attitude{500e-9, 0.0, 0.0}, Attitude{2000e-9, 0.0, 0.0}, Attitude{500e-9, 300e-6, 0.0},
+                             Attitude{50e-9, 500e-6, 0.0}}) {
+    const auto r = solver.solve(far, t.load, opt);
+    INFO("from " << to_string(far) << ": " << r.message);
+    REQUIRE(r.converged());
+    CHECK(r.attitude.hm == Approx(near.attitude.hm).epsilon(1e-3));
+    CHECK(r.attitude.pitch == Approx(near.attitude.pitch).epsilon(1e-3));
+    CHECK(r.attitude.roll == Approx(near.attitude.roll).margin(0.02e-6).epsilon(0));
+  }
+}
