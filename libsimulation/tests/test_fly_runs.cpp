@@ -1,6 +1,9 @@
 // Several runs per case: radii, rpms and altitudes, in the reference's order, each row physically sensible.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "hdi/airbearing/gas.hpp"
 #include "hdi/core/grid_io.hpp"
@@ -98,6 +101,51 @@ TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its ow
   // a heavier load pushes the slider closer to the disk
   CHECK(res.cases[1].attitude.hm < res.cases[0].attitude.hm);
   CHECK(res.cases[2].attitude.hm > res.cases[0].attitude.hm);
+}
+
+TEST_CASE("a crown sensitivity run flies as the slider with that crown; twist moves the roll both ways",
+          "[simulation][fly][runs][sensitivity]") {
+  auto run = coarse_tfc3();
+  run.crowninc = 2e-9;
+  run.twistinc = 2e-9;
+  auto dir = runs_case("sens_geometry", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto res = run_fly_job(opt);
+  REQUIRE(res.cases.size() == 5);  // base, crown +/-, twist +/- (run.dat order)
+  for (const auto& c : res.cases) {
+    INFO(c.variant << ": " << c.status);
+    REQUIRE(c.ok);
+    CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(2e-4));
+  }
+  CHECK(res.cases[1].variant.rfind("crown +", 0) == 0);
+  CHECK(res.cases[3].variant.rfind("twist +", 0) == 0);
+  // The same slider with its crown raised in rail.dat (15 -> 17 nm), flown as a base case: the other way to it.
+  auto plain = coarse_tfc3();
+  auto crowned = runs_case("sens_crowned", plain);
+  {
+    std::ifstream in(crowned / "rail.dat", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("1.5000E-008      5.0000E-009");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 11, "1.7000E-008");
+    std::ofstream(crowned / "rail.dat", std::ios::binary) << text;
+  }
+  FlyJobOptions copt;
+  copt.folder = crowned.string();
+  auto cres = run_fly_job(copt);
+  REQUIRE(cres.cases.size() == 1);
+  REQUIRE(cres.cases[0].ok);
+  const auto& a = res.cases[1].attitude;
+  const auto& b = cres.cases[0].attitude;
+  CHECK(a.hm == Approx(b.hm).epsilon(1e-3));
+  CHECK(a.pitch == Approx(b.pitch).epsilon(1e-3));
+  CHECK(a.roll == Approx(b.roll).margin(0.05e-6).epsilon(0));
+  // and it differs from the base by more than that tolerance: the crown did change
+  CHECK(std::abs(a.hm - res.cases[0].attitude.hm) > 3e-3 * res.cases[0].attitude.hm);
+  // A twist of either sign rolls the slider to opposite sides of the base roll.
+  const double r0 = res.cases[0].attitude.roll;
+  CHECK((res.cases[3].attitude.roll - r0) * (res.cases[4].attitude.roll - r0) < 0);
 }
 
 TEST_CASE("a TOML case and its run.dat give the same result", "[simulation][fly][runs]") {
