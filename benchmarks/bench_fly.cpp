@@ -70,7 +70,7 @@ int bench_main(int argc, char** argv) {
   load.pivot_height = pivot_um < 0 ? -1.0 : pivot_um * 1e-6;
   fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4; adaptive: run.dat's Max/Min 100 / 40,\n"
              "decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"
-             "air drag moment arm (pivot height) {}\n",
+             "air drag moment arm (pivot height) {}; peak MB is the process's so far (give one grid for its own)\n",
              pivot_um < 0 ? fmt::format("{:.0f} um (the slider thickness)", g.thickness * 1e6)
                           : fmt::format("{:g} um", pivot_um));
   fmt::print("{:>6} {:>8} {:>9} {:>10} {:>9} {:>9} | {:>7} {:>7} | {:>6} {:>7} | {:>8}\n", "grid", "kind", "hm nm",
