@@ -99,9 +99,13 @@ TEST_CASE("a BigBuffer's resize touches no page: the elements are constructed in
   const long on_resize = minor_faults() - f0;
   for (std::size_t k = 0; k < n; ++k) ::new (&b[k]) double(0.5 * double(k));
   const long on_fill = minor_faults() - f0 - on_resize;
+#if !defined(HDI_TEST_ASAN)  // AddressSanitizer's allocator touches shadow memory of its own
   CHECK(on_fill >= 32);    // fresh memory: 64 faults of 2 MiB pages or 32768 of 4 KiB pages (more than a quarter)
   CHECK(on_resize <= 8);   // the allocator's own bookkeeping; a value-initializing resize (BigVector's) faults in
                            // every page: 64 of 2 MiB or 32768 of 4 KiB
+#else
+  (void)on_fill, (void)on_resize;
+#endif
   CHECK(b[n - 1] == 0.5 * double(n - 1));
   const auto c = b;  // copies construct their elements as usual
   CHECK(c[12345] == 6172.5);
