@@ -308,10 +308,7 @@ RailFile parse_rail_file(const std::string& name, std::string text, const RailRe
 }
 
 RailFile read_rail_file(const std::string& path, const RailReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the rail file (missing or unreadable)");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_rail_file(path, std::move(text), options);
+  return parse_rail_file(path, core::read_text_file(path, "rail file"), options);
 }
 
 std::string format_cml_real(double value) {

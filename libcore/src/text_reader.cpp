@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -28,13 +29,22 @@ std::string show(std::string_view token) {
 }
 }  // namespace
 
-TextReader TextReader::from_file(const std::string& path) {
+std::string read_text_file(const std::string& path, std::string_view what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", fmt::format("is a folder, not the {}", what));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the file (missing or unreadable)");
+  if (!in) throw InputError(path, 0, "", fmt::format("cannot open the {} (missing or unreadable)", what));
   std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return TextReader(path, buffer.str());
+  try {
+    buffer << in.rdbuf();
+  } catch (const std::exception& e) {  // a read error (EISDIR, EIO) from the stream buffer
+    throw InputError(path, 0, "", fmt::format("cannot read the {}: {}", what, e.what()));
+  }
+  if (in.bad()) throw InputError(path, 0, "", fmt::format("cannot read the {} (read error)", what));
+  return std::move(buffer).str();
 }
+
+TextReader TextReader::from_file(const std::string& path) { return TextReader(path, read_text_file(path)); }
 
 TextReader::TextReader(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {
   std::string_view all(text_);

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "hdi/core/error.hpp"
 #include "hdi/core/text_reader.hpp"
@@ -88,4 +89,18 @@ TEST_CASE("a Fortran repeat count r*c stands for r copies of c; null values and 
         "run.dat:1: field 'x1': '3*' leaves 3 value(s) unset (null values): expected a finite real number");
   CHECK(message("0*2 1\n", 2) == "run.dat:1: field 'x1': expected a finite real number, found '0*2'");
   CHECK(message("2*x\n", 2) == "run.dat:1: field 'x1': expected a finite real number, found '2*x'");
+}
+
+TEST_CASE("a folder where a file is expected is an InputError naming it, not a stream failure", "[core][reader]") {
+  const auto dir = std::filesystem::temp_directory_path() / "hdisim_test_folder_as_file";
+  std::filesystem::create_directories(dir);
+  try {
+    (void)hdi::core::read_text_file(dir.string(), "rail file");
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(e.file() == dir.string());
+    CHECK(std::string(e.what()).find("is a folder, not the rail file") != std::string::npos);
+  }
+  CHECK_THROWS_AS(TextReader::from_file(dir.string()), InputError);
+  CHECK_THROWS_AS(hdi::core::read_text_file((dir / "none.dat").string()), InputError);
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hdi/core/error.hpp"
+#include "hdi/core/text_reader.hpp"
 #include "hdi/core/units.hpp"
 
 namespace hdi::simulation {
@@ -624,9 +625,7 @@ std::string key_at_line(const std::string& text, int line) {
 }
 
 std::string slurp(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", fmt::format("cannot open the {} (missing or unreadable)", what));
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return hdi::core::read_text_file(path, what);
 }
 
 std::string resolve_beside(const std::string& case_path, const std::string& file) {

@@ -421,10 +421,7 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
 }
 
 RunFile read_run_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the run file (missing or unreadable)");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_run_file(path, text);
+  return parse_run_file(path, core::read_text_file(path, "run file"));
 }
 
 std::string format_run_file(const RunFile& f) {

@@ -16,6 +16,10 @@
 
 namespace hdi::core {
 
+/// The whole content of a text file. Throws InputError naming the path when it is missing, unreadable or a
+/// folder: "cannot open the <what> (missing or unreadable)", "is a folder, not the <what>".
+std::string read_text_file(const std::string& path, std::string_view what = "file");
+
 /// Line-aware cursor over the text of one input file.
 class TextReader {
  public:
