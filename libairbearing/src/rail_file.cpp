@@ -191,6 +191,7 @@ RailFile parse_quick400(TextReader& r, RailFile out) {
   g.crown = ccc[0], g.camber = ccc[1], g.twist = ccc[2];
   read_points_of_interest(r, g, 1.0, out.warnings);
   check_geometry(r, g);
+  out.warnings.insert(out.warnings.end(), r.warnings().begin(), r.warnings().end());  // values left over on lines
   return out;
 }
 
@@ -274,6 +275,7 @@ RailFile parse_quick300(TextReader& r, RailFile out, const RailReadOptions& opt)
   g.crown = ctc[0], g.twist = ctc[1], g.camber = ctc[2];
   read_points_of_interest(r, g, L, out.warnings);
   check_geometry(r, g);
+  out.warnings.insert(out.warnings.end(), r.warnings().begin(), r.warnings().end());  // values left over on lines
   return out;
 }
 

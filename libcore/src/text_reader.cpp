@@ -164,8 +164,16 @@ std::vector<T> TextReader::read_record(int n, const std::function<std::string(in
       throw error(field(static_cast<int>(values.size())),
                   fmt::format("unexpected end of file (expected {})", expected));
     auto tokens = split(lines_[next_line_++]);
-    for (auto token : tokens) {
-      if (static_cast<int>(values.size()) == n) break;  // rest of the line is discarded
+    for (std::size_t t = 0; t < tokens.size(); ++t) {
+      const auto token = tokens[t];
+      if (static_cast<int>(values.size()) == n) {  // rest of the line is discarded, and said
+        std::string rest;
+        for (std::size_t u = t; u < tokens.size() && u < t + 3; ++u) rest += (rest.empty() ? "" : " ") + show(tokens[u]);
+        if (tokens.size() > t + 3) rest += " ...";
+        warnings_.push_back(fmt::format("{}:{}: {} value(s) after field '{}' ignored ('{}'): the record holds {}",
+                                        name_, next_line_, tokens.size() - t, field(n - 1), rest, n));
+        break;
+      }
       if (token == "/") {  // Fortran: a slash ends the record, leaving the remaining fields unset
         throw error(field(static_cast<int>(values.size())), fmt::format("record ended by '/' (expected {})", expected));
       }

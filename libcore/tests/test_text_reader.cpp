@@ -14,6 +14,12 @@ TEST_CASE("a record continues onto the next lines and discards the rest of its l
   CHECK(r.line_number() == 3);
   CHECK(r.read_real("d") == 6);  // 4 and 5 were discarded with the rest of line 3
   CHECK(r.at_end());
+  // and the reader says so (Fortran drops them without a word)
+  REQUIRE(r.warnings().size() == 1);
+  CHECK(r.warnings()[0] == "t.dat:3: 2 value(s) after field 'c' ignored ('4 5'): the record holds 3");
+  TextReader exact("u.dat", "1 2 3\n");
+  (void)exact.read_reals({"a", "b", "c"});
+  CHECK(exact.warnings().empty());
 }
 
 TEST_CASE("Fortran real forms are accepted", "[core][reader]") {

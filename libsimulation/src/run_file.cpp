@@ -372,6 +372,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     const auto k = at.find(field);
     return k == at.end() ? 0 : k->second;
   });
+  w.insert(w.end(), r.warnings().begin(), r.warnings().end());  // values left over on record lines
   return f;
 }
 

@@ -134,6 +134,16 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
       CHECK(std::string(e.what()).find("found '" + t.to + "'") != std::string::npos);
     }
   }
+  // Values left over on a record's line are dropped, as the reference does, but said.
+  std::string extra = slurp(src("examples/tfc3/run.dat"));
+  const std::string att = "5.0000E-009    1.0000E-004    0.0000E+000   \n";
+  REQUIRE(extra.find(att) != std::string::npos);
+  extra.replace(extra.find(att), att.size(), "5.0000E-009    1.0000E-004    0.0000E+000   7.7\n");
+  const auto ef = parse_run_file("extra.dat", extra);
+  CHECK(ef.roll == 0.0);
+  REQUIRE(ef.warnings.size() == 1);
+  CHECK(ef.warnings[0].rfind("extra.dat:8: 1 value(s) after field 'roll' ignored ('7.7')", 0) == 0);
+  CHECK(parse_run_file("plain.dat", slurp(src("examples/tfc3/run.dat"))).warnings.empty());
   // A Fortran repeat count reads as the values it stands for.
   std::string repeated = slurp(src("examples/tfc3/run.dat"));
   const std::string sens = "0.0000E+000    0.0000E+000    0.0000E+000   \ntlnginc";

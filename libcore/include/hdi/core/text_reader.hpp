@@ -51,6 +51,10 @@ class TextReader {
   /// Reads all values of the next non-blank line as reals (any count, at least `min_count`).
   std::vector<double> read_real_line(const std::string& field, int min_count = 0);
 
+  /// What the reader let pass but the user should know: values left over on the last line of a record (Fortran
+  /// list-directed reading discards them, as the reference does), one note per line, "file:line: ...".
+  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+
   /// Builds an InputError at the current line.
   [[nodiscard]] InputError error(const std::string& field, const std::string& problem) const;
   /// Builds an InputError at a given line.
@@ -69,6 +73,7 @@ class TextReader {
                              Parse parse);
   std::string name_;
   std::string text_;
+  std::vector<std::string> warnings_;
   std::vector<std::string_view> lines_;
   std::size_t next_line_ = 0;  // index of the next line to consume
 };
