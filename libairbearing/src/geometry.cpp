@@ -151,6 +151,10 @@ std::vector<std::string> SliderGeometry::validate() const {
     out.push_back(fmt::format("slider thickness must be >= 0, got {:g} m", thickness));
   if (!out.empty()) return out;
   const double tol = 1e-9 * std::max(length, width);
+  // Heights (recesses, wall depths, crown, camber, twist) beyond 1 mm, four times a pico slider's thickness, are no
+  // slider's: most often a unit or a misplaced value. Refused rather than flown to infinite offsets and NaN loads.
+  constexpr double kMaxHeight = 1e-3;
+  auto height = [&](double v) { return std::isfinite(v) && std::abs(v) <= kMaxHeight; };
   for (std::size_t k = 0; k < wall_profiles.size(); ++k) {
     const auto& w = wall_profiles[k];
     if (w.distance.empty() || w.distance.size() != w.recess.size())
@@ -158,6 +162,10 @@ std::vector<std::string> SliderGeometry::validate() const {
     for (std::size_t i = 0; i < w.distance.size(); ++i) {
       if (!std::isfinite(w.distance[i]) || (i < w.recess.size() && !std::isfinite(w.recess[i])))
         out.push_back(fmt::format("wall profile {}: point {} is not finite", k + 1, i + 1));
+      else if (std::abs(w.distance[i]) > std::max(length, width) || (i < w.recess.size() && !height(w.recess[i])))
+        out.push_back(fmt::format("wall profile {}: point {} ({:g} m, {:g} m) lies beyond the slider's size or 1 mm "
+                                  "of depth",
+                                  k + 1, i + 1, w.distance[i], i < w.recess.size() ? w.recess[i] : 0.0));
       if (i > 0 && !(w.distance[i] > w.distance[i - 1]))
         out.push_back(fmt::format("wall profile {}: distances must increase strictly (point {} is {:g} m, point {} "
                                   "is {:g} m)",
@@ -182,6 +190,7 @@ std::vector<std::string> SliderGeometry::validate() const {
     }
     for (double z : rail.recess)
       if (!std::isfinite(z)) out.push_back(fmt::format("rail {}: recess is not finite", r + 1));
+      else if (!height(z)) out.push_back(fmt::format("rail {}: recess {:g} m is beyond 1 mm", r + 1, z));
     if (rail.kind == RailKind::Ramp && rail.vertices.size() >= 3) {
       try {
         (void)rail.plane();
@@ -190,13 +199,17 @@ std::vector<std::string> SliderGeometry::validate() const {
       }
     }
   }
-  if (!std::isfinite(base_recess)) out.push_back("base recess is not finite");
+  if (!height(base_recess)) out.push_back(fmt::format("base recess must be finite and within 1 mm, got {:g} m", base_recess));
   if (!std::isfinite(taper_length) || taper_length < 0 || taper_length > length)
     out.push_back(fmt::format("taper length must lie in [0, {:g}] m, got {:g} m", length, taper_length));
   if (!std::isfinite(taper_angle) || taper_angle < 0 || taper_angle >= 1.5)
     out.push_back(fmt::format("taper angle must lie in [0, 1.5) rad, got {:g} rad", taper_angle));
   for (double v : {crown, camber, twist})
-    if (!std::isfinite(v)) out.push_back("crown, camber and twist must be finite");
+    if (!height(v)) {
+      out.push_back(fmt::format("crown, camber and twist must be finite and within 1 mm, got {:g}, {:g}, {:g} m", crown,
+                                camber, twist));
+      break;
+    }
   for (std::size_t i = 0; i < points_of_interest.size(); ++i) {
     const auto& p = points_of_interest[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || p.x < -tol || p.x > length + tol || p.y < -tol ||

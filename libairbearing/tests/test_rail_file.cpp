@@ -246,6 +246,12 @@ TEST_CASE("malformed rail.dat files name the file the line and the field", "[air
     check_error(tfc3_with("8.3970E-004      4.0300E-005      3", "8.6970E-004      4.0300E-005      3"), 13,
                 "rail 1 point 8", "lies outside the slider");
   }
+  SECTION("heights no slider has (they used to give infinite offsets and NaN loads)") {
+    check_error(tfc3_with("1.0000E-007\n 9                1", "1.0000E+300\n 9                1"), 0, "geometry",
+                "recess 1e+300 m is beyond 1 mm");
+    check_error(tfc3_with("1.5000E-008      5.0000E-009", "1.5000E+300      5.0000E-009"), 0, "geometry",
+                "crown, camber and twist must be finite and within 1 mm");
+  }
   SECTION("trailing garbage after the points of interest") {
     check_error(slurp(hdi::test::tfc3_rail()) + "1 2 3\n", 156, "end of file", "extra data");
   }

@@ -41,7 +41,11 @@ core::Grid1D initial_grid(const std::string& file, const std::string& what, std:
   spec.ratios = ratios;
   auto problems = spec.validate(0.0, length);
   if (!problems.empty()) throw InputError(file, 0, what, problems.front());
-  return core::make_geometric_series_grid(0.0, length, spec);
+  try {
+    return core::make_geometric_series_grid(0.0, length, spec);
+  } catch (const ConfigError& e) {  // e.g. ratios so extreme that nodes coincide in floating point
+    throw InputError(file, 0, what, e.what());
+  }
 }
 
 // The air of a run: run.dat's Air Parameters (or standard air at 25 C with use_standard_air) at altitude 0; at any
@@ -321,6 +325,10 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                                run.dyr);
     }
   }
+  // A fly-height run needs a load to balance (the reader allows 0 for the other modes).
+  if (run.isolv == 1 && !(run.f0 > 0))
+    throw InputError(run_path, 0, "f0",
+                     fmt::format("a fly-height run (isolv = 1) needs a load > 0 kg, found {:g} kg", run.f0));
   std::vector<SensitivityCase> variants;
   try {
     variants = sensitivity_cases(run, g0);

@@ -261,12 +261,14 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     if (v.size() < 3)
       throw r.error("difmax_x decay_x ipmax_x", fmt::format("expected 3 or 4 values, found {}", v.size()));
     f.difmax_x = v[0], f.decay_x = v[1], f.ipmax_x = code_of(r, v[2], 0, 1, "ipmax_x");
+    at["difmax_x"] = at["decay_x"] = r.line_number();
     f.has_iadaptmode = v.size() >= 4;
     if (f.has_iadaptmode) f.iadaptmode_x = code_of(r, v[3], 0, 1, "iadaptmode_x");
   }
   rr.labels("adaptive grid y");
   auto ay = r.read_reals({"difmax_y", "decay_y", "ipmax_y"});
   f.difmax_y = ay[0], f.decay_y = ay[1], f.ipmax_y = code_of(r, ay[2], 0, 1, "ipmax_y");
+  at["difmax_y"] = at["decay_y"] = r.line_number();
   for (int dir = 0; dir < 2; ++dir) {
     rr.section(dir == 0 ? "Refinement in X" : "Refinement in Y", w);
     rr.labels("number of regions");
@@ -389,17 +391,35 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   require(!f.radii.empty(), "irad", "at least one radius", 0);
   require(f.skews_deg.size() == f.radii.size(), "skews", fmt::format("one skew per radius ({})", f.radii.size()),
           static_cast<double>(f.skews_deg.size()));
-  for (double v : f.radii) require(finite(v) && v > 0, "radii", "radii > 0 m", v);
+  // Bounds far beyond any drive (a unit slip or a misplaced value, not a design), so that nothing absurd reaches the
+  // solver to come back as NaN loads.
+  // (radii up to 1000 km: a huge radius is how a case asks for a disk speed that does not vary across the slider)
+  for (double v : f.radii) require(finite(v) && v >= 1e-4 && v <= 1e6, "radii", "radii in [0.1 mm, 1000 km]", v);
   for (double v : f.skews_deg) require(finite(v) && std::abs(v) < 90.0, "skews", "skews in (-90, 90) deg", v);
-  for (double v : f.rpms) require(finite(v) && v > 0, "rpms", "disk speeds > 0 rpm", v);
-  require(finite(f.p0) && f.p0 > 0, "p0", "an ambient pressure > 0 Pa", f.p0);
-  require(finite(f.mean_free_path) && f.mean_free_path > 0, "al", "a mean free path > 0 m", f.mean_free_path);
-  require(finite(f.viscosity) && f.viscosity > 0, "vis", "a viscosity > 0 Pa s", f.viscosity);
-  require(finite(f.f0) && f.f0 >= 0, "f0", "a load >= 0 kg", f.f0);
-  for (auto [v, n] : {std::pair{f.xf0, "xf0"}, {f.yf0, "yf0"}, {f.psa, "psa"}, {f.rsa, "rsa"}, {f.xfs, "xfs"},
-                      {f.yfs, "yfs"}})
-    require(finite(v), n, "a finite number", v);
+  for (double v : f.rpms) require(finite(v) && v > 0 && v <= 1e6, "rpms", "disk speeds in (0, 1e6] rpm", v);
+  for (double rpm : f.rpms)  // the disk's surface speed under the slider: from 1 mm/s to 10 km/s
+    for (double r : f.radii) {
+      const double u = rpm * (2 * 3.14159265358979323846 / 60) * r;
+      require(u >= 1e-3 && u <= 1e4, "rpms", fmt::format("a disk surface speed in [1 mm/s, 10 km/s] at radius {:g} m",
+                                                         r), rpm);
+    }
+  require(finite(f.p0) && f.p0 > 0 && f.p0 <= 1e8, "p0", "an ambient pressure in (0, 1e8] Pa", f.p0);
+  require(finite(f.mean_free_path) && f.mean_free_path > 0 && f.mean_free_path <= 1e-3, "al",
+          "a mean free path in (0, 1 mm]", f.mean_free_path);
+  require(finite(f.viscosity) && f.viscosity > 0 && f.viscosity <= 1, "vis", "a viscosity in (0, 1] Pa s",
+          f.viscosity);
+  require(finite(f.f0) && f.f0 >= 0 && f.f0 <= 1, "f0", "a load in [0, 1] kg", f.f0);
+  for (auto [v, n] : {std::pair{f.xf0, "xf0"}, {f.yf0, "yf0"}})
+    require(finite(v) && std::abs(v) <= 0.1, n, "a load point offset within 0.1 m", v);
+  for (auto [v, n] : {std::pair{f.psa, "psa"}, {f.rsa, "rsa"}})
+    require(finite(v) && std::abs(v) < 0.1, n, "a static angle below 0.1 rad in size", v);
+  for (auto [v, n] : {std::pair{f.xfs, "xfs"}, {f.yfs, "yfs"}})
+    require(finite(v) && std::abs(v) <= 1e6, n, "a torque within 1e6 uN m", v);
   require(finite(f.emax) && f.emax > 0 && f.emax <= 0.1, "emax", "a load error in (0, 0.1]", f.emax);
+  for (auto [v, n] : {std::pair{f.difmax_x, "difmax_x"}, {f.difmax_y, "difmax_y"}})
+    require(finite(v) && v >= 1 && v <= 1e6, n, "a Max/Min density ratio in [1, 1e6]", v);
+  for (auto [v, n] : {std::pair{f.decay_x, "decay_x"}, {f.decay_y, "decay_y"}})
+    require(finite(v) && v >= 0 && v <= 1e6, n, "a decay in [0, 1e6]", v);
   require(finite(f.skp) && f.skp >= 0, "skp", "a pitch stiffness >= 0 N m / rad", f.skp);
   require(finite(f.skr) && f.skr >= 0, "skr", "a roll stiffness >= 0 N m / rad", f.skr);
   require(finite(f.accommodation) && f.accommodation > 0 && f.accommodation <= 1, "accommodation",

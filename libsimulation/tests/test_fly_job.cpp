@@ -88,6 +88,33 @@ TEST_CASE("a run.dat given instead of the folder's keeps the folder's rail.dat",
   CHECK(fs::exists(dir / "result.dat"));  // outputs go to the folder, as without --run
 }
 
+TEST_CASE("a fly-height run without a load, and grid ratios so extreme that nodes coincide, name run.dat and the field",
+          "[simulation][fly][errors]") {
+  auto run = hdi::simulation::read_run_file(hdi::test::src("examples/tfc3/run.dat"));
+  run.nx = run.ny = 33;
+  auto expect = [](const hdi::simulation::RunFile& r, const std::string& name, const std::string& field,
+                   const std::string& fragment) {
+    const auto dir = hdi::test::case_folder("test_" + name, r);
+    FlyJobOptions opt;
+    opt.folder = dir.string();
+    try {
+      run_fly_job(opt);
+      FAIL("expected an InputError");
+    } catch (const hdi::InputError& e) {
+      INFO(e.what());
+      CHECK(e.file() == (dir / "run.dat").string());
+      CHECK(e.field() == field);
+      CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+    }
+  };
+  auto unloaded = run;
+  unloaded.f0 = 0;  // the reader allows it (isolv 0 and 2 need no load); the fly-height job does not
+  expect(unloaded, "no_load", "f0", "a fly-height run (isolv = 1) needs a load > 0 kg");
+  auto extreme = run;
+  extreme.nsx = 2, extreme.xnt = {0.4e-3}, extreme.nxt = {17}, extreme.dxr = {1e300, 1.0};
+  expect(extreme, "extreme_ratio", "xnt/nxt/dxr", "");
+}
+
 TEST_CASE("isolv = 2 (geometry only) writes the grid, geom.dat and the spacings, and solves nothing",
           "[simulation][fly]") {
   auto dir = tfc3_case("isolv", 33);

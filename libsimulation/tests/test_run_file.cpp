@@ -224,6 +224,14 @@ TEST_CASE("run.dat values the reference cannot use are refused with their line a
   expect_error(tfc3, " 0             3.0000E-010", " 1e30          3.0000E-010", 63, "icmodel");
   expect_error(tfc3, "radii(m)\n   2.7000E-002", "radii(m)\n   0.0000E+000", 13, "radii");
   expect_error(tfc3, "RPMs\n   1.0000E+004", "RPMs\n  -1.0000E+004", 17, "rpms");
+  // finite but absurd values that used to reach the solver and come back as NaN loads
+  expect_error(tfc3, "radii(m)\n   2.7000E-002", "radii(m)\n   2.7000E+300", 13, "radii");
+  expect_error(tfc3, "RPMs\n   1.0000E+004", "RPMs\n   1.0000E-300", 17, "rpms");  // 3e-302 m/s at 27 mm
+  expect_error(tfc3, "1.0135E+005    5.5300E-008", "1.0135E+300    5.5300E-008", 22, "p0");
+  expect_error(tfc3, "3.2000E-001    0.0000E+000    1.0000E-004", "3.2000E+300    0.0000E+000    1.0000E-004", 27,
+               "xfs");
+  expect_error(tfc3, "8.0000E-004    6.3000E-005", "8.0000E+300    6.3000E-005", 25, "f0");
+  expect_error(tfc3, " 100            50 ", " 1e300          50 ", 47, "difmax_x");
 }
 
 TEST_CASE("a run.dat that ends its Sensitivities block without iwscale keeps the proportional default",
