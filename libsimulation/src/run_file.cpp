@@ -28,17 +28,25 @@ bool is_section(std::string_view line) {
 // malformed one, so that a bad number is reported as such rather than skipped as text, when its first token starts
 // with anything but a letter, or reads as a number (NaN, Inf), or holds more digits than letters (O.3200E+000,
 // e.7000E-002: a mistyped number, where the labels have at most one digit to several letters).
+// Also a value line: one where at least half the tokens are numbers ('x 65' for nx ny; a label line such as
+// 'xnt(i), i = 2, nsx' holds one number among five tokens).
+bool number_like(std::string_view token) {
+  const std::string t(token);
+  if (!std::isalpha(static_cast<unsigned char>(t[0]))) return true;
+  char* end = nullptr;
+  (void)std::strtod(t.c_str(), &end);
+  if (end == t.c_str() + t.size()) return true;
+  int digits = 0, letters = 0;
+  for (char c : t) digits += std::isdigit(static_cast<unsigned char>(c)) != 0, letters += std::isalpha(static_cast<unsigned char>(c)) != 0;
+  return digits > letters;
+}
 bool starts_numeric(std::string_view line) {
   auto t = TextReader::split(line);
   if (t.empty()) return false;
-  const std::string first(t[0]);
-  if (!std::isalpha(static_cast<unsigned char>(first[0]))) return true;
-  char* end = nullptr;
-  (void)std::strtod(first.c_str(), &end);
-  if (end == first.c_str() + first.size()) return true;
-  int digits = 0, letters = 0;
-  for (char c : first) digits += std::isdigit(static_cast<unsigned char>(c)) != 0, letters += std::isalpha(static_cast<unsigned char>(c)) != 0;
-  return digits > letters;
+  if (number_like(t[0])) return true;
+  std::size_t numbers = 0;
+  for (auto tok : t) numbers += number_like(tok);
+  return 2 * numbers >= t.size();
 }
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -122,7 +122,8 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
     int line;
   };
   for (const Typo& t : {Typo{"1.0135E+005", "NaN", "p0", 22}, Typo{"3.2000E-001", "O.3200E+000", "xfs", 27},
-                        Typo{"2.7000E-002", "e.7000E-002", "radius 1", 13}}) {
+                        Typo{"2.7000E-002", "e.7000E-002", "radius 1", 13}, Typo{" 193     193", " x     193", "nx", 30},
+                        Typo{"1.0135E+005", "x", "p0", 22}}) {
     std::string typo = slurp(src("examples/tfc3/run.dat"));
     typo.replace(typo.find(t.from), t.from.size(), t.to);
     try {
@@ -131,7 +132,10 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
     } catch (const hdi::InputError& e) {
       CHECK(e.line() == t.line);
       CHECK(e.field() == t.field);
-      CHECK(std::string(e.what()).find("found '" + t.to + "'") != std::string::npos);
+      std::istringstream first(t.to);
+      std::string token;
+      first >> token;  // the mistyped token itself
+      CHECK(std::string(e.what()).find("found '" + token + "'") != std::string::npos);
     }
   }
   // Values left over on a record's line are dropped, as the reference does, but said.
