@@ -437,7 +437,8 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   for (std::size_t k = 0; k < f.altitudes.size(); ++k)
     require(f.altitudes[k] >= -500.0 && f.altitudes[k] <= 11000.0, fmt::format("altitude {}", k + 1),
             "an altitude in [-500, 11000] m (the troposphere of the standard atmosphere)", f.altitudes[k]);
-  require(finite(f.temperature), "temperature", "a finite temperature", f.temperature);
+  require(finite(f.temperature) && f.temperature > -273.15 && f.temperature <= 1000, "temperature",
+          "a temperature in (-273.15, 1000] degC", f.temperature);
   // The drive temperature is used at a non-zero altitude: the air model says whether it can take it.
   for (double alt : f.altitudes) {
     if (alt == 0.0) continue;

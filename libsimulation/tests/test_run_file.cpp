@@ -236,6 +236,7 @@ TEST_CASE("run.dat values the reference cannot use are refused with their line a
                "xfs");
   expect_error(tfc3, "8.0000E-004    6.3000E-005", "8.0000E+300    6.3000E-005", 25, "f0");
   expect_error(tfc3, " 100            50 ", " 1e300          50 ", 47, "difmax_x");
+  expect_error(tfc3, "  0              25.000000", "  0              -300.00000", 81, "temperature");
 }
 
 TEST_CASE("a run.dat that ends its Sensitivities block without iwscale keeps the proportional default",
