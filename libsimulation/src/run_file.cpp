@@ -29,10 +29,11 @@ bool is_section(std::string_view line) {
 // with anything but a letter, or reads as a number (NaN, Inf), or holds more digits than letters (O.3200E+000,
 // e.7000E-002: a mistyped number, where the labels have at most one digit to several letters).
 // Also a value line: one where at least half the tokens are numbers ('x 65' for nx ny; a label line such as
-// 'xnt(i), i = 2, nsx' holds one number among five tokens).
+// 'xnt(i), i = 2, nsx' holds one number among five tokens; '(uNM)' or '=' count as words).
 bool number_like(std::string_view token) {
   const std::string t(token);
-  if (!std::isalpha(static_cast<unsigned char>(t[0]))) return true;
+  const auto c0 = static_cast<unsigned char>(t[0]);
+  if (std::isdigit(c0) || c0 == '+' || c0 == '-' || c0 == '.') return true;
   char* end = nullptr;
   (void)std::strtod(t.c_str(), &end);
   if (end == t.c_str() + t.size()) return true;
@@ -43,7 +44,8 @@ bool number_like(std::string_view token) {
 bool starts_numeric(std::string_view line) {
   auto t = TextReader::split(line);
   if (t.empty()) return false;
-  if (number_like(t[0])) return true;
+  // (a first token that starts with anything but a letter has always meant a value line)
+  if (!std::isalpha(static_cast<unsigned char>(t[0][0])) || number_like(t[0])) return true;
   std::size_t numbers = 0;
   for (auto tok : t) numbers += number_like(tok);
   return 2 * numbers >= t.size();

@@ -148,6 +148,12 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
   REQUIRE(ef.warnings.size() == 1);
   CHECK(ef.warnings[0].rfind("extra.dat:8: 1 value(s) after field 'roll' ignored ('7.7')", 0) == 0);
   CHECK(parse_run_file("plain.dat", slurp(src("examples/tfc3/run.dat"))).warnings.empty());
+  // Label lines with spaced units or an '=' stay labels (words, not numbers, are the majority of their tokens).
+  std::string spaced = slurp(src("examples/tfc3/run.dat"));
+  const std::string lab = "xfs(\xB5NM)       yfs(\xB5NM)";  // Latin-1 micro signs, as in the file
+  REQUIRE(spaced.find(lab) != std::string::npos);
+  spaced.replace(spaced.find(lab), lab.size(), "xfs (uNM) = yfs (uNM)");
+  CHECK(parse_run_file("spaced.dat", spaced).xfs == 0.32);
   // A Fortran repeat count reads as the values it stands for.
   std::string repeated = slurp(src("examples/tfc3/run.dat"));
   const std::string sens = "0.0000E+000    0.0000E+000    0.0000E+000   \ntlnginc";
