@@ -312,7 +312,10 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
   // roll. So hm is halved at the angles given (the suspension would push the slider down) until the bearing carries
   // at least half the load, the slider would touch the disk, or ten halvings are done. Where the first halving
   // raises the load (the ordinary regime, e.g. tfc3 from 50 nm and 500 urad), the start is kept for Newton.
-  if (!chord_done && r[0] < -0.5) {
+  // Only where the air bearing alone decides: with contact or intermolecular loads of more than 1 % of the load at
+  // the start (attraction near the disk), the continuation below is the tool, and halving would dive toward it.
+  const bool air_alone = std::abs(base.total_force() - base.force) <= 0.01 * load.force;
+  if (!chord_done && r[0] < -0.5 && air_alone) {
     for (int k = 0; k < 10 && r[0] < -0.5; ++k) {
       Eigen::Vector3d qn = q;
       qn[0] *= 0.5;
