@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "hdi/core/error.hpp"
@@ -34,14 +35,13 @@ std::string read_text_file(const std::string& path, std::string_view what) {
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", fmt::format("is a folder, not the {}", what));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", fmt::format("cannot open the {} (missing or unreadable)", what));
-  std::ostringstream buffer;
+  // Read through istreambuf_iterator: a read error of the stream buffer (EIO, EISDIR) then reaches us as an
+  // exception (`ostream << streambuf*` would swallow it and return a truncated text).
   try {
-    buffer << in.rdbuf();
-  } catch (const std::exception& e) {  // a read error (EISDIR, EIO) from the stream buffer
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure& e) {
     throw InputError(path, 0, "", fmt::format("cannot read the {}: {}", what, e.what()));
   }
-  if (in.bad()) throw InputError(path, 0, "", fmt::format("cannot read the {} (read error)", what));
-  return std::move(buffer).str();
 }
 
 TextReader TextReader::from_file(const std::string& path) { return TextReader(path, read_text_file(path)); }
@@ -167,6 +167,7 @@ std::vector<T> TextReader::read_record(int n, const std::function<std::string(in
     for (std::size_t t = 0; t < tokens.size(); ++t) {
       const auto token = tokens[t];
       if (static_cast<int>(values.size()) == n) {  // rest of the line is discarded, and said
+        if (token == "/") break;  // a Fortran record terminator after a complete record: nothing is lost
         std::string rest;
         for (std::size_t u = t; u < tokens.size() && u < t + 3; ++u) rest += (rest.empty() ? "" : " ") + show(tokens[u]);
         if (tokens.size() > t + 3) rest += " ...";
@@ -221,6 +222,8 @@ std::vector<double> TextReader::read_real_line(const std::string& field, int min
       throw error(fmt::format("{} [{}]", field, values.size() + 1),
                   fmt::format("expected a finite real number{}, found '{}'", r > 0 ? " or a repeat count r*value" : "",
                               show(tokens[i])));
+    if (values.size() + std::max<std::size_t>(r, 1) > 1000000)
+      throw error(fmt::format("{} [{}]", field, values.size() + 1), "more than 1000000 values on one line");
     values.insert(values.end(), std::max<std::size_t>(r, 1), v);
   }
   if (static_cast<int>(values.size()) < min_count)

@@ -17,8 +17,9 @@ TEST_CASE("a record continues onto the next lines and discards the rest of its l
   // and the reader says so (Fortran drops them without a word)
   REQUIRE(r.warnings().size() == 1);
   CHECK(r.warnings()[0] == "t.dat:3: 2 value(s) after field 'c' ignored ('4 5'): the record holds 3");
-  TextReader exact("u.dat", "1 2 3\n");
+  TextReader exact("u.dat", "1 2 3\n4 5 /\n");
   (void)exact.read_reals({"a", "b", "c"});
+  (void)exact.read_reals({"d", "e"});  // a Fortran '/' after a complete record loses nothing: no warning
   CHECK(exact.warnings().empty());
 }
 

@@ -33,7 +33,8 @@ bool is_section(std::string_view line) {
 bool number_like(std::string_view token) {
   const std::string t(token);
   const auto c0 = static_cast<unsigned char>(t[0]);
-  if (std::isdigit(c0) || c0 == '+' || c0 == '-' || c0 == '.') return true;
+  if (std::isdigit(c0)) return true;
+  if ((c0 == '+' || c0 == '-' || c0 == '.') && t.find_first_of("0123456789") != std::string::npos) return true;
   char* end = nullptr;
   (void)std::strtod(t.c_str(), &end);
   if (end == t.c_str() + t.size()) return true;
@@ -407,10 +408,10 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   for (double v : f.radii) require(finite(v) && v >= 1e-4 && v <= 1e6, "radii", "radii in [0.1 mm, 1000 km]", v);
   for (double v : f.skews_deg) require(finite(v) && std::abs(v) < 90.0, "skews", "skews in (-90, 90) deg", v);
   for (double v : f.rpms) require(finite(v) && v > 0 && v <= 1e6, "rpms", "disk speeds in (0, 1e6] rpm", v);
-  for (double rpm : f.rpms)  // the disk's surface speed under the slider: from 1 mm/s to 10 km/s
+  for (double rpm : f.rpms)  // the disk's surface speed under the slider: from 1 um/s to 10 km/s
     for (double r : f.radii) {
       const double u = rpm * (2 * 3.14159265358979323846 / 60) * r;
-      require(u >= 1e-3 && u <= 1e4, "rpms", fmt::format("a disk surface speed in [1 mm/s, 10 km/s] at radius {:g} m",
+      require(u >= 1e-6 && u <= 1e4, "rpms", fmt::format("a disk surface speed in [1 um/s, 10 km/s] at radius {:g} m",
                                                          r), rpm);
     }
   require(finite(f.p0) && f.p0 > 0 && f.p0 <= 1e8, "p0", "an ambient pressure in (0, 1e8] Pa", f.p0);
@@ -421,15 +422,17 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   require(finite(f.f0) && f.f0 >= 0 && f.f0 <= 1, "f0", "a load in [0, 1] kg", f.f0);
   for (auto [v, n] : {std::pair{f.xf0, "xf0"}, {f.yf0, "yf0"}})
     require(finite(v) && std::abs(v) <= 0.1, n, "a load point offset within 0.1 m", v);
-  for (auto [v, n] : {std::pair{f.psa, "psa"}, {f.rsa, "rsa"}})
-    require(finite(v) && std::abs(v) < 0.1, n, "a static angle below 0.1 rad in size", v);
+  for (auto [v, n] : {std::pair{f.psa, "psa"}, {f.rsa, "rsa"}})  // (bounded only where usestiff = 1 uses them)
+    require(finite(v) && (f.usestiff == 0 || std::abs(v) < 0.1), n, "a static angle below 0.1 rad in size", v);
   for (auto [v, n] : {std::pair{f.xfs, "xfs"}, {f.yfs, "yfs"}})
     require(finite(v) && std::abs(v) <= 1e6, n, "a torque within 1e6 uN m", v);
   require(finite(f.emax) && f.emax > 0 && f.emax <= 0.1, "emax", "a load error in (0, 0.1]", f.emax);
-  for (auto [v, n] : {std::pair{f.difmax_x, "difmax_x"}, {f.difmax_y, "difmax_y"}})
-    require(finite(v) && v >= 1 && v <= 1e6, n, "a Max/Min density ratio in [1, 1e6]", v);
-  for (auto [v, n] : {std::pair{f.decay_x, "decay_x"}, {f.decay_y, "decay_y"}})
-    require(finite(v) && v >= 0 && v <= 1e6, n, "a decay in [0, 1e6]", v);
+  if (f.iadpt != 0) {  // used only when the grid is adapted
+    for (auto [v, n] : {std::pair{f.difmax_x, "difmax_x"}, {f.difmax_y, "difmax_y"}})
+      require(finite(v) && v >= 1 && v <= 1e6, n, "a Max/Min density ratio in [1, 1e6]", v);
+    for (auto [v, n] : {std::pair{f.decay_x, "decay_x"}, {f.decay_y, "decay_y"}})
+      require(finite(v) && v >= 0 && v <= 1e6, n, "a decay in [0, 1e6]", v);
+  }
   require(finite(f.skp) && f.skp >= 0, "skp", "a pitch stiffness >= 0 N m / rad", f.skp);
   require(finite(f.skr) && f.skr >= 0, "skr", "a roll stiffness >= 0 N m / rad", f.skr);
   require(finite(f.accommodation) && f.accommodation > 0 && f.accommodation <= 1, "accommodation",
