@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 
 #include "hdi/core/error.hpp"
 
@@ -218,11 +217,10 @@ std::vector<double> TextReader::read_real_line(const std::string& field, int min
     std::string_view value = tokens[i];
     const std::size_t r = repeat_count(tokens[i], value);
     double v = 0;
-    if (r > 100000 || !parse_real(value, v))
+    if (!parse_real(value, v))
       throw error(fmt::format("{} [{}]", field, values.size() + 1),
-                  fmt::format("expected a finite real number{}, found '{}'", r > 0 ? " or a repeat count r*value" : "",
-                              show(tokens[i])));
-    if (values.size() + std::max<std::size_t>(r, 1) > 1000000)
+                  fmt::format("expected a finite real number, found '{}'", show(tokens[i])));
+    if (values.size() + std::max<std::size_t>(r, 1) > 1000000)  // (bounds repeat counts too)
       throw error(fmt::format("{} [{}]", field, values.size() + 1), "more than 1000000 values on one line");
     values.insert(values.end(), std::max<std::size_t>(r, 1), v);
   }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "hdi/airbearing/gas.hpp"
@@ -410,7 +411,7 @@ void check_run_values(const RunFile& f, const std::string& path, const std::func
   for (double v : f.rpms) require(finite(v) && v > 0 && v <= 1e6, "rpms", "disk speeds in (0, 1e6] rpm", v);
   for (double rpm : f.rpms)  // the disk's surface speed under the slider: from 1 um/s to 10 km/s
     for (double r : f.radii) {
-      const double u = rpm * (2 * 3.14159265358979323846 / 60) * r;
+      const double u = rpm * (2 * std::numbers::pi / 60) * r;
       require(u >= 1e-6 && u <= 1e4, "rpms", fmt::format("a disk surface speed in [1 um/s, 10 km/s] at radius {:g} m",
                                                          r), rpm);
     }
