@@ -1,9 +1,11 @@
 // hdi fly: solve a case (a CML folder with rail.dat + run.dat, a run.dat, or a TOML case) and write its results.
 #include <fmt/core.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "commands.hpp"
+#include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
 namespace hdi::app {
@@ -21,7 +23,7 @@ Action add_fly_command(CLI::App& app) {
       "pressNN.dat, cprssNN.dat, imfNN.dat, mflowNN.dat with isave = 1; CShear/PShear files with output_shear = 1)\n"
       "there. Asperity contact (icmodel) and intermolecular forces (use_imf) of run.dat's Partial Contact section\n"
       "enter the load balance. Exit status: 0 all runs converged, 1 input error, 2 command-line error, 4 a run failed,\n"
-      "5 out of memory.\n"
+      "5 out of memory, 130 interrupted (Ctrl-C; the finished runs are kept, the files say where it stopped).\n"
       "Run in the folder (like the reference solver) or give it.\n"
       "Examples: hdi fly examples/tfc3 --out out/fly\n"
       "          hdi fly examples/tfc3/case.toml --out out/toml\n"
@@ -54,6 +56,19 @@ Action add_fly_command(CLI::App& app) {
       opt->attitude = {(*att)[0] * 1e-9, (*att)[1] * 1e-6, (*att)[2] * 1e-6};
     }
     if (*direct) opt->solver.method = airbearing::SolverOptions::Method::Direct;
+    // A job of several runs says on stderr as it goes which one is done (its row is in result.dat by then).
+    opt->on_run = [last = std::chrono::steady_clock::now()](const simulation::FlyCaseResult& c, int runs) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const double wall = std::chrono::duration<double>(now - last).count();
+      last = now;
+      if (runs > 1)
+        fmt::print(stderr, "hdi: run {} of {} done: {} ({:.2f} s)\n", c.index, runs,
+                   c.ok ? fmt::format("hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad", c.attitude.hm * 1e9,
+                                      c.attitude.pitch * 1e6, c.attitude.roll * 1e6)
+                        : c.status,
+                   wall);
+    };
+    core::install_interrupt_handlers();  // Ctrl-C stops between V-cycles and says where (a second one at once)
     auto result = simulation::run_fly_job(*opt);
     fmt::print("{}", result.report());
     for (const auto& c : result.cases)

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "hdi/core/error.hpp"
+#include "hdi/core/interrupt.hpp"
 #include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("geometry")) return geometry();
     if (app.got_subcommand("fly")) return fly();
     if (app.got_subcommand("convert")) return convert();
+  } catch (const hdi::core::Interrupted& e) {  // a requested stop (Ctrl-C): the job said where, in its files too
+    fmt::print(stderr, "hdi: {}\n", e.what());
+    return e.exit_status();
   } catch (const hdi::Error& e) {
     fmt::print(stderr, "hdi: error: {}\n", e.what());
     return 1;

@@ -14,6 +14,7 @@
 #endif
 
 #include "hdi/core/error.hpp"
+#include "hdi/core/interrupt.hpp"
 
 namespace hdi::airbearing {
 
@@ -43,7 +44,7 @@ GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D
   out.east.resize((nx - 1) * ny);
   out.north.resize(nx * (ny - 1));
   auto rows = [&](std::size_t j0, std::size_t j1) {
-    for (std::size_t j = j0; j < j1; ++j)
+    for (std::size_t j = j0; j < j1 && !core::interrupt_requested(); ++j)
       for (std::size_t i = 0; i < nx; ++i) {
         ::new (&out.cells[i + nx * j]) CellMoments(surface.cell_moments({ex[i], ex[i + 1], ey[j], ey[j + 1]}));
         if (i + 1 < nx)
@@ -85,6 +86,7 @@ GridGeometry build_grid_geometry(const SurfaceModel& surface, const core::Grid2D
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
   }
+  core::check_interrupt();  // rows left unbuilt after a requested stop: out is dropped unread
   return out;
 }
 

@@ -10,6 +10,7 @@
 
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/core/error.hpp"
+#include "hdi/core/interrupt.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -41,6 +42,7 @@ SolveReport newton_direct(const ReynoldsOperator& op, std::vector<double>& P, co
   bool analyzed = false;
   double rnorm = op.residual_norm(P, source);
   for (int it = 0;; ++it) {
+    core::check_interrupt();  // between Newton steps (each a sparse factorization)
     const double rel = rnorm / scale;
     rep.history.push_back(rel);
     rep.iterations = it;
@@ -463,6 +465,7 @@ class Multigrid {
   }
 
   SolveReport run(std::vector<double>& P, bool cold, double scale) {
+    core::check_interrupt();
     SolveReport rep;
     auto& F = levels_[0];
     F.f.clear();
@@ -495,6 +498,7 @@ class Multigrid {
     if (rel <= opt_.tolerance && rep.iterations >= opt_.min_iterations) rep.status = SolveReport::Status::Converged;
     std::size_t stall_base = 1;
     while (rep.status != SolveReport::Status::Converged) {
+      core::check_interrupt();  // a requested stop (Ctrl-C) is taken between V-cycles
       if (rep.iterations >= opt_.max_iterations) {
         rel = F.op->residual_norm(F.P, {}, threads_) / scale;
         rep.history.push_back(rel);

@@ -5,11 +5,14 @@
 #include <numbers>
 
 #include "hdi/airbearing/bearing.hpp"
+#include "hdi/airbearing/geometry_grid.hpp"
+#include "hdi/airbearing/surface.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/steady.hpp"
 #include "hdi/airbearing/svg.hpp"
 #include "hdi/core/error.hpp"
+#include "hdi/core/interrupt.hpp"
 #include "test_util.hpp"
 
 using namespace hdi::airbearing;
@@ -770,4 +773,27 @@ TEST_CASE("air, flow-factor and film settings that are not finite and positive a
   CHECK_THROWS_AS(set_bearing_numbers(p, g, m, GasParams{}, 0.0, 1e-3), hdi::ConfigError);
   CHECK_THROWS_AS(set_bearing_numbers(p, g, m, GasParams{0.0, 65e-9, 1.8e-5}, 10e-9, 1e-3), hdi::ConfigError);
   CHECK_NOTHROW(set_bearing_numbers(p, g, m, GasParams{}, 10e-9, 1e-3));
+}
+
+TEST_CASE("a requested interruption stops the Reynolds solvers and the grid geometry, which work again once cleared",
+          "[airbearing][reynolds][interrupt]") {
+  const auto p = wide_problem(te_clustered(201), wedge(1.0), 10.0, FlowModel::Continuum, 1.0);
+  for (auto method : {SolverOptions::Method::Multigrid, SolverOptions::Method::Direct}) {
+    SolverOptions opt;
+    opt.method = method;
+    opt.tolerance = 1e-10;
+    std::vector<double> P;
+    hdi::core::request_interrupt();
+    CHECK_THROWS_AS(solve_reynolds(p, P, opt), hdi::core::Interrupted);
+    hdi::core::clear_interrupt();
+    P.clear();
+    const auto rep = solve_reynolds(p, P, opt);
+    CHECK(rep.converged());
+  }
+  const SurfaceModel surface(read_rail_file(hdi::test::tfc3_rail()).geometry);
+  const Grid2D grid{hdi::core::make_uniform_grid(0.0, 0.85e-3, 129), hdi::core::make_uniform_grid(0.0, 0.7e-3, 129)};
+  hdi::core::request_interrupt();
+  CHECK_THROWS_AS(build_grid_geometry(surface, grid), hdi::core::Interrupted);
+  hdi::core::clear_interrupt();
+  CHECK(build_grid_geometry(surface, grid).cells.size() == 129u * 129u);
 }

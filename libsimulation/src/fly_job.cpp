@@ -21,6 +21,7 @@
 #include "hdi/airbearing/svg.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
+#include "hdi/core/interrupt.hpp"
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
@@ -382,7 +383,41 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   auto csv = fmt::output_file((out / "result.csv").string());
   csv.print("{}\n", csv_header(g0.points_of_interest.size()));
   csv.flush();
+  // result.json: every run so far; written at the end, or when the job is interrupted (with "interrupted": where).
+  auto write_json = [&](const std::string& interrupted) {
+    auto f = fmt::output_file((out / "result.json").string());
+    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"mode\": \"{}\",\n  \"grid\": [{}, {}],\n  \"adaptive\": {},\n"
+            "{}  \"runs\": [\n",
+            fly_height ? "fly height" : "fixed attitude", initial.nx(), initial.ny(), adaptive ? "true" : "false",
+            interrupted.empty() ? std::string() : fmt::format("  \"interrupted\": {},\n", json_text(interrupted)));
+    for (std::size_t k = 0; k < res.cases.size(); ++k) {
+      const auto& c = res.cases[k];
+      f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
+              "\"hm_m\": {:.9g}, \"pitch_rad\": {:.9g}, \"roll_rad\": {:.9g}, \"force_N\": {:.9g}, \"force_pos_N\": "
+              "{:.9g}, \"force_neg_N\": {:.9g}, \"xc_m\": {:.9g}, \"yc_m\": {:.9g}, \"pitch_torque_Nm\": {:.9g}, "
+              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"min_x_m\": {:.9g}, \"min_y_m\": {:.9g}, "
+              "\"contact_force_N\": {:.9g}, "
+              "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
+              "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
+              "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
+              "\"drag_x_N\": {:.9g}, \"drag_y_N\": {:.9g}, \"shear_pitch_torque_Nm\": {:.9g}, "
+              "\"shear_roll_torque_Nm\": {:.9g}, "
+              "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"ok\": {}, \"status\": {}}}{}\n",
+              c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
+              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
+              c.contact_force,
+              c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
+              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y,
+              c.shear_pitch_torque, c.shear_roll_torque, json_poi(c), json_stiffness(c), json_text(c.variant),
+              c.ok ? "true" : "false", json_text(c.status), k + 1 < res.cases.size() ? "," : "");
+    }
+    f.print("  ],\n  \"warnings\": [");
+    for (std::size_t k = 0; k < res.warnings.size(); ++k) f.print("{}{}", k ? ", " : "", json_text(res.warnings[k]));
+    f.print("]\n}}\n");
+  };
   std::string last_variant = "base";
+  const int total_runs = static_cast<int>(variants.size() * std::max<std::size_t>(run.altitudes.size(), 1) *
+                                          run.rpms.size() * run.radii.size());
   auto emit = [&](const FlyCaseResult& c) {
     if (c.variant != last_variant) {  // a sensitivity case starts: a line names it (the rows keep their layout)
       dat.print("sensitivity case: {}\n", c.variant);
@@ -414,6 +449,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
         csv.print("{}", c.has_stiffness ? fmt::format(",{:.9g}", stiffness_si(c, i, j)) : std::string(","));
     csv.print("\n");
     csv.flush();
+    if (opt.on_run) opt.on_run(c, total_runs);
   };
   // pressNN.svg (a picture of (p - pa)/pa) for every converged run; pressNN.dat (P = p/pa at the nodes) when
   // run.dat asks for the pressure files; xNN.dat / yNN.dat when the run has its own adapted grid.
@@ -776,6 +812,27 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
             last_grid = geo->grid;
             res.cases.push_back(c);
             emit(c);
+          } catch (const core::Interrupted& e) {
+            // Ctrl-C or SIGTERM (polled between V-cycles): the finished rows stay, result.dat and result.json say
+            // where the job stopped, and the tool exits with the signal's status.
+            const int total = total_runs;
+            const std::string where = fmt::format(
+                "run {} of {} (radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m{})", c.index, total,
+                c.radius * 1e3, c.skew_deg, c.rpm, c.altitude,
+                c.variant == "base" ? std::string() : ", sensitivity case " + c.variant);
+            const std::string done = c.index == 1   ? std::string("no run was finished")
+                                     : c.index == 2 ? std::string("run 1 is complete above")
+                                                    : fmt::format("runs 1-{} are complete above", c.index - 1);
+            const std::string note =
+                fmt::format("{} during {}: {}; {} run(s) not solved", e.what(), where, done, total - c.index + 1);
+            dat.print("the job stopped: {}\n", note);
+            dat.close();
+            csv.close();
+            write_json(note);
+            throw core::Interrupted(e.signal(),
+                                    fmt::format("{} during {}; {} finished run(s) are in {} (result.dat, result.csv, "
+                                                "result.json say where the job stopped)",
+                                                e.what(), where, c.index - 1, (out / "").string()));
           } catch (const Error& e) {
             // A run that cannot be set up or solved (an air property out of range, a singular system, ...) is a
             // failed row; the job goes on with the next run.
@@ -825,36 +882,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   res.written.push_back((out / "result.dat").string());
   res.written.push_back((out / "result.csv").string());
-  {
-    auto f = fmt::output_file((out / "result.json").string());
-    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"mode\": \"{}\",\n  \"grid\": [{}, {}],\n  \"adaptive\": {},\n"
-            "  \"runs\": [\n",
-            fly_height ? "fly height" : "fixed attitude", initial.nx(), initial.ny(), adaptive ? "true" : "false");
-    for (std::size_t k = 0; k < res.cases.size(); ++k) {
-      const auto& c = res.cases[k];
-      f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
-              "\"hm_m\": {:.9g}, \"pitch_rad\": {:.9g}, \"roll_rad\": {:.9g}, \"force_N\": {:.9g}, \"force_pos_N\": "
-              "{:.9g}, \"force_neg_N\": {:.9g}, \"xc_m\": {:.9g}, \"yc_m\": {:.9g}, \"pitch_torque_Nm\": {:.9g}, "
-              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"min_x_m\": {:.9g}, \"min_y_m\": {:.9g}, "
-              "\"contact_force_N\": {:.9g}, "
-              "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
-              "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
-              "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
-              "\"drag_x_N\": {:.9g}, \"drag_y_N\": {:.9g}, \"shear_pitch_torque_Nm\": {:.9g}, "
-              "\"shear_roll_torque_Nm\": {:.9g}, "
-              "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"ok\": {}, \"status\": {}}}{}\n",
-              c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
-              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
-              c.contact_force,
-              c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
-              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y,
-              c.shear_pitch_torque, c.shear_roll_torque, json_poi(c), json_stiffness(c), json_text(c.variant),
-              c.ok ? "true" : "false", json_text(c.status), k + 1 < res.cases.size() ? "," : "");
-    }
-    f.print("  ],\n  \"warnings\": [");
-    for (std::size_t k = 0; k < res.warnings.size(); ++k) f.print("{}{}", k ? ", " : "", json_text(res.warnings[k]));
-    f.print("]\n}}\n");
-  }
+  write_json("");
   res.written.push_back((out / "result.json").string());
   return res;
 }

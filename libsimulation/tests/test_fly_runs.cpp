@@ -1,12 +1,14 @@
 // Several runs per case: radii, rpms and altitudes, in the reference's order, each row physically sensible.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "hdi/airbearing/gas.hpp"
 #include "hdi/core/grid_io.hpp"
+#include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
@@ -261,4 +263,86 @@ TEST_CASE("at a non-zero altitude the air parameters of run.dat are ignored, the
   CHECK(std::abs(res[2].cases[1].attitude.hm / res[0].cases[1].attitude.hm - 1) > 5e-4);
   // the temperature is only used at altitude (manual 3.3.3.1.4)
   CHECK(res[2].cases[0].attitude.hm == Approx(res[0].cases[0].attitude.hm).epsilon(1e-9));
+}
+
+namespace {
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+std::size_t lines_starting(const std::string& text, const std::string& prefix) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < text.size();) {
+    const auto e = text.find('\n', k);
+    if (text.compare(k, prefix.size(), prefix) == 0) ++n;
+    if (e == std::string::npos) break;
+    k = e + 1;
+  }
+  return n;
+}
+}  // namespace
+
+TEST_CASE("an interrupted job keeps its finished runs and says in its files where it stopped",
+          "[simulation][fly][runs][interrupt]") {
+  auto run = coarse_tfc3();
+  run.radii = {20e-3, 24e-3, 27e-3};
+  run.skews_deg = {2.0, 4.0, 5.5};
+  auto dir = runs_case("interrupt", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  std::vector<int> done;
+  // Ctrl-C while run 2 is being solved, as the signal handler would request it
+  opt.on_run = [&](const FlyCaseResult& c, int runs) {
+    done.push_back(c.index);
+    CHECK(runs == 3);
+    if (c.index == 1) hdi::core::request_interrupt(SIGINT);
+  };
+  hdi::core::clear_interrupt();
+  std::string message;
+  try {
+    run_fly_job(opt);
+  } catch (const hdi::core::Interrupted& e) {
+    message = e.what();
+    CHECK(e.exit_status() == 130);
+  }
+  hdi::core::clear_interrupt();
+  INFO(message);
+  REQUIRE(done == std::vector<int>{1});  // run 2 is not a failed row: it stopped, and run 3 never started
+  CHECK(message.find("during run 2 of 3 (radius 24.000 mm, skew 4.000 deg") != std::string::npos);
+  const auto dat = text_of(dir / "result.dat");
+  INFO(dat);
+  CHECK(lines_starting(dat, "   1 ") == 1);
+  CHECK(dat.find("converged") != std::string::npos);
+  CHECK(lines_starting(dat, "   2 ") == 0);
+  CHECK(dat.find("the job stopped: interrupted (SIGINT) during run 2 of 3") != std::string::npos);
+  CHECK(dat.find("run 1 is complete above; 2 run(s) not solved") != std::string::npos);
+  const auto csv = text_of(dir / "result.csv");
+  CHECK(lines_starting(csv, "run,") == 1);  // the header
+  CHECK(lines_starting(csv, "1,") == 1);
+  CHECK(lines_starting(csv, "2,") == 0);
+  const auto json = text_of(dir / "result.json");
+  CHECK(json.find("\"interrupted\": \"interrupted (SIGINT) during run 2 of 3") != std::string::npos);
+  CHECK(json.find("\"run\": 1,") != std::string::npos);
+  CHECK(json.find("\"run\": 2,") == std::string::npos);
+}
+
+TEST_CASE("a job interrupted before its first run says that no run was finished", "[simulation][fly][interrupt]") {
+  auto run = coarse_tfc3();
+  auto dir = runs_case("interrupt_first", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  hdi::core::request_interrupt(SIGTERM);
+  bool interrupted = false;
+  try {
+    run_fly_job(opt);
+  } catch (const hdi::core::Interrupted& e) {
+    interrupted = true;
+    CHECK(e.exit_status() == 128 + SIGTERM);
+  }
+  hdi::core::clear_interrupt();
+  CHECK(interrupted);
+  const auto dat = text_of(dir / "result.dat");
+  INFO(dat);
+  CHECK(dat.find("interrupted (SIGTERM) during run 1 of 1") != std::string::npos);
+  CHECK(dat.find("no run was finished; 1 run(s) not solved") != std::string::npos);
 }

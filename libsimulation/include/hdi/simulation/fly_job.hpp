@@ -2,6 +2,7 @@
 /// \file The fly job of the facade: a CML case folder (rail.dat + run.dat) solved at a fixed attitude (isolv = 0),
 /// with result.dat, result.csv, result.json and the field files written in the folder.
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 namespace hdi::simulation {
 
 /// What to run.
+struct FlyCaseResult;
+
 struct FlyJobOptions {
   std::string folder = ".";        ///< case folder (reads rail.dat and run.dat there), or a case file: a TOML
                                    ///< case (which names its rail file) or a run.dat (rail.dat beside it)
@@ -29,6 +32,8 @@ struct FlyJobOptions {
   /// (`hdi fly --tolerance`).
   bool tolerance_from_run = true;
   int adapt_passes = 1;            ///< with run.dat iadpt = 1: grid adaptations per run after the first solve
+  /// Progress: called after each run's row is written and flushed, with the run and the job's number of runs.
+  std::function<void(const FlyCaseResult&, int runs)> on_run;
 };
 
 /// One run (a radius/skew pair at one rpm and altitude).
