@@ -11,6 +11,7 @@
 #include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
+  hdi::core::prefer_passive_openmp_wait(argv);  // threads sleep at barriers: robust when cores are shared
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   CLI::App app{
       "hdi - head-disk interface simulation (hdisim 0.1.0)\n"

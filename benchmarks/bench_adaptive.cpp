@@ -54,7 +54,8 @@ Grid2D uniform(const SliderGeometry& slider, std::size_t n) {
 }  // namespace
 
 static int bench_main(int argc, char** argv) {
-  hdi::core::reuse_freed_memory();  // as the hdi tool does
+  hdi::core::prefer_passive_openmp_wait(argv);  // as the hdi tool does
+  hdi::core::reuse_freed_memory();
   std::size_t reference = 769;
   std::vector<std::size_t> sizes;
   for (int i = 1; i < argc; ++i) bench::no_unknown_option(argv[i]);

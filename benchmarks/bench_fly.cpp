@@ -111,6 +111,7 @@ int bench_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  hdi::core::reuse_freed_memory();  // as the hdi tool does
+  hdi::core::prefer_passive_openmp_wait(argv);  // as the hdi tool does
+  hdi::core::reuse_freed_memory();
   return bench::run(argc, argv, usage, [&] { return bench_main(argc, argv); });
 }

@@ -45,7 +45,8 @@ double factor(const SolveReport& r) {  // geometric-mean residual reduction per 
 }  // namespace
 
 static int bench_main(int argc, char** argv) {
-  hdi::core::reuse_freed_memory();  // as the hdi tool does
+  hdi::core::prefer_passive_openmp_wait(argv);  // as the hdi tool does
+  hdi::core::reuse_freed_memory();
   std::vector<std::size_t> sizes;
   bool direct = true;  // --no-direct skips the Newton + UMFPACK column (for profiling the multigrid alone)
   int repeat = 5;

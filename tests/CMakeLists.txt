@@ -35,10 +35,10 @@ if(TARGET hdi)
   add_test(NAME "app: hdi fly in a case folder reads rail.dat and run.dat there, exit 1 and 4 with a failed row"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/fly_legacy.cmake)
-  add_test(NAME "app: hdi fly stopped by a signal keeps its finished runs and says where it stopped"
+  add_test(NAME "app: hdi fly stopped by a signal keeps its finished runs and says where it stopped; threads wait passively"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fly_interrupt.sh $<TARGET_FILE:hdi> ${PROJECT_SOURCE_DIR}/examples/tfc3
                    ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties("app: hdi fly stopped by a signal keeps its finished runs and says where it stopped" PROPERTIES
+  set_tests_properties("app: hdi fly stopped by a signal keeps its finished runs and says where it stopped; threads wait passively" PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS: stopped in run" FAIL_REGULAR_EXPRESSION "FAIL:")
   add_test(NAME "app: hdi convert names file line and key of a bad TOML case"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}

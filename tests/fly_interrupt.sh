@@ -2,7 +2,7 @@
 # hdi fly stopped by a signal mid-job (SIGTERM here: a shell script's background job ignores SIGINT, and hdi keeps
 # an ignored signal ignored; SIGINT takes the same path, test_core and test_simulation cover it): exit status
 # 128 + 15, a message naming the run it stopped in, the finished rows kept in result.dat / result.csv and the stop
-# recorded in result.dat and result.json.
+# recorded in result.dat and result.json. Also: hdi runs with OMP_WAIT_POLICY=PASSIVE unless the user chose a policy.
 # usage: fly_interrupt.sh <hdi> <tfc3 folder> <work folder>
 set -u
 hdi=$1 src=$2 work=$3/app_fly_interrupt
@@ -24,6 +24,8 @@ for ((k = 0; k < 1200; k++)); do
   kill -0 $pid 2> /dev/null || fail "hdi ended before its first row"
   sleep 0.1
 done
+# hdi re-executed itself with OpenMP's passive wait policy (core::prefer_passive_openmp_wait), same process
+tr '\0' '\n' < /proc/$pid/environ | grep -qx "OMP_WAIT_POLICY=PASSIVE" || { kill -KILL $pid; fail "no OMP_WAIT_POLICY=PASSIVE in hdi's environment"; }
 kill -TERM $pid
 # it stops between two V-cycles: give it at most 60 s before calling it a hang
 for ((k = 0; k < 600; k++)); do
@@ -47,4 +49,15 @@ grep -q "\"interrupted\": \"interrupted (SIGTERM) during run $k of 12" "$work/re
 for ((r = 1; r < k; r++)); do
   grep -q "^hdi: run $r of 12 done: hm " "$work/err.txt" || fail "no progress line for run $r"
 done
+# a wait policy the user set is kept: no re-execution
+OMP_WAIT_POLICY=active "$hdi" fly "$work" --out "$work/active" > /dev/null 2>&1 &
+pid=$!
+for ((k2 = 0; k2 < 1200; k2++)); do
+  grep -q "converged" "$work/active/result.dat" 2> /dev/null && break
+  kill -0 $pid 2> /dev/null || fail "hdi (OMP_WAIT_POLICY=active) ended before its first row"
+  sleep 0.1
+done
+policy=$(tr '\0' '\n' < /proc/$pid/environ | grep "^OMP_WAIT_POLICY=")
+kill -KILL $pid; wait $pid 2> /dev/null
+[ "$policy" = "OMP_WAIT_POLICY=active" ] || fail "the user's OMP_WAIT_POLICY=active became '$policy'"
 echo "PASS: stopped in run $k of 12 with exit 143; $rows finished rows kept"

@@ -2,6 +2,10 @@
 
 #include <cstdlib>  // defines __GLIBC__ where glibc is the C library
 
+#if defined(__linux__)
+#include <unistd.h>
+#endif
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -15,6 +19,18 @@ bool reuse_freed_memory() {
   return a && b;
 #else
   return false;
+#endif
+}
+
+void prefer_passive_openmp_wait(char** argv) {
+#if defined(__linux__)
+  if (argv == nullptr || argv[0] == nullptr) return;
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "PASSIVE", 1) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only if it failed
+  unsetenv("OMP_WAIT_POLICY");    // this process keeps libgomp's default; say so to no child either
+#else
+  (void)argv;
 #endif
 }
 
