@@ -68,6 +68,7 @@ Action add_fly_command(CLI::App& app) {
                         : c.status,
                    wall);
     };
+    opt->on_warning = [](const std::string& w) { fmt::print(stderr, "hdi: warning: {}\n", w); };
     core::install_interrupt_handlers();  // Ctrl-C stops between V-cycles and says where (a second one at once)
     auto result = simulation::run_fly_job(*opt);
     fmt::print("{}", result.report());

@@ -1,6 +1,9 @@
 #include "hdi/core/memory.hpp"
 
 #include <cstdlib>  // defines __GLIBC__ where glibc is the C library
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #if defined(__linux__)
 #include <unistd.h>
@@ -32,6 +35,19 @@ void prefer_passive_openmp_wait(char** argv) {
 #else
   (void)argv;
 #endif
+}
+
+std::optional<std::uint64_t> available_memory() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("MemAvailable:", 0) != 0) continue;
+    std::istringstream s(line.substr(13));
+    std::uint64_t kb = 0;
+    std::string unit;
+    if (s >> kb >> unit && unit == "kB") return kb * 1024;
+    return std::nullopt;
+  }
+  return std::nullopt;
 }
 
 }  // namespace hdi::core

@@ -22,6 +22,7 @@
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/interrupt.hpp"
+#include "hdi/core/memory.hpp"
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
@@ -330,6 +331,31 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   if (run.isolv == 1 && !(run.f0 > 0))
     throw InputError(run_path, 0, "f0",
                      fmt::format("a fly-height run (isolv = 1) needs a load > 0 kg, found {:g} kg", run.f0));
+  // Memory, before anything grid-sized is built: measured peaks of `hdi fly` on tfc3 (fly height, adaptive,
+  // stiffness) were 105 MB at 385^2, 387 MB at 769^2 and 688 MB at 1025^2, about 0.65-0.7 kB per node; a
+  // fixed-attitude run with iadpt keeps the initial grid's moments (about 0.3 kB per node) beside the adapted one's.
+  if (solves) {
+    const double nodes = static_cast<double>(initial.nx()) * static_cast<double>(initial.ny());
+    const double per_node = fly_height || !adaptive ? 700.0 : 1000.0;
+    const double need = 20e6 + per_node * nodes;
+    const auto avail = core::available_memory();
+    const std::string where = run.ioldg ? (folder / "x.dat").string() + ", y.dat" : run_path;
+    if (avail && need > static_cast<double>(*avail))
+      throw InputError(where, 0, "nx ny",
+                       fmt::format("a {} x {} grid ({:.3g} nodes) needs about {:.1f} GB of memory and this machine has "
+                                   "{:.1f} GB available: use fewer nodes (about {:.1f} kB each)",
+                                   initial.nx(), initial.ny(), nodes, need / 1e9, static_cast<double>(*avail) / 1e9,
+                                   per_node / 1e3));
+    if (need > 1e9) {
+      const auto w = fmt::format("a {} x {} grid ({:.3g} nodes): about {:.1f} GB of memory{}; a run takes about 20 s "
+                                 "per million nodes on 2 cores (tfc3 at 1025^2: 17 s with its stiffness and files)",
+                                 initial.nx(), initial.ny(), nodes, need / 1e9,
+                                 avail ? fmt::format(" of the {:.1f} GB available", static_cast<double>(*avail) / 1e9)
+                                       : std::string());
+      res.warnings.push_back(w);
+      if (opt.on_warning) opt.on_warning(w);
+    }
+  }
   std::vector<SensitivityCase> variants;
   try {
     variants = sensitivity_cases(run, g0);

@@ -7,8 +7,10 @@
 #include <iterator>
 
 #include "hdi/airbearing/gas.hpp"
+#include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/interrupt.hpp"
+#include "hdi/core/memory.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
@@ -345,4 +347,45 @@ TEST_CASE("a job interrupted before its first run says that no run was finished"
   INFO(dat);
   CHECK(dat.find("interrupted (SIGTERM) during run 1 of 1") != std::string::npos);
   CHECK(dat.find("no run was finished; 1 run(s) not solved") != std::string::npos);
+}
+
+TEST_CASE("a grid that cannot fit in memory is refused up front, naming run.dat and nx ny",
+          "[simulation][fly][memory]") {
+  auto run = coarse_tfc3();
+  run.nx = run.ny = 100000;  // 1e10 nodes: about 7 TB
+  auto dir = runs_case("huge_grid", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  try {
+    run_fly_job(opt);
+    FAIL("a 100000 x 100000 grid was not refused");
+  } catch (const hdi::InputError& e) {
+    CHECK(e.field() == "nx ny");
+    CHECK(e.file().find("run.dat") != std::string::npos);
+    CHECK(e.problem().find("100000 x 100000 grid") != std::string::npos);
+    CHECK(e.problem().find("GB of memory") != std::string::npos);
+  }
+  const auto dat = text_of(dir / "result.dat");
+  CHECK(dat.find("failed: ") != std::string::npos);
+}
+
+TEST_CASE("a grid that needs gigabytes is announced before the job runs", "[simulation][fly][memory]") {
+  const auto avail = hdi::core::available_memory();
+  if (!avail || *avail < (std::uint64_t{3} << 30)) return;  // the grid would be refused here instead
+  auto run = coarse_tfc3();
+  run.nx = run.ny = 1301;  // 1.69e6 nodes: about 1.2 GB
+  auto dir = runs_case("large_grid", run);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  std::vector<std::string> told;
+  opt.on_warning = [&](const std::string& w) {
+    told.push_back(w);
+    hdi::core::request_interrupt();  // seen: the job need not run
+  };
+  hdi::core::clear_interrupt();
+  CHECK_THROWS_AS(run_fly_job(opt), hdi::core::Interrupted);
+  hdi::core::clear_interrupt();
+  REQUIRE(told.size() == 1);
+  CHECK(told[0].find("1301 x 1301 grid") != std::string::npos);
+  CHECK(told[0].find("GB of memory") != std::string::npos);
 }

@@ -1,5 +1,7 @@
 #pragma once
 /// \file Process-wide memory settings for long numerical runs.
+#include <cstdint>
+#include <optional>
 
 namespace hdi::core {
 
@@ -22,5 +24,9 @@ bool reuse_freed_memory();
 /// 1.34-1.43 s passive, two such jobs side by side 2.9-3.2 s against 1.55 s, and alone 0.94-0.97 s against
 /// 0.93-0.94 s (docs/design.md). The hdi tool and the benchmarks call it first thing in main.
 void prefer_passive_openmp_wait(char** argv);
+
+/// The memory the system can give a new allocation without swapping [bytes]: MemAvailable of /proc/meminfo;
+/// nothing where that is not known (not Linux, or a kernel without the field).
+std::optional<std::uint64_t> available_memory();
 
 }  // namespace hdi::core

@@ -34,6 +34,9 @@ struct FlyJobOptions {
   int adapt_passes = 1;            ///< with run.dat iadpt = 1: grid adaptations per run after the first solve
   /// Progress: called after each run's row is written and flushed, with the run and the job's number of runs.
   std::function<void(const FlyCaseResult&, int runs)> on_run;
+  /// Called at once with a warning the caller should see before the job runs (a grid that needs gigabytes); it is
+  /// also kept in the result's warnings, as all others are.
+  std::function<void(const std::string&)> on_warning;
 };
 
 /// One run (a radius/skew pair at one rpm and altitude).
