@@ -693,6 +693,10 @@ class Writer {
 
 }  // namespace
 
+// The first and the last line of a case that format_case_toml wrote.
+constexpr std::string_view kCaseFirstLine = "# hdisim case: the content of a CML Air run.dat";
+constexpr std::string_view kEndOfCase = "# end of case";
+
 // -------------------- public API
 bool is_toml_name(const std::string& path) {
   return lower(fs::path(path).extension().string()) == ".toml";
@@ -913,6 +917,43 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
     s.finish();
   }
   root.finish();
+  // A case this program wrote ends with kEndOfCase; without it the file was cut short (a copy or a transfer that
+  // stopped), and every key after the cut took its default.
+  if (text.rfind(kCaseFirstLine, 0) == 0) {
+    std::string_view t(text);
+    t = t.substr(0, t.find_last_not_of(" \t\r\n") + 1);  // without the trailing blank lines
+    const bool closed = t.ends_with(kEndOfCase) && t.size() > kEndOfCase.size() && t[t.size() - kEndOfCase.size() - 1] == '\n';
+    if (!closed)
+      f.warnings.push_back(fmt::format("{}: written by hdi convert, but its closing line '{}' is missing: the file may "
+                                       "be cut short, and the keys after the cut take their defaults",
+                                       name, kEndOfCase));
+  }
+  // A table that carries physics and is missing altogether (a case cut short, or one written by hand without it)
+  // flies on the defaults: each is named, with the values taken, among the case's warnings.
+  auto absent = [&](const char* t) { return doc.get(t) == nullptr; };
+  if (absent("solution"))
+    f.warnings.push_back(fmt::format("{}: no [solution] table: the defaults are used (a {} solve; stiffness, adaptive "
+                                     "grid and pressure files off)",
+                                     name, f.isolv == 1 ? "fly-height" : f.isolv == 0 ? "fixed-attitude" : "geometry"));
+  if (absent("initial_attitude"))
+    f.warnings.push_back(fmt::format("{}: no [initial_attitude] table: the defaults are used (hm {:g} nm, pitch {:g} "
+                                     "urad, roll {:g} urad)",
+                                     name, f.hm * 1e9, f.pitch * 1e6, f.roll * 1e6));
+  if (absent("air") && !(f.has_use_standard_air && f.use_standard_air))
+    f.warnings.push_back(fmt::format("{}: no [air] table and no [options] standard_air: the defaults are used "
+                                     "(pressure {:g} Pa, mean free path {:g} nm, viscosity {:g} Pa*s)",
+                                     name, f.p0, f.mean_free_path * 1e9, f.viscosity));
+  if (absent("load"))
+    f.warnings.push_back(fmt::format("{}: no [load] table: the defaults are used (load {:g} g, no offsets, torques or "
+                                     "static attitude; load error {:g})",
+                                     name, f.f0 * 1e3, f.emax));
+  if (absent("reynolds"))
+    f.warnings.push_back(fmt::format("{}: no [reynolds] table: the defaults are used ({} scheme, {} flow, residual "
+                                     "{:g})",
+                                     name, f.ischeme == 2 ? "power-law" : f.ischeme == 1 ? "hybrid" : "upwind",
+                                     f.imodel == 3 ? "Fukui-Kaneko" : f.imodel == 2 ? "second-order slip"
+                                                    : f.imodel == 1 ? "first-order slip" : "continuum",
+                                     f.akmax));
   // The checks every case gets (run_file.hpp), reported at the TOML key that holds the value.
   static const std::map<std::string, std::string> keys = {
       {"hm", "initial_attitude.hm"},       {"pitch", "initial_attitude.pitch"},
@@ -950,7 +991,7 @@ std::string format_case_toml(const CaseFile& c) {
   auto Q = [](double v, std::string_view fu, std::string_view du, std::string_view key) {
     return Writer::quantity(v, fu, du, key);
   };
-  w.comment("hdisim case: the content of a CML Air run.dat, every dimensional value with its unit.");
+  w.comment(std::string(kCaseFirstLine.substr(2)) + ", every dimensional value with its unit.");
   w.comment("Keys, units, defaults and run.dat names: docs/formats.md, \"TOML case files\".");
   w.comment("Convert: hdi convert case.toml run.dat  (and back: hdi convert run.dat case.toml)");
   w.table("case");
@@ -1078,6 +1119,8 @@ std::string format_case_toml(const CaseFile& c) {
       w.line("relative_humidity", Q(f.humidity, "%", "%", "humidity"), "humidity");
     }
   }
+  // The closing line: a file that begins with this writer's first line and lacks it was cut short (the reader warns).
+  w.out += fmt::format("\n{}\n", kEndOfCase);
   return w.out;
 }
 

@@ -475,3 +475,45 @@ TEST_CASE("a TOML case gets run.dat's value checks, reported at its own key and 
   // so a converted TOML case never becomes a run.dat the reader refuses
   CHECK_NOTHROW(parse_case_toml("case.toml", with_entry("load", "load_error = 1e-3")));
 }
+
+namespace {
+bool any_warning(const RunFile& f, const std::string& part) {
+  for (const auto& w : f.warnings)
+    if (contains(w, part)) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("a converted case cut short is warned about; the whole one is not", "[simulation][case][errors]") {
+  const std::string whole = format_case_toml(read_run_file(src("examples/tfc3/run.dat")));
+  const CaseFile full = parse_case_toml("case.toml", whole);
+  INFO(full.run.warnings.size() << " warnings");
+  CHECK(full.run.warnings.empty());
+  CHECK(read_case_toml(src("examples/tfc3/case.toml")).run.warnings.empty());  // the shipped example is whole
+  CHECK(parse_case_toml("case.toml", whole + "\n\n").run.warnings.empty());   // trailing blank lines are no cut
+  // cut after the [grid.y] table: every table from [adaptive_grid.x] on (and the closing line) is gone
+  const std::string cut = whole.substr(0, whole.find("[adaptive_grid.x]"));
+  const CaseFile c = parse_case_toml("case.toml", cut);
+  CHECK(any_warning(c.run, "closing line '# end of case' is missing: the file may be cut short"));
+  CHECK(any_warning(c.run, "no [reynolds] table: the defaults are used (power-law scheme, Fukui-Kaneko flow"));
+  // cut inside the last table: no table is missing, the closing line is
+  const std::string mid = whole.substr(0, whole.rfind("relative_humidity"));
+  const CaseFile m = parse_case_toml("case.toml", mid);
+  REQUIRE(m.run.warnings.size() == 1);
+  CHECK(contains(m.run.warnings[0], "closing line"));
+}
+
+TEST_CASE("a hand-written case without the tables of air, load and attitude is told which defaults it flies on",
+          "[simulation][case]") {
+  const CaseFile c = parse_case_toml("case.toml", kMinimal);
+  const RunFile& f = c.run;
+  CHECK_FALSE(any_warning(f, "closing line"));  // not written by hdi convert: no closing line expected
+  CHECK(any_warning(f, "no [air] table and no [options] standard_air: the defaults are used (pressure 101350 Pa, "
+                       "mean free path 63.5 nm"));
+  CHECK(any_warning(f, "no [load] table: the defaults are used (load 0 g"));
+  CHECK(any_warning(f, "no [initial_attitude] table: the defaults are used (hm 0 nm"));
+  CHECK(any_warning(f, "no [solution] table"));
+  // with standard air asked for, the missing [air] is no loss
+  const CaseFile s = parse_case_toml("case.toml", std::string(kMinimal) + "\n[options]\nstandard_air = true\n");
+  CHECK_FALSE(any_warning(s.run, "no [air] table"));
+}
