@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -90,11 +91,15 @@ class RunReader {
   }
   // Skips label lines (text that does not start with a number). When values follow, a label wrapped over
   // several lines is consumed whole; when none follow (a count of zero), exactly one label line is.
-  void labels(const std::string& what, bool values_follow = true) {
+  // With `names` (the record's fields, lower case), a second label line must name one of them (the manual's
+  // sample wraps 'f0(kg) ... psa' / 'usestiff'); a line of other words is the record's value line, mistyped, and
+  // is reported as such ('abc' where nx ny should be) instead of being skipped as a label.
+  void labels(const std::string& what, bool values_follow = true, std::initializer_list<std::string_view> names = {}) {
     bool any = false;
     for (;;) {
       auto k = peek();
       if (k >= lines_.size() || is_section(lines_[k]) || starts_numeric(lines_[k])) break;
+      if (any && names.size() > 0 && !names_a_field(lines_[k], names)) break;
       while (static_cast<std::size_t>(r_.line_number()) <= k) r_.read_line(what);
       any = true;
       if (!values_follow) break;
@@ -121,6 +126,16 @@ class RunReader {
                                      lines_[first].substr(0, 40)));
       while (static_cast<std::size_t>(r_.line_number()) < k) r_.read_line("unknown block");
     }
+  }
+  // Whether a label line names one of the fields: a token, in lower case and without its unit in parentheses,
+  // equal to one of them.
+  static bool names_a_field(const std::string& line, std::initializer_list<std::string_view> names) {
+    for (auto tok : TextReader::split(line)) {
+      std::string stem = lower(std::string(tok.substr(0, tok.find_first_of("(,="))));
+      for (auto n : names)
+        if (stem == n) return true;
+    }
+    return false;
   }
   static bool known_section(const std::string& line) {
     static const char* const titles[] = {"solution control", "attitude",          "runs",
@@ -182,7 +197,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   std::map<std::string, int> at;  // the line of each value check_run_values looks at
 
   rr.section("Solution Control", w);
-  rr.labels("solution control");
+  rr.labels("solution control", true, {"istiff", "isolv", "ioldg", "iadpt", "isave"});
   auto sc = r.read_ints({"istiff", "isolv", "ioldg", "iadpt", "isave"});
   f.istiff = rr.int_of(sc[0]), f.isolv = rr.int_of(sc[1]), f.ioldg = rr.int_of(sc[2]), f.iadpt = rr.int_of(sc[3]),
   f.isave = rr.int_of(sc[4]);
@@ -191,76 +206,76 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   for (std::size_t k : {0u, 2u, 3u, 4u}) check_count(r, sc[k], 0, 1, flags[k]);
 
   rr.section("Attitude", w);
-  rr.labels("initial attitude");
+  rr.labels("initial attitude", true, {"hm", "pitch", "roll"});
   auto att = r.read_reals({"hm", "pitch", "roll"});
   f.hm = att[0], f.pitch = att[1], f.roll = att[2];
   for (const char* n : {"hm", "pitch", "roll"}) at[n] = r.line_number();
 
   rr.section("Runs", w);
-  rr.labels("runs");
+  rr.labels("runs", true, {"irad", "irpm", "ialt", "sort"});
   auto runs = r.read_ints({"irad", "irpm", "ialt", "sort"});
   check_count(r, runs[0], 1, 100000, "irad");
   check_count(r, runs[1], 1, 100000, "irpm");
   check_count(r, runs[2], 0, 100000, "ialt");
   f.sort = rr.int_of(runs[3]);
   at["sort"] = r.line_number();
-  rr.labels("radii");
+  rr.labels("radii", true, {"radii", "radius"});
   f.radii = rr.reals(runs[0], "radius");
   at["radii"] = r.line_number();
-  rr.labels("skews");
+  rr.labels("skews", true, {"skews", "skew"});
   f.skews_deg = rr.reals(runs[0], "skew");
   at["skews"] = r.line_number();
-  rr.labels("RPMs");
+  rr.labels("RPMs", true, {"rpms", "rpm"});
   f.rpms = rr.reals(runs[1], "rpm");
   at["rpms"] = r.line_number();
-  rr.labels("altitudes", runs[2] > 0);
+  rr.labels("altitudes", runs[2] > 0, {"altitudes", "altitude"});
   f.altitudes = rr.reals(runs[2], "altitude");
   for (std::size_t k = 0; k < f.altitudes.size(); ++k) at[fmt::format("altitude {}", k + 1)] = r.line_number();
 
   rr.section("Air Parameters", w);
-  rr.labels("air parameters");
+  rr.labels("air parameters", true, {"p0", "al", "vis"});
   auto air = r.read_reals({"p0", "al", "vis"});
   f.p0 = air[0], f.mean_free_path = air[1], f.viscosity = air[2];
   for (const char* n : {"p0", "al", "vis"}) at[n] = r.line_number();
 
   rr.section("Load Parameters", w);
-  rr.labels("load parameters");
+  rr.labels("load parameters", true, {"f0", "xf0", "yf0", "psa", "rsa", "usestiff"});
   auto ld = r.read_reals({"f0", "xf0", "yf0", "psa", "rsa", "usestiff"});
   f.f0 = ld[0], f.xf0 = ld[1], f.yf0 = ld[2], f.psa = ld[3], f.rsa = ld[4];
   f.usestiff = code_of(r, ld[5], 0, 1, "usestiff");
   for (const char* n : {"f0", "xf0", "yf0", "psa", "rsa"}) at[n] = r.line_number();
-  rr.labels("torques");
+  rr.labels("torques", true, {"xfs", "yfs", "emax", "skp", "skr"});
   auto tq = r.read_reals({"xfs", "yfs", "emax", "skp", "skr"});
   f.xfs = tq[0], f.yfs = tq[1], f.emax = tq[2], f.skp = tq[3], f.skr = tq[4];
   for (const char* n : {"xfs", "yfs", "emax", "skp", "skr"}) at[n] = r.line_number();
 
   rr.section("Grid Control", w);
-  rr.labels("grid size");
+  rr.labels("grid size", true, {"nx", "ny"});
   auto nn = r.read_ints({"nx", "ny"});
   check_count(r, nn[0], 3, 100000, "nx");
   check_count(r, nn[1], 3, 100000, "ny");
   f.nx = rr.int_of(nn[0]), f.ny = rr.int_of(nn[1]);
-  rr.labels("grid sections");
+  rr.labels("grid sections", true, {"nsx", "nsy", "isymm"});
   auto ns = r.read_ints({"nsx", "nsy", "isymm"});
   check_count(r, ns[0], 1, 10000, "nsx");
   check_count(r, ns[1], 1, 10000, "nsy");
   check_count(r, ns[2], 0, 1, "isymm");
   f.nsx = rr.int_of(ns[0]), f.nsy = rr.int_of(ns[1]), f.isymm = rr.int_of(ns[2]);
-  rr.labels("xnt", f.nsx - 1 > 0);
+  rr.labels("xnt", f.nsx - 1 > 0, {"xnt"});
   f.xnt = rr.reals(f.nsx - 1, "xnt");
-  rr.labels("nxt", f.nsx - 1 > 0);
+  rr.labels("nxt", f.nsx - 1 > 0, {"nxt"});
   f.nxt = rr.ints(f.nsx - 1, "nxt");
-  rr.labels("dxr");
+  rr.labels("dxr", true, {"dxr"});
   f.dxr = rr.reals(f.nsx, "dxr");
-  rr.labels("ynt", f.nsy - 1 > 0);
+  rr.labels("ynt", f.nsy - 1 > 0, {"ynt"});
   f.ynt = rr.reals(f.nsy - 1, "ynt");
-  rr.labels("nyt", f.nsy - 1 > 0);
+  rr.labels("nyt", f.nsy - 1 > 0, {"nyt"});
   f.nyt = rr.ints(f.nsy - 1, "nyt");
-  rr.labels("dyr");
+  rr.labels("dyr", true, {"dyr"});
   f.dyr = rr.reals(f.nsy, "dyr");
 
   rr.section("Adaptive Grid", w);
-  rr.labels("adaptive grid x");
+  rr.labels("adaptive grid x", true, {"difmax_x", "decay_x", "ipmax_x", "iadaptmode_x"});
   {
     auto t = r.read_tokens("adaptive grid x");
     std::vector<double> v;
@@ -277,16 +292,16 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     f.has_iadaptmode = v.size() >= 4;
     if (f.has_iadaptmode) f.iadaptmode_x = code_of(r, v[3], 0, 1, "iadaptmode_x");
   }
-  rr.labels("adaptive grid y");
+  rr.labels("adaptive grid y", true, {"difmax_y", "decay_y", "ipmax_y"});
   auto ay = r.read_reals({"difmax_y", "decay_y", "ipmax_y"});
   f.difmax_y = ay[0], f.decay_y = ay[1], f.ipmax_y = code_of(r, ay[2], 0, 1, "ipmax_y");
   at["difmax_y"] = at["decay_y"] = r.line_number();
   for (int dir = 0; dir < 2; ++dir) {
     rr.section(dir == 0 ? "Refinement in X" : "Refinement in Y", w);
-    rr.labels("number of regions");
+    rr.labels("number of regions", true, {"numxregions", "numyregions"});
     const long nreg = r.read_int(dir == 0 ? "numXRegions" : "numYRegions");
     check_count(r, nreg, 0, 100000, dir == 0 ? "numXRegions" : "numYRegions");
-    rr.labels("region bounds", nreg > 0);
+    rr.labels("region bounds", nreg > 0, {"lower", "upper", "amount"});
     auto& regs = dir == 0 ? f.x_regions : f.y_regions;
     for (long k = 0; k < nreg; ++k) {
       auto v = r.read_reals({fmt::format("region {} lower", k + 1), fmt::format("region {} upper", k + 1),
@@ -296,7 +311,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   }
 
   rr.section("Reynolds Equation", w);
-  rr.labels("Reynolds equation");
+  rr.labels("Reynolds equation", true, {"ischeme", "imdoel", "imodel", "akmax", "beta", "gamma", "accommodation", "mgnest"});
   auto re = r.read_reals({"ischeme", "imodel", "akmax", "beta", "gamma", "accommodation", "mgnest"});
   f.ischeme = code_of(r, re[0], 0, 4, "ischeme");  // 3, 4: hdisim extensions
   f.imodel = code_of(r, re[1], 0, 3, "imodel");
@@ -305,22 +320,22 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   at["accommodation"] = r.line_number();
 
   rr.section("Partial Contact", w);
-  rr.labels("partial contact");
+  rr.labels("partial contact", true, {"icmodel", "stdasp", "dnsasp", "constanta", "constantb"});
   auto pc = r.read_reals({"icmodel", "stdasp", "dnsasp", "ConstantA", "ConstantB"});
   f.icmodel = code_of(r, pc[0], 0, 2, "icmodel"), f.stdasp = pc[1], f.dnsasp = pc[2], f.const_a = pc[3], f.const_b = pc[4];
-  rr.labels("asperity parameters");
+  rr.labels("asperity parameters", true, {"rdsasp", "eyoung", "yldstr", "elecpot"});
   auto pa = r.read_reals({"rdsasp", "eyoung", "yldstr", "elecpot"});
   f.rdsasp = pa[0], f.eyoung = pa[1], f.yldstr = pa[2], f.elecpot = pa[3];
-  rr.labels("friction");
+  rr.labels("friction", true, {"frcoe", "pratio"});
   auto fr = r.read_reals({"frcoe", "pratio"});
   f.frcoe = fr[0], f.pratio = fr[1];
 
   rr.section("Sensitivities", w);  // skips (with a warning) an unknown block such as SBL_params before it
-  rr.labels("sensitivities 1");
+  rr.labels("sensitivities 1", true, {"crowninc", "camberinc", "twistinc"});
   auto s1 = r.read_reals({"crowninc", "camberinc", "twistinc"});
-  rr.labels("sensitivities 2");
+  rr.labels("sensitivities 2", true, {"tlnginc", "tanginc", "loadinc"});
   auto s2 = r.read_reals({"tlnginc", "tanginc", "loadinc"});
-  rr.labels("sensitivities 3");
+  rr.labels("sensitivities 3", true, {"ptrqinc", "rtrqinc", "rtrquinc", "recessinc"});
   auto s3 = r.read_reals({"ptrqinc", "rtrqinc", "recessinc"});
   f.crowninc = s1[0], f.camberinc = s1[1], f.twistinc = s1[2], f.tlnginc = s2[0], f.tanginc = s2[1],
   f.loadinc = s2[2], f.ptrqinc = s3[0], f.rtrqinc = s3[1], f.recessinc = s3[2];
@@ -332,7 +347,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
                               "wall profiles proportionally (iwscale = 1)",
                               name));
   } else {
-    rr.labels("iwscale");
+    rr.labels("iwscale", true, {"iwscale"});
     const long iw = r.read_int("iwscale");
     check_count(r, iw, 0, 1, "iwscale");
     f.iwscale = static_cast<int>(iw);
@@ -342,7 +357,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   if (rr.at_section("Additional Parameters")) {
     rr.section("Additional Parameters", w);
     f.has_additional = true;
-    rr.labels("additional parameters");
+    rr.labels("additional parameters", true, {"output_shear", "use_imf", "use_standard_air"});
     auto t = r.read_tokens("additional parameters");
     std::vector<long> v;
     for (std::size_t i = 0; i < t.size(); ++i) {
@@ -358,7 +373,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     f.has_use_standard_air = v.size() >= 3;
     if (f.has_use_standard_air) f.use_standard_air = static_cast<int>(v[2]);
     if (!rr.next_is_section() && rr.peek() < rr.lines().size()) {
-      rr.labels("humidity");
+      rr.labels("humidity", true, {"do_humidity", "temperature", "humidity"});
       auto h = r.read_reals({"do_humidity", "temperature", "humidity"});
       f.has_humidity = true, f.do_humidity = code_of(r, h[0], 0, 1, "do_humidity"), f.temperature = h[1],
       f.humidity = h[2];

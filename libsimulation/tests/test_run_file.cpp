@@ -123,7 +123,12 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
   };
   for (const Typo& t : {Typo{"1.0135E+005", "NaN", "p0", 22}, Typo{"3.2000E-001", "O.3200E+000", "xfs", 27},
                         Typo{"2.7000E-002", "e.7000E-002", "radius 1", 13}, Typo{" 193     193", " x     193", "nx", 30},
-                        Typo{"1.0135E+005", "x", "p0", 22}}) {
+                        Typo{"1.0135E+005", "x", "p0", 22},
+                        // a lone word in place of a whole value line (it used to be taken for a second label line)
+                        Typo{" 193     193", "abc", "nx", 30}, Typo{"2.7000E-002", "abc", "radius 1", 13},
+                        Typo{"8.0000E-004    6.3000E-005    0.0000E+000    0.0000E+000    0.0000E+000    0", "fzero",
+                             "f0", 25},
+                        Typo{" 2              3             1.0000E-007", "two", "ischeme", 60}}) {
     std::string typo = slurp(src("examples/tfc3/run.dat"));
     typo.replace(typo.find(t.from), t.from.size(), t.to);
     try {
