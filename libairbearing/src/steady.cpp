@@ -119,6 +119,28 @@ Eigen::Vector3d imbalance(const BearingLoads& b, const SuspensionLoad& load, con
 
 SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt) const {
   SteadyReport rep = solve_stage(initial, load, opt, 1.0);
+  // A start with steep angles can lead the iteration onto a steep-wedge branch where it stalls (tfc3 from 500 nm and
+  // 500 urad, or 100 nm and 1000 urad: the pitch ran to 4000 urad): one more attempt from the flat slider, the start
+  // that a far start's halving handles (tfc3 from 500-5000 nm at 0 urad converges), at the given spacing or at
+  // least 100 nm beyond the crown, camber and twist, so that the flat slider stands clear of the disk.
+  const double flat_hm = std::max(initial.hm, 100e-9 + std::abs(slider_.crown) + std::abs(slider_.camber) +
+                                                  std::abs(slider_.twist));
+  if (!rep.converged() && (initial.pitch != 0 || initial.roll != 0) && initial.finite() && load.force > 0) {
+    SteadyReport flat = solve_stage(Attitude{flat_hm, 0.0, 0.0}, load, opt, 1.0);
+    flat.iterations += rep.iterations, flat.reynolds_solves += rep.reynolds_solves, flat.cycles += rep.cycles;
+    flat.history.insert(flat.history.begin(), rep.history.begin(), rep.history.end());
+    flat.seconds += rep.seconds;
+    if (flat.converged()) {
+      flat.flat_restart = true;
+      flat.message = fmt::format("converged from a flat start (pitch and roll 0 at hm {:.3f} nm) after the given start "
+                                 "failed: {}",
+                                 flat_hm * 1e9, rep.message);
+      return flat;
+    }
+    rep.iterations = flat.iterations, rep.reynolds_solves = flat.reynolds_solves, rep.cycles = flat.cycles;
+    rep.seconds = flat.seconds;
+    rep.message += "; from a flat start (pitch and roll 0) as well: " + flat.message;
+  }
   if (rep.converged() || !extra_ || !(load.force > 0)) return rep;
   // Continuation in the extra loads: strong intermolecular attraction (or contact) at a poor initial attitude can
   // keep the iteration from the equilibrium. Solve with the air bearing alone, then raise the extra loads from 0 to

@@ -33,6 +33,7 @@ struct AdaptiveSteadyResult {
   std::unique_ptr<GridGeometry> geometry;  ///< the last grid with its moments
   std::unique_ptr<SteadySolver> solver;    ///< built on `geometry`; holds the last pressure field
   double geometry_seconds = 0;          ///< building grids and their moments (all passes)
+  bool flat_restart = false;            ///< some solve (a start grid's or a pass's) needed the flat restart
   const core::Grid2D& grid() const { return geometry->grid; }
 };
 

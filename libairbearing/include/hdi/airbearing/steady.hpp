@@ -126,6 +126,8 @@ struct SteadyReport {
   std::vector<double> history;        ///< imbalance after each update
   double seconds = 0;
   std::string message;
+  /// Converged from the flat slider (pitch and roll 0) after the given start failed (SteadySolver::solve).
+  bool flat_restart = false;
   /// The last Jacobian of the imbalance (9 values, row major, in the solver's scaled unknowns nm / urad / urad);
   /// hand it to SteadyOptions::initial_jacobian of a neighbouring solve.
   std::vector<double> jacobian;
