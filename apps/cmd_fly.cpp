@@ -72,6 +72,11 @@ Action add_fly_command(CLI::App& app) {
     core::install_interrupt_handlers();  // Ctrl-C stops between V-cycles and says where (a second one at once)
     auto result = simulation::run_fly_job(*opt);
     fmt::print("{}", result.report());
+    if (core::interrupt_requested()) {  // a signal after the last poll: the job finished, and then stops
+      fmt::print(stderr, "hdi: {} after the job's last run: every result is written\n",
+                 core::Interrupted(core::interrupt_signal()).what());
+      core::end_by_signal(core::interrupt_signal());
+    }
     for (const auto& c : result.cases)
       if (!c.ok) return 4;  // a failed run: the rows say why
     return 0;

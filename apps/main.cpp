@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <new>
+#include <string_view>
 
 #include "commands.hpp"
 #include "hdi/core/error.hpp"
@@ -11,7 +12,9 @@
 #include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
-  hdi::core::prefer_passive_openmp_wait(argv);  // threads sleep at barriers: robust when cores are shared
+  // OpenMP threads sleep at barriers, robust when cores are shared (only `hdi fly` solves; the re-execution is
+  // skipped for the other commands)
+  if (argc > 1 && std::string_view(argv[1]) == "fly") hdi::core::prefer_passive_openmp_wait(argv);
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   CLI::App app{
       "hdi - head-disk interface simulation (hdisim 0.1.0)\n"
@@ -33,6 +36,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("convert")) return convert();
   } catch (const hdi::core::Interrupted& e) {  // a requested stop (Ctrl-C): the job said where, in its files too
     fmt::print(stderr, "hdi: {}\n", e.what());
+    hdi::core::end_by_signal(e.signal());  // killed by the signal, as a shell expects (a script's loop stops too)
     return e.exit_status();
   } catch (const hdi::Error& e) {
     fmt::print(stderr, "hdi: error: {}\n", e.what());

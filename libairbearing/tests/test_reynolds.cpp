@@ -777,6 +777,9 @@ TEST_CASE("air, flow-factor and film settings that are not finite and positive a
 
 TEST_CASE("a requested interruption stops the Reynolds solvers and the grid geometry, which work again once cleared",
           "[airbearing][reynolds][interrupt]") {
+  struct Guard {  // a later test must not inherit a pending request, however this one ends
+    ~Guard() { hdi::core::clear_interrupt(); }
+  } guard;
   const auto p = wide_problem(te_clustered(201), wedge(1.0), 10.0, FlowModel::Continuum, 1.0);
   for (auto method : {SolverOptions::Method::Multigrid, SolverOptions::Method::Direct}) {
     SolverOptions opt;

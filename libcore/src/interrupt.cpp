@@ -3,6 +3,7 @@
 #include <atomic>
 #include <algorithm>
 #include <csignal>
+#include <cstdio>
 
 namespace hdi::core {
 
@@ -49,6 +50,14 @@ bool interrupt_requested() noexcept { return pending.load(std::memory_order_rela
 int interrupt_signal() noexcept { return std::max(pending.load(), 0); }
 
 void clear_interrupt() noexcept { pending.store(-1); }
+
+void end_by_signal(int signal) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  if (signal <= 0) return;
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
 
 void check_interrupt() {
   const int s = pending.load(std::memory_order_relaxed);

@@ -1,5 +1,7 @@
 // Cooperative interruption: the flag that signal handlers set and the solvers' loops poll.
 #include <catch2/catch.hpp>
+#include <signal.h>
+
 #include <csignal>
 #include <string>
 
@@ -52,13 +54,19 @@ TEST_CASE("the first request wins: a later one does not change the pending signa
 
 TEST_CASE("SIGINT with the handlers installed sets the flag and the process goes on", "[core][interrupt]") {
   clear_interrupt();
+  // the dispositions this process was started with are restored afterwards; SIG_DFL first, since a SIGINT ignored
+  // at start (a background job of a script) stays ignored by design
+  struct sigaction old_int {}, old_term {}, dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigaction(SIGINT, &dfl, &old_int);
+  sigaction(SIGTERM, &dfl, &old_term);
   install_interrupt_handlers();
   std::raise(SIGINT);
   const bool requested = interrupt_requested();
   const int signal = interrupt_signal();
   clear_interrupt();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
   CHECK(requested);
   CHECK(signal == SIGINT);
   try {
@@ -66,4 +74,22 @@ TEST_CASE("SIGINT with the handlers installed sets the flag and the process goes
   } catch (const Interrupted& e) {
     CHECK(e.exit_status() == 130);
   }
+}
+
+TEST_CASE("a SIGINT ignored when the handlers are installed stays ignored", "[core][interrupt]") {
+  clear_interrupt();
+  struct sigaction old_int {}, ign {};
+  ign.sa_handler = SIG_IGN;
+  sigaction(SIGINT, &ign, &old_int);
+  install_interrupt_handlers();
+  std::raise(SIGINT);  // ignored: neither a request nor the end of the process
+  const bool requested = interrupt_requested();
+  struct sigaction now {};
+  sigaction(SIGINT, nullptr, &now);
+  const bool still_ignored = now.sa_handler == SIG_IGN;
+  sigaction(SIGINT, &old_int, nullptr);
+  std::signal(SIGTERM, SIG_DFL);
+  clear_interrupt();
+  CHECK_FALSE(requested);
+  CHECK(still_ignored);
 }

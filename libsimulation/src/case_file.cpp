@@ -919,18 +919,23 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
   root.finish();
   // A case this program wrote ends with kEndOfCase; without it the file was cut short (a copy or a transfer that
   // stopped), and every key after the cut took its default.
+  // (A line anywhere will do: a user may add tables after it.)
   if (text.rfind(kCaseFirstLine, 0) == 0) {
-    std::string_view t(text);
-    t = t.substr(0, t.find_last_not_of(" \t\r\n") + 1);  // without the trailing blank lines
-    const bool closed = t.ends_with(kEndOfCase) && t.size() > kEndOfCase.size() && t[t.size() - kEndOfCase.size() - 1] == '\n';
+    bool closed = false;
+    std::istringstream in(text);
+    for (std::string l; !closed && std::getline(in, l);) {
+      while (!l.empty() && std::isspace(static_cast<unsigned char>(l.back()))) l.pop_back();
+      closed = l == kEndOfCase;
+    }
     if (!closed)
-      f.warnings.push_back(fmt::format("{}: written by hdi convert, but its closing line '{}' is missing: the file may "
-                                       "be cut short, and the keys after the cut take their defaults",
+      f.warnings.push_back(fmt::format("{}: written by hdi convert, but its closing line '{}' is missing: if the file "
+                                       "was cut short, the keys after the cut took their defaults",
                                        name, kEndOfCase));
   }
   // A table that carries physics and is missing altogether (a case cut short, or one written by hand without it)
   // flies on the defaults: each is named, with the values taken, among the case's warnings.
-  auto absent = [&](const char* t) { return doc.get(t) == nullptr; };
+  // (Not for a geometry-only case, which uses none of them.)
+  auto absent = [&](const char* t) { return f.isolv != 2 && doc.get(t) == nullptr; };
   if (absent("solution"))
     f.warnings.push_back(fmt::format("{}: no [solution] table: the defaults are used (a {} solve; stiffness, adaptive "
                                      "grid and pressure files off)",

@@ -441,6 +441,40 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     for (std::size_t k = 0; k < res.warnings.size(); ++k) f.print("{}{}", k ? ", " : "", json_text(res.warnings[k]));
     f.print("]\n}}\n");
   };
+  // The tables after the rows: fly heights at the points of interest, contact loads, stiffness, warnings (at the
+  // end of the job, or before the line that says where an interrupted job stopped).
+  auto write_trailer = [&]() {
+    dat.print("fly heights at the points of interest (nm):\n");
+    for (const auto& c : res.cases) {
+      dat.print("{:>4}", c.index);
+      for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
+      dat.print("\n");
+    }
+    if (contact_on) {
+      dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
+                "contact area um^2, peak contact pressure atm):\n");
+      dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
+                "cptorque", "crtorque", "imf(g)", "imfptorque", "imfrtorque", "friction", "area(um2)", "cpmax(atm)",
+                "total(g)");
+      for (const auto& c : res.cases)
+        dat.print("{:>4} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>11.4f} {:>11.5f} "
+                  "{:>11.5f}\n",
+                  c.index, c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
+                  c.contact_roll_torque / units::uNm, c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
+                  c.imf_roll_torque / units::uNm, c.friction_force / units::gram_force, c.real_contact_area * 1e12,
+                  c.contact_p_max / 101325.0, c.total_force() / units::gram_force);
+    }
+    for (const auto& c : res.cases)
+      if (c.has_stiffness) {
+        dat.print("stiffness of run {} about the load point (rows: load g, pitch torque uN m, roll torque uN m; columns: "
+                  "per nm toward the disk, per urad pitch, per urad roll):\n", c.index);
+        for (const auto& row : c.stiffness) dat.print("  {:>12.5f} {:>12.5f} {:>12.5f}\n", row[0], row[1], row[2]);
+      }
+    if (!res.warnings.empty()) {  // kept with the results, not only printed
+      dat.print("warnings:\n");
+      for (const auto& w : res.warnings) dat.print("  {}\n", w);
+    }
+  };
   std::string last_variant = "base";
   const int total_runs = static_cast<int>(variants.size() * std::max<std::size_t>(run.altitudes.size(), 1) *
                                           run.rpms.size() * run.radii.size());
@@ -475,7 +509,12 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
         csv.print("{}", c.has_stiffness ? fmt::format(",{:.9g}", stiffness_si(c, i, j)) : std::string(","));
     csv.print("\n");
     csv.flush();
-    if (opt.on_run) opt.on_run(c, total_runs);
+    if (opt.on_run) {
+      try {  // progress is for the caller's eyes; a failure there (stderr closed) must not touch the job
+        opt.on_run(c, total_runs);
+      } catch (const std::exception&) {
+      }
+    }
   };
   // pressNN.svg (a picture of (p - pa)/pa) for every converged run; pressNN.dat (P = p/pa at the nodes) when
   // run.dat asks for the pressure files; xNN.dat / yNN.dat when the run has its own adapted grid.
@@ -739,6 +778,11 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                 sr = own->solve(start, load, so);
                 solver = own.get();
               }
+              if (sr.converged() && (ar.flat_restart || sr.flat_restart))
+                res.warnings.push_back(fmt::format(
+                    "run {}: the initial attitude (hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} urad) led to no "
+                    "equilibrium; the attitude was found from the flat slider (pitch and roll 0) instead",
+                    c.index, start.hm * 1e9, start.pitch * 1e6, start.roll * 1e6));
               c.solved_attitude = true;
               c.attitude = sr.attitude;
               c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;
@@ -851,10 +895,14 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                                                     : fmt::format("runs 1-{} are complete above", c.index - 1);
             const std::string note =
                 fmt::format("{} during {}: {}; {} run(s) not solved", e.what(), where, done, total - c.index + 1);
-            dat.print("the job stopped: {}\n", note);
-            dat.close();
-            csv.close();
-            write_json(note);
+            try {  // the stop must reach the tool whatever the disk says
+              write_trailer();
+              dat.print("the job stopped: {}\n", note);
+              dat.close();
+              csv.close();
+              write_json(note);
+            } catch (const std::exception&) {
+            }
             throw core::Interrupted(e.signal(),
                                     fmt::format("{} during {}; {} finished run(s) are in {} (result.dat, result.csv, "
                                                 "result.json say where the job stopped)",
@@ -871,36 +919,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     last_surface = std::move(surface);
   }
 
-  dat.print("fly heights at the points of interest (nm):\n");
-  for (const auto& c : res.cases) {
-    dat.print("{:>4}", c.index);
-    for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
-    dat.print("\n");
-  }
-  if (contact_on) {
-    dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
-              "contact area um^2, peak contact pressure atm):\n");
-    dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
-              "cptorque", "crtorque", "imf(g)", "imfptorque", "imfrtorque", "friction", "area(um2)", "cpmax(atm)",
-              "total(g)");
-    for (const auto& c : res.cases)
-      dat.print("{:>4} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>11.4f} {:>11.5f} "
-                "{:>11.5f}\n",
-                c.index, c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
-                c.contact_roll_torque / units::uNm, c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
-                c.imf_roll_torque / units::uNm, c.friction_force / units::gram_force, c.real_contact_area * 1e12,
-                c.contact_p_max / 101325.0, c.total_force() / units::gram_force);
-  }
-  for (const auto& c : res.cases)
-    if (c.has_stiffness) {
-      dat.print("stiffness of run {} about the load point (rows: load g, pitch torque uN m, roll torque uN m; columns: "
-                "per nm toward the disk, per urad pitch, per urad roll):\n", c.index);
-      for (const auto& row : c.stiffness) dat.print("  {:>12.5f} {:>12.5f} {:>12.5f}\n", row[0], row[1], row[2]);
-    }
-  if (!res.warnings.empty()) {  // kept with the results, not only printed
-    dat.print("warnings:\n");
-    for (const auto& w : res.warnings) dat.print("  {}\n", w);
-  }
+  write_trailer();
   dat.close();
   csv.close();
   // Field files of the last run's grid (the reference writes its final grid) and slider.

@@ -494,13 +494,16 @@ TEST_CASE("a converted case cut short is warned about; the whole one is not", "[
   // cut after the [grid.y] table: every table from [adaptive_grid.x] on (and the closing line) is gone
   const std::string cut = whole.substr(0, whole.find("[adaptive_grid.x]"));
   const CaseFile c = parse_case_toml("case.toml", cut);
-  CHECK(any_warning(c.run, "closing line '# end of case' is missing: the file may be cut short"));
+  CHECK(any_warning(c.run, "closing line '# end of case' is missing: if the file was cut short"));
   CHECK(any_warning(c.run, "no [reynolds] table: the defaults are used (power-law scheme, Fukui-Kaneko flow"));
   // cut inside the last table: no table is missing, the closing line is
   const std::string mid = whole.substr(0, whole.rfind("relative_humidity"));
   const CaseFile m = parse_case_toml("case.toml", mid);
   REQUIRE(m.run.warnings.size() == 1);
   CHECK(contains(m.run.warnings[0], "closing line"));
+  // lines added after the closing line are the user's, not a cut
+  const CaseFile added = parse_case_toml("case.toml", whole + "# a note of the user's\n");
+  CHECK(added.run.warnings.empty());
 }
 
 TEST_CASE("a hand-written case without the tables of air, load and attitude is told which defaults it flies on",
@@ -513,6 +516,9 @@ TEST_CASE("a hand-written case without the tables of air, load and attitude is t
   CHECK(any_warning(f, "no [load] table: the defaults are used (load 0 g"));
   CHECK(any_warning(f, "no [initial_attitude] table: the defaults are used (hm 0 nm"));
   CHECK(any_warning(f, "no [solution] table"));
+  // a geometry-only case uses none of them
+  const CaseFile geo = parse_case_toml("case.toml", std::string(kMinimal) + "\n[solution]\nsolve = \"geometry\"\n");
+  CHECK(geo.run.warnings.empty());
   // with standard air asked for, the missing [air] is no loss
   const CaseFile s = parse_case_toml("case.toml", std::string(kMinimal) + "\n[options]\nstandard_air = true\n");
   CHECK_FALSE(any_warning(s.run, "no [air] table"));

@@ -272,6 +272,16 @@ std::string text_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+std::size_t occurrences(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (auto k = text.find(part); k != std::string::npos; k = text.find(part, k + 1)) ++n;
+  return n;
+}
+// Clears a pending interruption when a test ends, however it ends (a later test must not inherit it).
+struct InterruptGuard {
+  InterruptGuard() { hdi::core::clear_interrupt(); }
+  ~InterruptGuard() { hdi::core::clear_interrupt(); }
+};
 std::size_t lines_starting(const std::string& text, const std::string& prefix) {
   std::size_t n = 0;
   for (std::size_t k = 0; k < text.size();) {
@@ -294,6 +304,7 @@ TEST_CASE("an interrupted job keeps its finished runs and says in its files wher
   opt.folder = dir.string();
   std::vector<int> done;
   // Ctrl-C while run 2 is being solved, as the signal handler would request it
+  const InterruptGuard guard;
   opt.on_run = [&](const FlyCaseResult& c, int runs) {
     done.push_back(c.index);
     CHECK(runs == 3);
@@ -313,9 +324,9 @@ TEST_CASE("an interrupted job keeps its finished runs and says in its files wher
   CHECK(message.find("during run 2 of 3 (radius 24.000 mm, skew 4.000 deg") != std::string::npos);
   const auto dat = text_of(dir / "result.dat");
   INFO(dat);
-  CHECK(lines_starting(dat, "   1 ") == 1);
-  CHECK(dat.find("converged") != std::string::npos);
-  CHECK(lines_starting(dat, "   2 ") == 0);
+  CHECK(occurrences(dat, "  converged\n") == 1);  // run 1's row; run 2 has none
+  CHECK(dat.find("fly heights at the points of interest") != std::string::npos);  // the tables after the rows
+  CHECK(dat.find("fly heights at the points of interest") < dat.find("the job stopped"));
   CHECK(dat.find("the job stopped: interrupted (SIGINT) during run 2 of 3") != std::string::npos);
   CHECK(dat.find("run 1 is complete above; 2 run(s) not solved") != std::string::npos);
   const auto csv = text_of(dir / "result.csv");
@@ -333,6 +344,7 @@ TEST_CASE("a job interrupted before its first run says that no run was finished"
   auto dir = runs_case("interrupt_first", run);
   FlyJobOptions opt;
   opt.folder = dir.string();
+  const InterruptGuard guard;
   hdi::core::request_interrupt(SIGTERM);
   bool interrupted = false;
   try {
@@ -378,11 +390,11 @@ TEST_CASE("a grid that needs gigabytes is announced before the job runs", "[simu
   FlyJobOptions opt;
   opt.folder = dir.string();
   std::vector<std::string> told;
-  opt.on_warning = [&](const std::string& w) {
-    told.push_back(w);
-    hdi::core::request_interrupt();  // seen: the job need not run
-  };
-  hdi::core::clear_interrupt();
+  opt.on_warning = [&](const std::string& w) { told.push_back(w); };
+  // The warning comes before anything is built; a stop requested up front ends the job at its first poll, so the
+  // 1301^2 grid is never solved (the stop also proves that the warning came first)
+  const InterruptGuard guard;
+  hdi::core::request_interrupt();
   CHECK_THROWS_AS(run_fly_job(opt), hdi::core::Interrupted);
   hdi::core::clear_interrupt();
   REQUIRE(told.size() == 1);

@@ -128,7 +128,8 @@ TEST_CASE("a bad run.dat value names the file the line and the field", "[simulat
                         Typo{" 193     193", "abc", "nx", 30}, Typo{"2.7000E-002", "abc", "radius 1", 13},
                         Typo{"8.0000E-004    6.3000E-005    0.0000E+000    0.0000E+000    0.0000E+000    0", "fzero",
                              "f0", 25},
-                        Typo{" 2              3             1.0000E-007", "two", "ischeme", 60}}) {
+                        Typo{" 2              3             1.0000E-007    6.0000E+000    6.0000E+000    1.0000E+000   4",
+                             "two", "ischeme", 60}}) {
     std::string typo = slurp(src("examples/tfc3/run.dat"));
     typo.replace(typo.find(t.from), t.from.size(), t.to);
     try {

@@ -35,5 +35,10 @@ int interrupt_signal() noexcept;
 void clear_interrupt() noexcept;
 /// The poll point: throws Interrupted if an interruption was requested.
 void check_interrupt();
+/// For a program's main, after it has said where it stopped: flushes stdout and stderr and ends the process by the
+/// signal's default action, so that its parent sees it killed by the signal (a shell then stops a script's loop
+/// as well, which it does not for an exit status of 130). Returns only for signal 0 or if the action did not end
+/// the process.
+void end_by_signal(int signal);
 
 }  // namespace hdi::core

@@ -19,10 +19,10 @@ bool reuse_freed_memory();
 /// OMP_WAIT_POLICY=PASSIVE and re-executes the program (/proc/self/exe, same arguments), since libgomp reads the
 /// variable once, when it is loaded, before main. Does nothing when OMP_WAIT_POLICY or GOMP_SPINCOUNT is already
 /// set (the user's choice, or the re-executed process itself), or where re-executing fails (the run goes on with
-/// the default). Why: with the default spinning, a barrier whose partner thread is descheduled wastes its core; on
-/// this 2-core machine tfc3 385^2 adaptive took 1.96-2.03 s with another process busy on one core against
-/// 1.34-1.43 s passive, two such jobs side by side 2.9-3.2 s against 1.55 s, and alone 0.94-0.97 s against
-/// 0.93-0.94 s (docs/design.md). The hdi tool and the benchmarks call it first thing in main.
+/// the default). Why: with the default spinning, a barrier whose partner thread is descheduled wastes its core. On
+/// this 2-core machine, with another process busy on one core, tfc3 385^2 adaptive took 1.35-1.87 s passive against
+/// 2.02-2.52 s with libgomp's default; two `hdi fly` runs of tfc3 side by side 1.06 s against 1.98 s; alone within
+/// the noise (docs/design.md). `hdi fly` and the benchmarks call it first thing in main.
 void prefer_passive_openmp_wait(char** argv);
 
 /// The memory the system can give a new allocation without swapping [bytes]: MemAvailable of /proc/meminfo;
