@@ -959,6 +959,15 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
                                      f.imodel == 3 ? "Fukui-Kaneko" : f.imodel == 2 ? "second-order slip"
                                                     : f.imodel == 1 ? "first-order slip" : "continuum",
                                      f.akmax));
+  // Where the fly job's own checks of a field should point (RunFile::sources): the TOML key and its line.
+  {
+    static const std::pair<const char*, const char*> located[] = {
+        {"f0", "load.load"},         {"xf0", "load.x_offset"}, {"yf0", "load.y_offset"},
+        {"nx ny", "grid.x.nodes"},   {"ny", "grid.y.nodes"},   {"xnt/nxt/dxr", "grid.x"},
+        {"ynt/nyt/dyr", "grid.y"},   {"Adaptive Grid", "adaptive_grid"}, {"Sensitivities", "sensitivities"}};
+    for (const auto& [field, key] : located)
+      if (const auto n = doc.at_path(key)) f.sources[field] = {key, line_of(n.node()->source())};
+  }
   // The checks every case gets (run_file.hpp), reported at the TOML key that holds the value.
   static const std::map<std::string, std::string> keys = {
       {"hm", "initial_attitude.hm"},       {"pitch", "initial_attitude.pitch"},

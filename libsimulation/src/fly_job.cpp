@@ -33,8 +33,17 @@ namespace fs = std::filesystem;
 using namespace airbearing;
 
 namespace {
-core::Grid1D initial_grid(const std::string& file, const std::string& what, std::size_t n, double length,
-                          const std::vector<double>& cp, const std::vector<long>& ci,
+// An error about a field of the case, at the place the reader found it (RunFile::sources: the run.dat line, or the
+// TOML key and its line); line 0 where that is not known.
+InputError case_error(const RunFile& run, const std::string& path, const std::string& field, const std::string& problem) {
+  const auto k = run.sources.find(field);
+  if (k == run.sources.end()) return InputError(path, 0, field, problem);
+  return InputError(path, k->second.second, k->second.first, problem);
+}
+// The initial grid of one direction from run.dat's geometric series (`key`: "xnt/nxt/dxr" or "ynt/nyt/dyr"; `note`
+// is added to a problem's message).
+core::Grid1D initial_grid(const RunFile& run, const std::string& file, const std::string& key, const std::string& note,
+                          std::size_t n, double length, const std::vector<double>& cp, const std::vector<long>& ci,
                           const std::vector<double>& ratios) {
   core::GeometricSeriesSpec spec;
   spec.total_points = n;
@@ -42,11 +51,11 @@ core::Grid1D initial_grid(const std::string& file, const std::string& what, std:
   for (long v : ci) spec.control_index.push_back(static_cast<std::size_t>(std::max(0L, v)));
   spec.ratios = ratios;
   auto problems = spec.validate(0.0, length);
-  if (!problems.empty()) throw InputError(file, 0, what, problems.front());
+  if (!problems.empty()) throw case_error(run, file, key, problems.front() + note);
   try {
     return core::make_geometric_series_grid(0.0, length, spec);
   } catch (const ConfigError& e) {  // e.g. ratios so extreme that nodes coincide in floating point
-    throw InputError(file, 0, what, e.what());
+    throw case_error(run, file, key, e.what() + note);
   }
 }
 
@@ -272,11 +281,11 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   {
     const auto& sg = rail.geometry;
     if (!(std::abs(run.xf0) <= sg.length / 2))
-      throw InputError(run_path, 0, "xf0",
+      throw case_error(run, run_path, "xf0",
                        fmt::format("expected a load point on the slider (|xf0| <= {:g} m, half its length), found {:g} m",
                                    sg.length / 2, run.xf0));
     if (!(std::abs(run.yf0) <= sg.width / 2))
-      throw InputError(run_path, 0, "yf0",
+      throw case_error(run, run_path, "yf0",
                        fmt::format("expected a load point on the slider (|yf0| <= {:g} m, half its width), found {:g} m",
                                    sg.width / 2, run.yf0));
   }
@@ -286,7 +295,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   const AdaptiveGridOptions adapt_options = adaptive_options_for(run);
   if (adaptive) {
     auto problems = adapt_options.validate(rail.geometry.length, rail.geometry.width);
-    if (!problems.empty()) throw InputError(run_path, 0, "Adaptive Grid", problems.front());
+    if (!problems.empty()) throw case_error(run, run_path, "Adaptive Grid", problems.front());
   }
   if (run.has_humidity && run.do_humidity)
     res.warnings.push_back(fmt::format("{}: do_humidity = 1, but hdisim does not model humid air: the runs use dry "
@@ -309,27 +318,28 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     initial.x = core::read_grid_file((folder / "x.dat").string(), g0.length);
     initial.y = core::read_grid_file((folder / "y.dat").string(), g0.length);
   } else {
-    initial.x = initial_grid(run_path, "xnt/nxt/dxr", static_cast<std::size_t>(run.nx), g0.length, run.xnt, run.nxt,
-                             run.dxr);
+    initial.x = initial_grid(run, run_path, "xnt/nxt/dxr", "", static_cast<std::size_t>(run.nx), g0.length, run.xnt,
+                             run.nxt, run.dxr);
     if (run.isymm) {
       // Symmetry in width (CML Air manual 3.1.3.5.1): the y series describes the first half of the width, node 1 at
       // the inner edge to node (ny + 1) / 2 on the centre line, and the rest is its mirror image.
       if (run.ny % 2 == 0)
-        throw InputError(run_path, 0, "ny",
+        throw case_error(run, run_path, "ny",
                          fmt::format("isymm = 1 mirrors the first half of the y grid across the centre line, which "
                                      "must then be a node: expected an odd ny, got {}",
                                      run.ny));
-      initial.y = core::mirror_grid(initial_grid(run_path, "ynt/nyt/dyr (isymm = 1: the first half, 0 to width / 2)",
+      initial.y = core::mirror_grid(initial_grid(run, run_path, "ynt/nyt/dyr",
+                                                 " (isymm = 1: the series is the first half, 0 to width / 2)",
                                                  static_cast<std::size_t>(run.ny + 1) / 2, g0.width / 2, run.ynt,
                                                  run.nyt, run.dyr));
     } else {
-      initial.y = initial_grid(run_path, "ynt/nyt/dyr", static_cast<std::size_t>(run.ny), g0.width, run.ynt, run.nyt,
-                               run.dyr);
+      initial.y = initial_grid(run, run_path, "ynt/nyt/dyr", "", static_cast<std::size_t>(run.ny), g0.width, run.ynt,
+                               run.nyt, run.dyr);
     }
   }
   // A fly-height run needs a load to balance (the reader allows 0 for the other modes).
   if (run.isolv == 1 && !(run.f0 > 0))
-    throw InputError(run_path, 0, "f0",
+    throw case_error(run, run_path, "f0",
                      fmt::format("a fly-height run (isolv = 1) needs a load > 0 kg, found {:g} kg", run.f0));
   // Memory, before anything grid-sized is built: measured peaks of `hdi fly` on tfc3 (fly height, adaptive,
   // stiffness) were 105 MB at 385^2, 387 MB at 769^2 and 688 MB at 1025^2, about 0.65-0.7 kB per node; a
@@ -341,7 +351,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     const auto avail = core::available_memory();
     const std::string where = run.ioldg ? (folder / "x.dat").string() + ", y.dat" : run_path;
     if (avail && need > static_cast<double>(*avail))
-      throw InputError(where, 0, "nx ny",
+      throw case_error(run, where, "nx ny",
                        fmt::format("a {} x {} grid ({:.3g} nodes) needs about {:.1f} GB of memory and this machine has "
                                    "{:.1f} GB available: use fewer nodes (about {:.1f} kB each)",
                                    initial.nx(), initial.ny(), nodes, need / 1e9, static_cast<double>(*avail) / 1e9,
@@ -360,7 +370,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   try {
     variants = sensitivity_cases(run, g0);
   } catch (const ConfigError& e) {
-    throw InputError(run_path, 0, "Sensitivities", e.what());
+    throw case_error(run, run_path, "Sensitivities", e.what());
   }
   const bool allows_contact = contact_params.asperity;
   const Attitude att = opt.override_attitude ? opt.attitude : Attitude{run.hm, run.pitch, run.roll};

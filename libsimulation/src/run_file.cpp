@@ -252,6 +252,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   rr.section("Grid Control", w);
   rr.labels("grid size", true, {"nx", "ny"});
   auto nn = r.read_ints({"nx", "ny"});
+  at["nx ny"] = at["ny"] = r.line_number();
   check_count(r, nn[0], 3, 100000, "nx");
   check_count(r, nn[1], 3, 100000, "ny");
   f.nx = rr.int_of(nn[0]), f.ny = rr.int_of(nn[1]);
@@ -267,12 +268,14 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   f.nxt = rr.ints(f.nsx - 1, "nxt");
   rr.labels("dxr", true, {"dxr"});
   f.dxr = rr.reals(f.nsx, "dxr");
+  at["xnt/nxt/dxr"] = r.line_number();
   rr.labels("ynt", f.nsy - 1 > 0, {"ynt"});
   f.ynt = rr.reals(f.nsy - 1, "ynt");
   rr.labels("nyt", f.nsy - 1 > 0, {"nyt"});
   f.nyt = rr.ints(f.nsy - 1, "nyt");
   rr.labels("dyr", true, {"dyr"});
   f.dyr = rr.reals(f.nsy, "dyr");
+  at["ynt/nyt/dyr"] = r.line_number();
 
   rr.section("Adaptive Grid", w);
   rr.labels("adaptive grid x", true, {"difmax_x", "decay_x", "ipmax_x", "iadaptmode_x"});
@@ -288,7 +291,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     if (v.size() < 3)
       throw r.error("difmax_x decay_x ipmax_x", fmt::format("expected 3 or 4 values, found {}", v.size()));
     f.difmax_x = v[0], f.decay_x = v[1], f.ipmax_x = code_of(r, v[2], 0, 1, "ipmax_x");
-    at["difmax_x"] = at["decay_x"] = r.line_number();
+    at["difmax_x"] = at["decay_x"] = at["Adaptive Grid"] = r.line_number();
     f.has_iadaptmode = v.size() >= 4;
     if (f.has_iadaptmode) f.iadaptmode_x = code_of(r, v[3], 0, 1, "iadaptmode_x");
   }
@@ -333,6 +336,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   rr.section("Sensitivities", w);  // skips (with a warning) an unknown block such as SBL_params before it
   rr.labels("sensitivities 1", true, {"crowninc", "camberinc", "twistinc"});
   auto s1 = r.read_reals({"crowninc", "camberinc", "twistinc"});
+  at["Sensitivities"] = r.line_number();
   rr.labels("sensitivities 2", true, {"tlnginc", "tanginc", "loadinc"});
   auto s2 = r.read_reals({"tlnginc", "tanginc", "loadinc"});
   rr.labels("sensitivities 3", true, {"ptrqinc", "rtrqinc", "rtrquinc", "recessinc"});
@@ -401,6 +405,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     const auto k = at.find(field);
     return k == at.end() ? 0 : k->second;
   });
+  for (const auto& [field, line] : at) f.sources[field] = {field, line};
   w.insert(w.end(), r.warnings().begin(), r.warnings().end());  // values left over on record lines
   return f;
 }

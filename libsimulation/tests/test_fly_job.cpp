@@ -10,6 +10,7 @@
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid_io.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/fly_job.hpp"
 
 #include "case_folder.hpp"
@@ -92,9 +93,18 @@ TEST_CASE("a fly-height run without a load, and grid ratios so extreme that node
           "[simulation][fly][errors]") {
   auto run = hdi::simulation::read_run_file(hdi::test::src("examples/tfc3/run.dat"));
   run.nx = run.ny = 33;
+  // `label`: the start of the label line in the written run.dat; the error must name the value line after it
   auto expect = [](const hdi::simulation::RunFile& r, const std::string& name, const std::string& field,
-                   const std::string& fragment) {
+                   const std::string& fragment, const std::string& label) {
     const auto dir = hdi::test::case_folder("test_" + name, r);
+    int value_line = 0;
+    {
+      std::ifstream in(dir / "run.dat");
+      int k = 0;
+      for (std::string l; std::getline(in, l);)
+        if (++k, l.rfind(label, 0) == 0) value_line = k + 1;
+    }
+    REQUIRE(value_line > 0);
     FlyJobOptions opt;
     opt.folder = dir.string();
     try {
@@ -104,15 +114,49 @@ TEST_CASE("a fly-height run without a load, and grid ratios so extreme that node
       INFO(e.what());
       CHECK(e.file() == (dir / "run.dat").string());
       CHECK(e.field() == field);
+      CHECK(e.line() == value_line);
       CHECK(std::string(e.what()).find(fragment) != std::string::npos);
     }
   };
   auto unloaded = run;
   unloaded.f0 = 0;  // the reader allows it (isolv 0 and 2 need no load); the fly-height job does not
-  expect(unloaded, "no_load", "f0", "a fly-height run (isolv = 1) needs a load > 0 kg");
+  expect(unloaded, "no_load", "f0", "a fly-height run (isolv = 1) needs a load > 0 kg", "f0(kg)");
   auto extreme = run;
   extreme.nsx = 2, extreme.xnt = {0.4e-3}, extreme.nxt = {17}, extreme.dxr = {1e300, 1.0};
-  expect(extreme, "extreme_ratio", "xnt/nxt/dxr", "");
+  expect(extreme, "extreme_ratio", "xnt/nxt/dxr", "", "dxr(i)");
+  auto off_slider = run;
+  off_slider.xf0 = 0.9e-3;  // beyond the 0.85 mm slider
+  expect(off_slider, "off_slider", "xf0", "expected a load point on the slider", "f0(kg)");
+}
+
+TEST_CASE("the fly job's own checks of a TOML case name the key and its line", "[simulation][fly][errors][case]") {
+  auto run = hdi::simulation::read_run_file(hdi::test::src("examples/tfc3/run.dat"));
+  run.nx = run.ny = 33;
+  run.f0 = 0;
+  const auto dir = hdi::test::case_folder("test_toml_no_load", run);
+  hdi::simulation::write_case_toml((dir / "case.toml").string(), run);
+  int key_line = 0;
+  {
+    std::ifstream in(dir / "case.toml");
+    bool in_load = false;
+    int k = 0;
+    for (std::string l; std::getline(in, l);) {
+      ++k;
+      if (l.rfind("[", 0) == 0) in_load = l.rfind("[load]", 0) == 0;
+      if (in_load && l.rfind("load = ", 0) == 0) key_line = k;
+    }
+  }
+  REQUIRE(key_line > 0);
+  FlyJobOptions opt;
+  opt.folder = (dir / "case.toml").string();
+  try {
+    run_fly_job(opt);
+    FAIL("expected an InputError");
+  } catch (const hdi::InputError& e) {
+    INFO(e.what());
+    CHECK(e.field() == "load.load");
+    CHECK(e.line() == key_line);
+  }
 }
 
 TEST_CASE("isolv = 2 (geometry only) writes the grid, geom.dat and the spacings, and solves nothing",

@@ -3,7 +3,9 @@
 /// Units are those of the file (SI except skews in degrees and torques in micro newton metres), and the sign
 /// conventions are CML Air static's, which are hdisim's internal ones (docs/geometry.md).
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hdi::simulation {
@@ -71,6 +73,9 @@ struct RunFile {
   double temperature = 25, humidity = 50;
   std::string comments;                 ///< the Comments section, verbatim
   std::vector<std::string> warnings;    ///< tolerated oddities (skipped unknown blocks, ...)
+  /// Where the readers found a field (keyed by its run.dat name, e.g. "f0", "nx ny", "Adaptive Grid"): its name in
+  /// that file (the run.dat field or the TOML key) and its line. Empty for a RunFile built in code.
+  std::map<std::string, std::pair<std::string, int>> sources;
 };
 
 /// Reads a run.dat. Throws InputError naming file, line and field.
