@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #if defined(__linux__)
 #include <unistd.h>
@@ -29,6 +30,16 @@ void prefer_passive_openmp_wait(char** argv) {
 #if defined(__linux__)
   if (argv == nullptr || argv[0] == nullptr) return;
   if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  // Run through a loader or an emulator (`ld.so ./hdi`, qemu-user, valgrind), /proc/self/exe is that program, which
+  // would take hdi's arguments for its own: no re-execution then.
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return;
+  exe[n] = '\0';
+  const std::string_view path(exe), base = path.substr(path.rfind('/') + 1);
+  if (base.starts_with("ld-") || base.starts_with("ld.so") || base.find("qemu") != std::string_view::npos ||
+      base.find("valgrind") != std::string_view::npos || base.find("memcheck") != std::string_view::npos)
+    return;
   if (setenv("OMP_WAIT_POLICY", "PASSIVE", 1) != 0) return;
   execv("/proc/self/exe", argv);  // returns only if it failed
   unsetenv("OMP_WAIT_POLICY");    // this process keeps libgomp's default; say so to no child either
