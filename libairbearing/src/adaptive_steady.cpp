@@ -57,6 +57,8 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     SteadyOptions so = steady;
     so.initial_jacobian = jacobian;
     st.report = st.solver->solve(attitude, load, so);
+    if (st.report.flat_restart && !out.flat_restart)
+      out.flat_restart_note = fmt::format("on the {} x {} grid: {}", g.nx(), g.ny(), st.report.message);
     out.flat_restart = out.flat_restart || st.report.flat_restart;
     solves += st.report.reynolds_solves, cycles += st.report.cycles, seconds += st.report.seconds;
     return st;

@@ -120,26 +120,35 @@ Eigen::Vector3d imbalance(const BearingLoads& b, const SuspensionLoad& load, con
 SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& load, const SteadyOptions& opt) const {
   SteadyReport rep = solve_stage(initial, load, opt, 1.0);
   // A start with steep angles can lead the iteration onto a steep-wedge branch where it stalls (tfc3 from 500 nm and
-  // 500 urad, or 100 nm and 1000 urad: the pitch ran to 4000 urad): one more attempt from the flat slider, the start
-  // that a far start's halving handles (tfc3 from 500-5000 nm at 0 urad converges), at the given spacing or at
-  // least 100 nm beyond the crown, camber and twist, so that the flat slider stands clear of the disk.
+  // 500 urad, or 100 nm and 1000 urad: the pitch ran to 4000 urad and the updates ran out): one more attempt from
+  // the flat slider, the start that a far start's halving handles (tfc3 from 500-5000 nm at 0 urad converges), at
+  // the given spacing or at least 100 nm beyond the crown, camber and twist, so that the flat slider stands clear of
+  // the disk. Only for that stall (the updates ran out), not for the other failures (no reduction possible, a
+  // solver failure, invalid input), which a second start would only repeat.
   const double flat_hm = std::max(initial.hm, 100e-9 + std::abs(slider_.crown) + std::abs(slider_.camber) +
                                                   std::abs(slider_.twist));
-  if (!rep.converged() && (initial.pitch != 0 || initial.roll != 0) && initial.finite() && load.force > 0) {
+  const bool angled = initial.pitch != 0 || initial.roll != 0;
+  if (rep.status == SteadyReport::Status::MaxIterations && angled && load.force > 0) {
     SteadyReport flat = solve_stage(Attitude{flat_hm, 0.0, 0.0}, load, opt, 1.0);
-    flat.iterations += rep.iterations, flat.reynolds_solves += rep.reynolds_solves, flat.cycles += rep.cycles;
-    flat.history.insert(flat.history.begin(), rep.history.begin(), rep.history.end());
-    flat.seconds += rep.seconds;
+    const int first_updates = rep.iterations;
+    rep.history.insert(rep.history.end(), flat.history.begin(), flat.history.end());
+    rep.reynolds_solves += flat.reynolds_solves, rep.cycles += flat.cycles, rep.seconds += flat.seconds;
+    rep.iterations = static_cast<int>(rep.history.size()) - 1;
     if (flat.converged()) {
       flat.flat_restart = true;
+      flat.history = rep.history, flat.iterations = rep.iterations;
+      flat.reynolds_solves = rep.reynolds_solves, flat.cycles = rep.cycles, flat.seconds = rep.seconds;
       flat.message = fmt::format("converged from a flat start (pitch and roll 0 at hm {:.3f} nm) after the given start "
-                                 "failed: {}",
+                                 "stalled ({})",
                                  flat_hm * 1e9, rep.message);
       return flat;
     }
-    rep.iterations = flat.iterations, rep.reynolds_solves = flat.reynolds_solves, rep.cycles = flat.cycles;
-    rep.seconds = flat.seconds;
-    rep.message += "; from a flat start (pitch and roll 0) as well: " + flat.message;
+    if (flat.imbalance < rep.imbalance) {  // the better of the two attempts is the one reported
+      rep.attitude = flat.attitude, rep.loads = flat.loads, rep.imbalance = flat.imbalance;
+      rep.jacobian = flat.jacobian;
+    }
+    rep.message += fmt::format(" from the given start ({} updates); from a flat start at hm {:.3f} nm: {}",
+                               first_updates, flat_hm * 1e9, flat.message);
   }
   if (rep.converged() || !extra_ || !(load.force > 0)) return rep;
   // Continuation in the extra loads: strong intermolecular attraction (or contact) at a poor initial attitude can
@@ -153,6 +162,10 @@ SteadyReport SteadySolver::solve(const Attitude& initial, const SuspensionLoad& 
   };
   SteadyReport stage = solve_stage(initial, load, opt, 0.0);
   add(stage);
+  if (stage.status == SteadyReport::Status::MaxIterations && angled) {  // the same stall, the same second start
+    stage = solve_stage(Attitude{flat_hm, 0.0, 0.0}, load, opt, 0.0);
+    add(stage);
+  }
   bool done = false;
   double s = 0;
   if (stage.converged()) {

@@ -114,18 +114,25 @@ TEST_CASE("a BigBuffer's resize touches no page: the elements are constructed in
 
 TEST_CASE("available memory is known on Linux and shrinks while a large block is held", "[core][memory]") {
 #if defined(__linux__)
-  const auto before = hdi::core::available_memory();
-  REQUIRE(before.has_value());
-  CHECK(*before > (std::uint64_t{64} << 20));  // a machine that runs these tests has more than 64 MiB free
+  const auto first = hdi::core::available_memory();
+  REQUIRE(first.has_value());
+  CHECK(*first > (std::uint64_t{64} << 20));  // a machine that runs these tests has more than 64 MiB free
   const std::size_t n = std::size_t{512} << 20;  // 512 MiB, touched so that it is resident
-  if (*before < 4 * n) return;                    // too little memory to measure the difference safely
-  char* p = static_cast<char*>(std::malloc(n));
-  REQUIRE(p != nullptr);
-  fill(p, 1, n);
-  const auto during = hdi::core::available_memory();
-  std::free(p);
-  REQUIRE(during.has_value());
-  // other processes come and go: only the order of magnitude is asserted (at least half of the block)
-  CHECK(*during + n / 2 < *before);
+  if (*first < 4 * n) return;                     // too little memory to measure the difference safely
+  // Other processes (the tests run in parallel) allocate and free meanwhile: the drop has to show in one of five
+  // tries, not in every one.
+  bool dropped = false;
+  for (int attempt = 0; attempt < 5 && !dropped; ++attempt) {
+    const auto before = hdi::core::available_memory();
+    char* p = static_cast<char*>(std::malloc(n));
+    REQUIRE(p != nullptr);
+    fill(p, 1, n);
+    const auto during = hdi::core::available_memory();
+    std::free(p);
+    REQUIRE(before.has_value());
+    REQUIRE(during.has_value());
+    dropped = *during + n / 2 < *before;  // at least half of the block
+  }
+  CHECK(dropped);
 #endif
 }

@@ -964,7 +964,7 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
     static const std::pair<const char*, const char*> located[] = {
         {"f0", "load.load"},         {"xf0", "load.x_offset"}, {"yf0", "load.y_offset"},
         {"nx ny", "grid.x.nodes"},   {"ny", "grid.y.nodes"},   {"xnt/nxt/dxr", "grid.x"},
-        {"ynt/nyt/dyr", "grid.y"},   {"Adaptive Grid", "adaptive_grid"}, {"Sensitivities", "sensitivities"}};
+        {"ynt/nyt/dyr", "grid.y"}};  // (the adaptive-grid and sensitivity checks concern several keys: no line)
     for (const auto& [field, key] : located)
       if (const auto n = doc.at_path(key)) f.sources[field] = {key, line_of(n.node()->source())};
   }

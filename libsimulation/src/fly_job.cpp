@@ -351,7 +351,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     const auto avail = core::available_memory();
     const std::string where = run.ioldg ? (folder / "x.dat").string() + ", y.dat" : run_path;
     if (avail && need > static_cast<double>(*avail))
-      throw case_error(run, where, "nx ny",
+      throw case_error(run.ioldg ? RunFile{} : run, where, "nx ny",  // with x.dat / y.dat their node counts decide
                        fmt::format("a {} x {} grid ({:.3g} nodes) needs about {:.1f} GB of memory and this machine has "
                                    "{:.1f} GB available: use fewer nodes (about {:.1f} kB each)",
                                    initial.nx(), initial.ny(), nodes, need / 1e9, static_cast<double>(*avail) / 1e9,
@@ -790,9 +790,10 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
               }
               if (sr.converged() && (ar.flat_restart || sr.flat_restart))
                 res.warnings.push_back(fmt::format(
-                    "run {}: the initial attitude (hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} urad) led to no "
-                    "equilibrium; the attitude was found from the flat slider (pitch and roll 0) instead",
-                    c.index, start.hm * 1e9, start.pitch * 1e6, start.roll * 1e6));
+                    "run {}: from the initial attitude (hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} urad) a solve "
+                    "stalled and was done again from the flat slider (pitch and roll 0), {}",
+                    c.index, start.hm * 1e9, start.pitch * 1e6, start.roll * 1e6,
+                    ar.flat_restart ? ar.flat_restart_note : sr.message));
               c.solved_attitude = true;
               c.attitude = sr.attitude;
               c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;

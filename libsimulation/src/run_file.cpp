@@ -291,7 +291,7 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
     if (v.size() < 3)
       throw r.error("difmax_x decay_x ipmax_x", fmt::format("expected 3 or 4 values, found {}", v.size()));
     f.difmax_x = v[0], f.decay_x = v[1], f.ipmax_x = code_of(r, v[2], 0, 1, "ipmax_x");
-    at["difmax_x"] = at["decay_x"] = at["Adaptive Grid"] = r.line_number();
+    at["difmax_x"] = at["decay_x"] = r.line_number();
     f.has_iadaptmode = v.size() >= 4;
     if (f.has_iadaptmode) f.iadaptmode_x = code_of(r, v[3], 0, 1, "iadaptmode_x");
   }
@@ -336,7 +336,6 @@ RunFile parse_run_file(const std::string& name, const std::string& text) {
   rr.section("Sensitivities", w);  // skips (with a warning) an unknown block such as SBL_params before it
   rr.labels("sensitivities 1", true, {"crowninc", "camberinc", "twistinc"});
   auto s1 = r.read_reals({"crowninc", "camberinc", "twistinc"});
-  at["Sensitivities"] = r.line_number();
   rr.labels("sensitivities 2", true, {"tlnginc", "tanginc", "loadinc"});
   auto s2 = r.read_reals({"tlnginc", "tanginc", "loadinc"});
   rr.labels("sensitivities 3", true, {"ptrqinc", "rtrqinc", "rtrquinc", "recessinc"});

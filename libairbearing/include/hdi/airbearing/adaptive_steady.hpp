@@ -3,6 +3,7 @@
 /// (adaptive_grid.hpp), solve again from the attitude found, and repeat for the requested number of passes.
 #include <functional>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct AdaptiveSteadyResult {
   std::unique_ptr<SteadySolver> solver;    ///< built on `geometry`; holds the last pressure field
   double geometry_seconds = 0;          ///< building grids and their moments (all passes)
   bool flat_restart = false;            ///< some solve (a start grid's or a pass's) needed the flat restart
+  std::string flat_restart_note;        ///< the first such solve: its grid and why its start failed
   const core::Grid2D& grid() const { return geometry->grid; }
 };
 
