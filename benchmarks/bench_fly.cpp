@@ -23,12 +23,14 @@ namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
     "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--per-pass]\n"
+    "                 [--residual E]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
     "  thickness, 0 for a planar balance), D and T the wall quadrature's depth and tolerance (SurfaceParams);\n"
     "  grids default to 129 193 257 385 513; R, D, G: the adaptive grid's Max/Min, decay and geometry weight\n"
     "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1); --per-pass: each pass's grid, solve time,\n"
-    "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation\n";
+    "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation; E: the Reynolds solves' relative\n"
+    "  residual (default 1e-8; tfc3's run.dat asks for 1e-7, akmax, which `hdi fly` uses)\n";
 
 int bench_main(int argc, char** argv) {
   std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
@@ -37,6 +39,7 @@ int bench_main(int argc, char** argv) {
   SurfaceParams sp;
   AdaptiveGridOptions grid_opts;  // run.dat's tfc3 values are the defaults (Max/Min 100 / 40, decay 50)
   bool per_pass = false;
+  SteadyOptions steady;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--passes") pass_counts.push_back(static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a)));
@@ -46,6 +49,7 @@ int bench_main(int argc, char** argv) {
     else if (a == "--wall-tolerance") sp.wall_tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--round-corners") sp.round_wall_corners = true;
     else if (a == "--per-pass") per_pass = true;
+    else if (a == "--residual") steady.reynolds.tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-y") grid_opts.difmax_y = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--decay-x") grid_opts.decay_x = bench::to_number(bench::option_value(argc, argv, i), a);
@@ -68,8 +72,13 @@ int bench_main(int argc, char** argv) {
   load.x = g.length / 2 + 63e-6, load.y = g.width / 2;
   load.pitch_torque = 0.32e-6;
   load.pivot_height = pivot_um < 0 ? -1.0 : pivot_um * 1e-6;
-  fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4; adaptive: run.dat's Max/Min 100 / 40,\n"
-             "decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"
+  if (auto problems = steady.validate(); !problems.empty()) {
+    fmt::print(stderr, "bench_fly: --residual: {}\n", problems.front());
+    return 2;
+  }
+  fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4, Reynolds residual {:g}; adaptive: run.dat's\n"
+             "Max/Min 100 / 40, ", steady.reynolds.tolerance);
+  fmt::print("decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"
              "air drag moment arm (pivot height) {}; peak MB is the process's so far (give one grid for its own)\n",
              pivot_um < 0 ? fmt::format("{:.0f} um (the slider thickness)", g.thickness * 1e6)
                           : fmt::format("{:g} um", pivot_um));
@@ -84,7 +93,7 @@ int bench_main(int argc, char** argv) {
                                       hdi::core::make_uniform_grid(0, g.width, m)};
       auto res = solve_steady_adaptive(surface, g, initial, motion, standard_air_25c(),
                                        FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
-                                       {5e-9, 100e-6, 0.0}, load, SteadyOptions{}, ao);
+                                       {5e-9, 100e-6, 0.0}, load, steady, ao);
       const auto& rep = res.report;
       rusage u{};
       getrusage(RUSAGE_SELF, &u);
