@@ -12,8 +12,7 @@
 #include "hdi/core/memory.hpp"
 
 static int bench_main(int argc, char** argv) {
-  hdi::core::prefer_passive_openmp_wait(argv);  // as the hdi tool does
-  hdi::core::reuse_freed_memory();
+  hdi::core::reuse_freed_memory();  // as the hdi tool does (no passive OpenMP wait: the geometry uses std::thread)
   using clock = std::chrono::steady_clock;
   std::string rail = argc > 1 ? argv[1] : std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat";
   std::vector<std::size_t> sizes;

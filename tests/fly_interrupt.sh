@@ -16,14 +16,18 @@ awk '
   /^ *radii/ { print; skip = 1; repl = ""; for (k = 0; k < 12; k++) repl = repl sprintf(" %.4E", 0.020 + 0.001 * k); next }
   /^ *skews/ { print; skip = 1; repl = ""; for (k = 0; k < 12; k++) repl = repl " 5.5"; next }
   { print }' "$src/run.dat" > "$work/run.dat" || fail "cannot write run.dat"
+# waits (at most 120 s) until hdi (pid $1) has written its first finished row to $2/result.dat
+first_row() {
+  for ((w = 0; w < 1200; w++)); do
+    grep -q "converged" "$2/result.dat" 2> /dev/null && return
+    kill -0 "$1" 2> /dev/null || fail "hdi ended before its first row in $2"
+    sleep 0.1
+  done
+  fail "no finished row in $2 within 120 s"
+}
 "$hdi" fly "$work" > "$work/out.txt" 2> "$work/err.txt" &
 pid=$!
-# wait for the first finished row (at most 120 s), then stop the job
-for ((k = 0; k < 1200; k++)); do
-  grep -q "converged" "$work/result.dat" 2> /dev/null && break
-  kill -0 $pid 2> /dev/null || fail "hdi ended before its first row"
-  sleep 0.1
-done
+first_row $pid "$work"  # then stop the job
 # hdi re-executed itself with OpenMP's passive wait policy (core::prefer_passive_openmp_wait), same process
 tr '\0' '\n' < /proc/$pid/environ | grep -qx "OMP_WAIT_POLICY=PASSIVE" || { kill -KILL $pid; fail "no OMP_WAIT_POLICY=PASSIVE in hdi's environment"; }
 kill -TERM $pid
@@ -52,11 +56,7 @@ done
 # a wait policy the user set is kept: no re-execution
 OMP_WAIT_POLICY=active "$hdi" fly "$work" --out "$work/active" > /dev/null 2>&1 &
 pid=$!
-for ((k2 = 0; k2 < 1200; k2++)); do
-  grep -q "converged" "$work/active/result.dat" 2> /dev/null && break
-  kill -0 $pid 2> /dev/null || fail "hdi (OMP_WAIT_POLICY=active) ended before its first row"
-  sleep 0.1
-done
+first_row $pid "$work/active"
 policy=$(tr '\0' '\n' < /proc/$pid/environ | grep "^OMP_WAIT_POLICY=")
 kill -KILL $pid; wait $pid 2> /dev/null
 [ "$policy" = "OMP_WAIT_POLICY=active" ] || fail "the user's OMP_WAIT_POLICY=active became '$policy'"

@@ -102,44 +102,49 @@ TEST_CASE("the first pass runs on the initial grid halved down to first_pass_nod
                   hdi::ConfigError);
 }
 
-TEST_CASE("tfc3 started far above the disk, where its suction pads outweigh the lift, finds the same attitude",
-          "[airbearing][steady][start]") {
+// tfc3 on 65^2 with the attitude from run.dat's start, for the tests of other starts to compare with.
+struct Tfc3Starts {
   Tfc3 t;
-  const auto gg = build_grid_geometry(t.surface, t.uniform(65));
-  const SteadySolver solver(gg, t.g, t.motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko));
-  SteadyOptions opt;
-  opt.load_tolerance = 1e-5;
-  const auto near = solver.solve({5e-9, 100e-6, 0.0}, t.load, opt);  // run.dat's start
-  REQUIRE(near.converged());
-  for (const Attitude far : {Attitude{500e-9, 0.0, 0.0}, Attitude{2000e-9, 0.0, 0.0}, Attitude{500e-9, 300e-6, 0.0},
-                             Attitude{50e-9, 500e-6, 0.0}}) {
-    const auto r = solver.solve(far, t.load, opt);
-    INFO("from " << to_string(far) << ": " << r.message);
-    REQUIRE(r.converged());
+  GridGeometry gg = build_grid_geometry(t.surface, t.uniform(65));
+  SteadySolver solver{gg, t.g, t.motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko)};
+  SteadyOptions opt = [] {
+    SteadyOptions o;
+    o.load_tolerance = 1e-5;
+    return o;
+  }();
+  SteadyReport near = solver.solve({5e-9, 100e-6, 0.0}, t.load, opt);  // run.dat's start
+  SteadyReport from(const Attitude& a) const { return solver.solve(a, t.load, opt); }
+  void check_same_attitude(const SteadyReport& r) const {
     CHECK(r.attitude.hm == Approx(near.attitude.hm).epsilon(1e-3));
     CHECK(r.attitude.pitch == Approx(near.attitude.pitch).epsilon(1e-3));
     CHECK(r.attitude.roll == Approx(near.attitude.roll).margin(0.02e-6).epsilon(0));
   }
+};
+
+TEST_CASE("tfc3 started far above the disk, where its suction pads outweigh the lift, finds the same attitude",
+          "[airbearing][steady][start]") {
+  const Tfc3Starts f;
+  REQUIRE(f.near.converged());
+  for (const Attitude far : {Attitude{500e-9, 0.0, 0.0}, Attitude{2000e-9, 0.0, 0.0}, Attitude{500e-9, 300e-6, 0.0},
+                             Attitude{50e-9, 500e-6, 0.0}}) {
+    const auto r = f.from(far);
+    INFO("from " << to_string(far) << ": " << r.message);
+    REQUIRE(r.converged());
+    f.check_same_attitude(r);
+  }
 }
 
 TEST_CASE("a start with steep angles that stalls is solved again from the flat slider", "[airbearing][steady][start]") {
-  Tfc3 t;
-  const auto gg = build_grid_geometry(t.surface, t.uniform(65));
-  const SteadySolver solver(gg, t.g, t.motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko));
-  SteadyOptions opt;
-  opt.load_tolerance = 1e-5;
-  const auto near = solver.solve({5e-9, 100e-6, 0.0}, t.load, opt);  // run.dat's start
-  REQUIRE(near.converged());
-  CHECK_FALSE(near.flat_restart);
+  const Tfc3Starts f;
+  REQUIRE(f.near.converged());
+  CHECK_FALSE(f.near.flat_restart);
   // hm 10 nm flat would touch the disk (the crown is 15 nm): the flat start stands 100 nm beyond crown and camber
   for (const Attitude steep : {Attitude{500e-9, 500e-6, 0.0}, Attitude{100e-9, 1000e-6, 0.0},
                                Attitude{10e-9, 500e-6, 100e-6}}) {
-    const auto r = solver.solve(steep, t.load, opt);
+    const auto r = f.from(steep);
     INFO("from " << to_string(steep) << ": " << r.message);
     REQUIRE(r.converged());
     CHECK(r.flat_restart);  // the steep start itself does not converge (on 193^2 it ran to 4000 urad)
-    CHECK(r.attitude.hm == Approx(near.attitude.hm).epsilon(1e-3));
-    CHECK(r.attitude.pitch == Approx(near.attitude.pitch).epsilon(1e-3));
-    CHECK(r.attitude.roll == Approx(near.attitude.roll).margin(0.02e-6).epsilon(0));
+    f.check_same_attitude(r);
   }
 }

@@ -349,13 +349,15 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     const double per_node = fly_height || !adaptive ? 700.0 : 1000.0;
     const double need = 20e6 + per_node * nodes;
     const auto avail = core::available_memory();
-    const std::string where = run.ioldg ? (folder / "x.dat").string() + ", y.dat" : run_path;
-    if (avail && need > static_cast<double>(*avail))
-      throw case_error(run.ioldg ? RunFile{} : run, where, "nx ny",  // with x.dat / y.dat their node counts decide
-                       fmt::format("a {} x {} grid ({:.3g} nodes) needs about {:.1f} GB of memory and this machine has "
-                                   "{:.1f} GB available: use fewer nodes (about {:.1f} kB each)",
-                                   initial.nx(), initial.ny(), nodes, need / 1e9, static_cast<double>(*avail) / 1e9,
-                                   per_node / 1e3));
+    if (avail && need > static_cast<double>(*avail)) {
+      const auto problem = fmt::format("a {} x {} grid ({:.3g} nodes) needs about {:.1f} GB of memory and this machine "
+                                       "has {:.1f} GB available: use fewer nodes (about {:.1f} kB each)",
+                                       initial.nx(), initial.ny(), nodes, need / 1e9,
+                                       static_cast<double>(*avail) / 1e9, per_node / 1e3);
+      // with x.dat / y.dat (ioldg) their node counts decide, and no line of run.dat holds them
+      if (run.ioldg) throw InputError((folder / "x.dat").string() + ", y.dat", 0, "nx ny", problem);
+      throw case_error(run, run_path, "nx ny", problem);
+    }
     if (need > 1e9) {
       const auto w = fmt::format("a {} x {} grid ({:.3g} nodes): about {:.1f} GB of memory{}; a run takes about 20 s "
                                  "per million nodes on 2 cores (tfc3 at 1025^2: 17 s with its stiffness and files)",
@@ -486,8 +488,8 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
     }
   };
   std::string last_variant = "base";
-  const int total_runs = static_cast<int>(variants.size() * std::max<std::size_t>(run.altitudes.size(), 1) *
-                                          run.rpms.size() * run.radii.size());
+  const std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
+  const int total_runs = static_cast<int>(variants.size() * alts.size() * run.rpms.size() * run.radii.size());
   auto emit = [&](const FlyCaseResult& c) {
     if (c.variant != last_variant) {  // a sensitivity case starts: a line names it (the rows keep their layout)
       dat.print("sensitivity case: {}\n", c.variant);
@@ -667,7 +669,6 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                                          c.index, clamped, ExtraLoadSettings{}.film_floor * 1e9));
   };
 
-  std::vector<double> alts = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
   // Sort Runs (CML Air manual 3.1.3.6): the order of the radius/skew pairs. 0 keeps the file's order, 1 runs
   // smaller absolute skews first, 2 runs the outer radii first (docs/formats.md: the manual names the two orders
   // but not their codes; these follow its list).
@@ -896,16 +897,15 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
           } catch (const core::Interrupted& e) {
             // Ctrl-C or SIGTERM (polled between V-cycles): the finished rows stay, result.dat and result.json say
             // where the job stopped, and the tool exits with the signal's status.
-            const int total = total_runs;
             const std::string where = fmt::format(
-                "run {} of {} (radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m{})", c.index, total,
+                "run {} of {} (radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm, altitude {:.0f} m{})", c.index, total_runs,
                 c.radius * 1e3, c.skew_deg, c.rpm, c.altitude,
                 c.variant == "base" ? std::string() : ", sensitivity case " + c.variant);
             const std::string done = c.index == 1   ? std::string("no run was finished")
                                      : c.index == 2 ? std::string("run 1 is complete above")
                                                     : fmt::format("runs 1-{} are complete above", c.index - 1);
             const std::string note =
-                fmt::format("{} during {}: {}; {} run(s) not solved", e.what(), where, done, total - c.index + 1);
+                fmt::format("{} during {}: {}; {} run(s) not solved", e.what(), where, done, total_runs - c.index + 1);
             try {  // the stop must reach the tool whatever the disk says
               write_trailer();
               dat.print("the job stopped: {}\n", note);

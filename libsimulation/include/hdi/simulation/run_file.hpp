@@ -73,7 +73,7 @@ struct RunFile {
   double temperature = 25, humidity = 50;
   std::string comments;                 ///< the Comments section, verbatim
   std::vector<std::string> warnings;    ///< tolerated oddities (skipped unknown blocks, ...)
-  /// Where the readers found a field (keyed by its run.dat name, e.g. "f0", "nx ny", "Adaptive Grid"): its name in
+  /// Where the readers found a field (keyed by its run.dat name, e.g. "f0", "nx ny", "xnt/nxt/dxr"): its name in
   /// that file (the run.dat field or the TOML key) and its line. Empty for a RunFile built in code.
   std::map<std::string, std::pair<std::string, int>> sources;
 };
