@@ -22,7 +22,7 @@ bool reuse_freed_memory();
 /// the default). Why: with the default spinning, a barrier whose partner thread is descheduled wastes its core. On
 /// this 2-core machine, with another process busy on one core, tfc3 385^2 adaptive took 1.35-1.87 s passive against
 /// 2.02-2.52 s with libgomp's default; two `hdi fly` runs of tfc3 side by side 1.06 s against 1.98 s; alone within
-/// the noise (docs/design.md). `hdi fly` and the benchmarks call it first thing in main.
+/// the noise (docs/design.md). `hdi fly` and the solver benchmarks (not bench_geometry) call it first thing in main.
 void prefer_passive_openmp_wait(char** argv);
 
 /// The memory the system can give a new allocation without swapping [bytes]: MemAvailable of /proc/meminfo;
