@@ -39,11 +39,6 @@ std::array<double, 3> Rail::plane() const {
   return {recess[0] - c1 * a.x - c2 * a.y, c1, c2};
 }
 
-double SliderGeometry::profile_offset(double x, double y) const {
-  double u = x / length, v = y / width;
-  return -4.0 * crown * u * (1.0 - u) - 4.0 * camber * v * (1.0 - v) + 4.0 * twist * (u - 0.5) * (v - 0.5);
-}
-
 double signed_area(const std::vector<Point2>& p) {
   double a = 0.0;
   for (std::size_t i = 0, n = p.size(); i < n; ++i) {

@@ -136,8 +136,35 @@ const TriRule& tri_rule() {
   return r;
 }
 
+// Dunavant's 12-point degree-6 rule on a triangle (barycentric coordinates, positive weights summing to 1): exact
+// for the moments x^i y^j g^k (i + j + k <= 3) where g is a plane plus the quadratic crown, camber and twist.
+struct FlatRule {
+  double l[12][3];
+  double w[12];
+  FlatRule() {
+    int n = 0;
+    auto orbit3 = [&](double wt, double a) {
+      const double b = 1 - 2 * a;
+      const double p[3][3] = {{a, a, b}, {a, b, a}, {b, a, a}};
+      for (const auto& q : p) l[n][0] = q[0], l[n][1] = q[1], l[n][2] = q[2], w[n++] = wt;
+    };
+    auto orbit6 = [&](double wt, double a, double b) {
+      const double c = 1 - a - b;
+      const double p[6][3] = {{a, b, c}, {a, c, b}, {b, a, c}, {b, c, a}, {c, a, b}, {c, b, a}};
+      for (const auto& q : p) l[n][0] = q[0], l[n][1] = q[1], l[n][2] = q[2], w[n++] = wt;
+    };
+    orbit3(0.116786275726379, 0.249286745170910);
+    orbit3(0.050844906370207, 0.063089014491502);
+    orbit6(0.082851075618374, 0.053145049844817, 0.310352451033784);
+  }
+};
+const FlatRule& flat_rule() {
+  static const FlatRule r;
+  return r;
+}
+
 struct Poly {
-  std::array<Point2, 12> v;
+  std::array<Point2, 32> v;  // a convex polygon gains at most one vertex per clip
   int n = 0;
 };
 
@@ -153,7 +180,11 @@ double poly_area(const Poly& p) {
 // Keeps the part of a convex polygon where s(P) = c0 + cx x + cy y >= 0.
 Poly clip(const Poly& in, double c0, double cx, double cy) {
   Poly out;
+  constexpr int cap = static_cast<int>(std::tuple_size_v<decltype(out.v)>);
   for (int i = 0; i < in.n; ++i) {
+    if (out.n + 2 > cap)  // never on a real surface: each clip of a convex polygon adds at most one vertex
+      throw NumericalError(fmt::format("surface quadrature: a polygon of {} vertices cannot be clipped again (at most {})",
+                                       in.n, cap));
     const Point2& p = in.v[static_cast<std::size_t>(i)];
     const Point2& q = in.v[static_cast<std::size_t>((i + 1) % in.n)];
     double sp = c0 + cx * p.x + cy * p.y, sq = c0 + cx * q.x + cy * q.y;
@@ -162,17 +193,54 @@ Poly clip(const Poly& in, double c0, double cx, double cy) {
       double t = sp / (sp - sq);
       out.v[static_cast<std::size_t>(out.n++)] = {p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
     }
-    if (out.n >= 11) break;
   }
   return out;
 }
 
+// A segment region; `ok` false when empty.
+struct Seg {
+  Point2 a, b;
+  bool ok = true;
+};
+Seg clip(const Seg& in, double c0, double cx, double cy) {
+  if (!in.ok) return in;
+  const double fa = c0 + cx * in.a.x + cy * in.a.y, fb = c0 + cx * in.b.x + cy * in.b.y;
+  if (fa >= 0 && fb >= 0) return in;
+  Seg out = in;
+  if (fa < 0 && fb < 0) {
+    out.ok = false;
+    return out;
+  }
+  const double u = fa / (fa - fb);
+  const Point2 m{in.a.x + u * (in.b.x - in.a.x), in.a.y + u * (in.b.y - in.a.y)};
+  if (fa < 0) out.a = m;
+  else out.b = m;
+  out.ok = out.a.x != out.b.x || out.a.y != out.b.y;
+  return out;
+}
+bool has_measure(const Poly& r) { return r.n >= 3 && std::abs(poly_area(r)) > 0; }
+bool has_measure(const Seg& r) { return r.ok; }
+void value_range(const Poly& r, double c0, double cx, double cy, double& lo, double& hi) {
+  lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int i = 0; i < r.n; ++i) {
+    const Point2& v = r.v[static_cast<std::size_t>(i)];
+    const double f = c0 + cx * v.x + cy * v.y;
+    lo = std::min(lo, f), hi = std::max(hi, f);
+  }
+}
+void value_range(const Seg& r, double c0, double cx, double cy, double& lo, double& hi) {
+  const double fa = c0 + cx * r.a.x + cy * r.a.y, fb = c0 + cx * r.b.x + cy * r.b.y;
+  lo = std::min(fa, fb), hi = std::max(fa, fb);
+}
 struct Edge {
   Point2 a, b;
   int rail = 0;
   int profile = -1;  // 0-based wall profile, -1 vertical
   double reach_out = 0, reach_in = 0;
   double feature = 0;  // smallest wall feature the quadrature must resolve (a quarter of the profile's extent)
+  // frame of the edge: unit direction (ux, uy) and length; along-edge coordinate u = ux x + uy y - cu in [0, len]
+  // on the strip, normal coordinate s = ux y - uy x - nc (its sign tells the side of the edge's line)
+  double ux = 0, uy = 0, len = 0, cu = 0, nc = 0;
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
 };
 
@@ -313,23 +381,20 @@ struct SurfaceModel::Impl {
   }
   double z_near(const Trap& t, const NearWalls& nw, double x, double y) const { return z_with(t, nw.edge, nw.n, x, y); }
 
-  // Integrate over a convex polygon on which z is the plane zc0 + zcx x + zcy y.
+  // Integrate over a convex polygon on which z is the plane zc0 + zcx x + zcy y: a fan of triangles, each with
+  // the 12-point rule (exact for the moments).
   template <class Acc>
   void integrate_flat(const Poly& poly, double zc0, double zcx, double zcy, Acc& acc) const {
+    const auto& R = flat_rule();
     const Point2 A = poly.v[0];
     for (int i = 1; i + 1 < poly.n; ++i) {
       const Point2 B = poly.v[static_cast<std::size_t>(i)], C = poly.v[static_cast<std::size_t>(i + 1)];
-      const double twice = std::abs((B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y));
-      if (twice <= 0) continue;
-      for (int a = 0; a < 4; ++a) {
-        const double u = kGLx[a];
-        for (int b = 0; b < 4; ++b) {
-          const double v = kGLx[b];
-          const double x = A.x + u * (B.x - A.x) + u * v * (C.x - B.x);
-          const double y = A.y + u * (B.y - A.y) + u * v * (C.y - B.y);
-          const double gval = zc0 + zcx * x + zcy * y + g.profile_offset(x, y);
-          acc(x, y, gval, twice * u * kGLw[a] * kGLw[b]);
-        }
+      const double area = 0.5 * std::abs((B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y));
+      if (area <= 0) continue;
+      for (int q = 0; q < 12; ++q) {
+        const double x = R.l[q][0] * A.x + R.l[q][1] * B.x + R.l[q][2] * C.x;
+        const double y = R.l[q][0] * A.y + R.l[q][1] * B.y + R.l[q][2] * C.y;
+        acc(x, y, zc0 + zcx * x + zcy * y + g.profile_offset(x, y), area * R.w[q]);
       }
     }
   }
@@ -411,6 +476,155 @@ struct SurfaceModel::Impl {
     return nw.n >= 0 ? z_near(t, nw, x, y) : z_point(t, x, y);
   }
 
+  // Exact integration under the strip rule. An edge's wall shapes the surface only on its zone: the strip of
+  // points whose foot lies on the edge, within the profile's reach of the edge's line (reach_in into the wall's own
+  // rail, reach_out over a lower surface). On the part of a region inside a zone and on one side of the edge's line
+  // the profile's argument is linear (d = k s, the normal distance, negative into the own rail), and on each of the
+  // profile's linear pieces the wall is a plane. So every wall reduces, region part by region part, to a plane or
+  // to nothing, and the surface to z = min(max(rail, own walls...), other walls...) (then max with the taper): a
+  // composition of planes, split along their crossings into parts with one plane each, integrated by the flat
+  // rules exactly. No adaptive subdivision, and the thin wedges the strip rule leaves unfilled at convex corners
+  // are integrated as they are (an adaptive rule can step over them).
+  bool exact_here() const { return p.exact_strips && !p.round_wall_corners; }
+  struct PlaneZ {
+    double c0, cx, cy;
+  };
+  template <class Acc>
+  void integrate_plane(const Poly& r, const PlaneZ& z, Acc& acc) const {
+    integrate_flat(r, z.c0, z.cx, z.cy, acc);
+  }
+  template <class Acc>
+  void integrate_plane(const Seg& r, const PlaneZ& z, Acc& acc) const {
+    const double l = std::hypot(r.b.x - r.a.x, r.b.y - r.a.y);
+    for (int q = 0; q < 4; ++q) {
+      const double x = r.a.x + kGLx[q] * (r.b.x - r.a.x), y = r.a.y + kGLx[q] * (r.b.y - r.a.y);
+      acc(x, y, z.c0 + z.cx * x + z.cy * y + g.profile_offset(x, y), kGLw[q] * l);
+    }
+  }
+  // The planes of one region part: the walls over the own rail (taken by max) and over a lower surface (by min).
+  struct PlaneStack {
+    static constexpr int kCapacity = 64;  // walls per region (a longer list takes the adaptive rule)
+    PlaneZ up[kCapacity], down[kCapacity];
+  };
+  // z = max(min(max(cur, up[0..nu)), down[0..nd)), taper) on the region, split where the planes cross; stage
+  // counts the planes applied so far (the ups, then the downs, then the taper plane if there is one).
+  template <class Region, class Acc>
+  void integrate_composed(const Region& r, const PlaneZ& cur, const PlaneStack& st, int nu, int nd, bool taper,
+                          int stage, Acc& acc) const {
+    if (!has_measure(r)) return;
+    if (stage >= nu + nd + (taper ? 1 : 0)) return integrate_plane(r, cur, acc);
+    const PlaneZ tp{xt * tan_taper, -tan_taper, 0.0};
+    const PlaneZ& other = stage < nu ? st.up[stage] : stage < nu + nd ? st.down[stage - nu] : tp;
+    const bool take_above = stage < nu || stage >= nu + nd;  // max for the ups and the taper, min for the downs
+    const double d0 = other.c0 - cur.c0, dx = other.cx - cur.cx, dy = other.cy - cur.cy;  // other - cur
+    double lo, hi;
+    value_range(r, d0, dx, dy, lo, hi);
+    const PlaneZ& where_above = take_above ? other : cur;  // the plane that z follows where other >= cur
+    const PlaneZ& where_below = take_above ? cur : other;
+    if (lo >= 0) return integrate_composed(r, where_above, st, nu, nd, taper, stage + 1, acc);
+    if (hi <= 0) return integrate_composed(r, where_below, st, nu, nd, taper, stage + 1, acc);
+    integrate_composed(clip(r, d0, dx, dy), where_above, st, nu, nd, taper, stage + 1, acc);
+    integrate_composed(clip(r, -d0, -dx, -dy), where_below, st, nu, nd, taper, stage + 1, acc);
+  }
+  // Reduces the walls list[k..n) one by one on the region (dropping a wall where its zone does not reach, cutting
+  // the region at its strip's ends, its edge's line and its profile's points), then integrates the composition.
+  template <class Region, class Acc>
+  void integrate_walls(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, PlaneStack& st, int nu,
+                       int nd, Acc& acc) const {
+    if (!has_measure(r)) return;
+    if (k == n) {
+      const auto pl = plane_of(t.owner);
+      const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
+      return integrate_composed(r, PlaneZ{pl[0], pl[1], pl[2]}, st, nu, nd, taper, 0, acc);
+    }
+    const Edge& e = edges[list[k]];
+    const double reach = e.rail == t.owner ? e.reach_in : e.reach_out;
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, nu, nd, acc); };
+    if (!(e.len > 0) || !(reach > 0)) return next(r);
+    double ulo, uhi, slo, shi;  // u = ux x + uy y - cu, s = ux y - uy x - nc over the region
+    value_range(r, -e.cu, e.ux, e.uy, ulo, uhi);
+    value_range(r, -e.nc, -e.uy, e.ux, slo, shi);
+    if (uhi <= 0 || ulo >= e.len || slo >= reach || shi <= -reach) return next(r);  // the zone is not here
+    Region in = r;
+    if (ulo < 0) next(clip(r, e.cu, -e.ux, -e.uy)), in = clip(in, -e.cu, e.ux, e.uy);  // past the strip's ends
+    if (uhi > e.len) next(clip(r, -e.cu - e.len, e.ux, e.uy)), in = clip(in, e.cu + e.len, -e.ux, -e.uy);
+    if (slo < 0 && shi > 0) {  // both sides of the edge's line
+      integrate_wall_side(clip(in, -e.nc, -e.uy, e.ux), t, list, n, k, 1.0, st, nu, nd, acc);
+      integrate_wall_side(clip(in, e.nc, e.uy, -e.ux), t, list, n, k, -1.0, st, nu, nd, acc);
+      return;
+    }
+    integrate_wall_side(in, t, list, n, k, shi > 0 ? 1.0 : -1.0, st, nu, nd, acc);
+  }
+  // The region inside the strip of wall list[k], on the side sigma of its edge's line (+1: s >= 0): d = kd s.
+  template <class Region, class Acc>
+  void integrate_wall_side(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, double sigma,
+                           PlaneStack& st, int nu, int nd, Acc& acc) const {
+    if (!has_measure(r)) return;
+    const Edge& e = edges[list[k]];
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, nu, nd, acc); };
+    const bool own = e.rail == t.owner;
+    const double kd = own ? -sigma : sigma;
+    const double c0 = -kd * e.nc, cx = -kd * e.uy, cy = kd * e.ux;
+    double dlo, dhi;
+    value_range(r, c0, cx, cy, dlo, dhi);
+    const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
+    const auto& D = w.distance;
+    const auto& R = w.recess;
+    const int m = static_cast<int>(D.size());
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int piece = -1; piece < m; ++piece) {  // -1: before the first point, m - 1: after the last
+      const double lo = piece < 0 ? -inf : D[static_cast<std::size_t>(piece)];
+      const double hi = piece + 1 < m ? D[static_cast<std::size_t>(piece + 1)] : inf;
+      if (!(hi > lo) || hi <= dlo || lo >= dhi) continue;
+      Region part = r;
+      if (lo > dlo) part = clip(part, c0 - lo, cx, cy);
+      if (hi < dhi) part = clip(part, hi - c0, -cx, -cy);
+      if (!has_measure(part)) continue;
+      // z_with: a wall shapes its own rail from its first distance on, a lower surface up to its last
+      const bool active = own ? lo >= D.front() : hi <= D.back();
+      if (!active) {
+        next(part);
+        continue;
+      }
+      double a = 0, b = 0;  // wall = a + b d on this piece
+      if (piece < 0) {
+        a = R.front();
+      } else if (piece + 1 >= m) {
+        a = R.back();
+      } else {
+        const auto q = static_cast<std::size_t>(piece);
+        b = (R[q + 1] - R[q]) / (D[q + 1] - D[q]), a = R[q] - b * D[q];
+      }
+      const PlaneZ wp{a + b * c0, b * cx, b * cy};
+      if (own) st.up[nu] = wp;
+      else st.down[nd] = wp;
+      integrate_walls(part, t, list, n, k + 1, st, own ? nu + 1 : nu, own ? nd : nd + 1, acc);
+    }
+  }
+  // A polygon or segment of trap t with the walls that can reach it (the disc of radius rad about (cx, cy)), or all
+  // of the trap's if more than a list holds; false (nothing done) if even those are more than a PlaneStack holds.
+  template <class Region, class Acc>
+  bool integrate_exact(const Region& r, const Trap& t, double cx, double cy, double rad, Acc& acc) const {
+    NearWalls nw;
+    walls_near(t, cx, cy, rad, nw);
+    const int all = static_cast<int>(t.wend - t.wbeg);
+    if (nw.n < 0 && all > PlaneStack::kCapacity) return false;
+    PlaneStack st;
+    if (nw.n >= 0) integrate_walls(r, t, nw.edge, nw.n, 0, st, 0, 0, acc);
+    else integrate_walls(r, t, wall_refs.data() + t.wbeg, all, 0, st, 0, 0, acc);
+    return true;
+  }
+  template <class Acc>
+  bool integrate_exact_poly(const Poly& poly, const Trap& t, Acc& acc) const {
+    double cx = 0, cy = 0;
+    for (int i = 0; i < poly.n; ++i) cx += poly.v[static_cast<std::size_t>(i)].x, cy += poly.v[static_cast<std::size_t>(i)].y;
+    cx /= poly.n, cy /= poly.n;
+    double rad = 0;
+    for (int i = 0; i < poly.n; ++i)
+      rad = std::max(rad, std::hypot(poly.v[static_cast<std::size_t>(i)].x - cx, poly.v[static_cast<std::size_t>(i)].y - cy));
+    return integrate_exact(poly, t, cx, cy, rad, acc);
+  }
+
   template <class Acc>
   void integrate_flat_piece(const Poly& poly, const Trap& t, Acc& acc) const {
     auto pl = plane_of(t.owner);
@@ -458,7 +672,8 @@ struct SurfaceModel::Impl {
 
   template <class Acc>
   void integrate_piece(const Poly& poly, const Trap& t, Acc& acc) const {
-    if (t.wend > t.wbeg) {  // a wall may reach this piece
+    if (t.wend > t.wbeg && exact_here() && integrate_exact_poly(poly, t, acc)) return;
+    if (t.wend > t.wbeg) {  // a wall may reach this piece: the adaptive rule
       const Point2 A = poly.v[0];
       for (int i = 1; i + 1 < poly.n; ++i)
         integrate_wall_triangle(t, A, poly.v[static_cast<std::size_t>(i)], poly.v[static_cast<std::size_t>(i + 1)], 0,
@@ -506,6 +721,9 @@ struct SurfaceModel::Impl {
   void integrate_segment(const Trap& t, Point2 P0, Point2 P1, Acc& acc) const {
     const double len = std::hypot(P1.x - P0.x, P1.y - P0.y);
     if (!(len > 0)) return;
+    if (t.wend > t.wbeg && exact_here() &&
+        integrate_exact(Seg{P0, P1, true}, t, 0.5 * (P0.x + P1.x), 0.5 * (P0.y + P1.y), 0.5 * len, acc))
+      return;
     if (t.wend > t.wbeg) {
       integrate_wall_segment(t, P0, P1, len, 0, acc);
       return;
@@ -658,6 +876,11 @@ void SurfaceModel::Impl::build() {
         e.reach_out = std::max(0.0, w.last_distance());
         e.reach_in = std::max(0.0, -w.first_distance());
         e.feature = 0.25 * std::max({w.last_distance() - w.first_distance(), e.reach_in, e.reach_out});
+      }
+      e.len = std::hypot(e.b.x - e.a.x, e.b.y - e.a.y);
+      if (e.len > 0) {
+        e.ux = (e.b.x - e.a.x) / e.len, e.uy = (e.b.y - e.a.y) / e.len;
+        e.cu = e.ux * e.a.x + e.uy * e.a.y, e.nc = e.ux * e.a.y - e.uy * e.a.x;
       }
       e.xmin = std::min(e.a.x, e.b.x), e.xmax = std::max(e.a.x, e.b.x);
       e.ymin = std::min(e.a.y, e.b.y), e.ymax = std::max(e.a.y, e.b.y);

@@ -259,6 +259,7 @@ TEST_CASE("wall quadrature converges as its tolerance tightens", "[airbearing][s
   std::vector<double> values;
   for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
     SurfaceParams p;
+    p.exact_strips = false;  // the adaptive rule (the exact one does not depend on the tolerance)
     p.wall_tolerance = tol;
     p.wall_max_depth = 10;
     values.push_back(SurfaceModel(g, p).cell_moments(cell).mean_g(1));
@@ -268,6 +269,74 @@ TEST_CASE("wall quadrature converges as its tolerance tightens", "[airbearing][s
     double err = std::abs(values[i] - ref), next = std::abs(values[i + 1] - ref);
     CHECK(err <= 1e-4 * 1.6e-6 * std::pow(1e-2, double(i)) + 1e-22);
     CHECK(next <= err + 1e-22);
+  }
+}
+
+TEST_CASE("beside a single wall the exact strip rule gives the closed form at the default tolerance",
+          "[airbearing][surface][walls]") {
+  // A rail [0.3, 0.7]^2 mm at recess 0 on a base at R; its walls fall linearly from 0 at the edge to R at w
+  // outside, with a kink at w / 2 (R / 4 there: two linear pieces). A cell across the right edge's straight part:
+  // x in [0.69, 0.72] mm, y in [0.45, 0.46] mm; the wall covers x in [0.7, 0.7 + w] of it.
+  const double R = 1e-6, w = 12e-6, x0 = 0.69 * mm, x1 = 0.72 * mm;
+  auto g = bare_slider(1 * mm, 1 * mm, R);
+  g.wall_profiles.push_back({{0.0, w / 2, w}, {0.0, R / 4, R}});
+  g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
+  const SurfaceModel exact(g);  // default parameters
+  // integral of z over x in [x0, x1] per unit y: the rail part 0, the wall's two pieces, then the base
+  const double xe = 0.7 * mm;
+  const double wall = (w / 2) * (R / 4) / 2 + (w / 2) * (R / 4 + R) / 2;
+  const double base = R * (x1 - (xe + w));
+  const double mean = (wall + base) / (x1 - x0);
+  const Rect cell{x0, x1, 0.45 * mm, 0.46 * mm};
+  CHECK(exact.cell_moments(cell).mean_g(1) == Approx(mean).epsilon(1e-13));
+  // second moment: the mean of z^2 (the pieces are linear: integral of z^2 = len (za^2 + za zb + zb^2) / 3)
+  auto sq = [](double len, double za, double zb) { return len * (za * za + za * zb + zb * zb) / 3; };
+  const double mean2 = (sq(w / 2, 0, R / 4) + sq(w / 2, R / 4, R) + R * R * (x1 - (xe + w))) / (x1 - x0);
+  CHECK(exact.cell_moments(cell)(0, 0, 2) == Approx(mean2).epsilon(1e-13));
+  // a horizontal face across the wall, and a vertical one inside it at w / 4 (z = R / 8)
+  CHECK(exact.face_moments_y(0.455 * mm, x0, x1).mean_g(1) == Approx(mean).epsilon(1e-13));
+  CHECK(exact.face_moments_x(xe + w / 4, 0.45 * mm, 0.46 * mm).mean_g(1) == Approx(R / 8).epsilon(1e-13));
+  // the adaptive rule at its default tolerance is only close
+  SurfaceParams adaptive;
+  adaptive.exact_strips = false;
+  const double approx = SurfaceModel(g, adaptive).cell_moments(cell).mean_g(1);
+  CHECK(approx == Approx(mean).epsilon(1e-3));
+}
+
+TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid, and cells as fine sampling",
+          "[airbearing][surface][walls][tfc3]") {
+  // With its wall profiles, crown, camber and twist. An exact rule is additive: the cells of any grid sum to the
+  // integral over the whole slider to rounding (the adaptive rule, and node sampling, do not).
+  const auto g = read_rail_file(hdi::test::tfc3_rail()).geometry;
+  const SurfaceModel s(g);
+  const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
+  CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(whole).epsilon(1e-12));
+  CHECK(grid_integral(s, uniform(g, 97, 89)) == Approx(whole).epsilon(1e-12));
+  const hdi::core::Grid2D stretched{hdi::core::make_geometric_series_grid(0, g.length, {61, {}, {}, {1.07}}),
+                                    hdi::core::make_geometric_series_grid(0, g.width, {47, {}, {}, {0.95}})};
+  CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-12));
+  // Cells where several walls meet at rail 1's polyline corners (the strip rule leaves thin unfilled wedges at
+  // the convex ones), at the trailing pad and at the leading pads, against midpoint sampling of the exact
+  // pointwise surface (SurfaceModel::offset), which errs by O(1/n) at the jumps.
+  const Rect cells[] = {{0, 7.0833e-6, 20.19e-6, 33.65e-6},
+                        {1.5e-6, 9.5e-6, 24e-6, 31e-6},
+                        {0.832 * mm, 0.842 * mm, 0.045 * mm, 0.056 * mm},
+                        {0.836 * mm, 0.8405 * mm, 0.30 * mm, 0.33 * mm},
+                        {0.10 * mm, 0.12 * mm, 0.15 * mm, 0.17 * mm}};
+  for (const auto& c : cells) {
+    const int n = 600;
+    double sum = 0, lo = 1, hi = -1;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
+        sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+    const double sampled = sum / (double(n) * n), exact = s.cell_moments(c).mean_g(1);
+    INFO("cell x " << c.x0 / mm << ".." << c.x1 / mm << " mm, y " << c.y0 / mm << ".." << c.y1 / mm << " mm: exact "
+                   << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sampled * 1e9 << " nm, range "
+                   << (hi - lo) * 1e9 << " nm");
+    // a jump across the cell moves the midpoint sum by at most the jump over n; a fifth of that as the bound
+    CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);
   }
 }
 

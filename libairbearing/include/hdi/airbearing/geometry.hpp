@@ -60,7 +60,10 @@ struct SliderGeometry {
   /// outside the slider), wall indices, wall profiles, ramps.
   std::vector<std::string> validate() const;
   /// Smooth part of the surface: crown, camber and twist offsets at (x, y) [m].
-  double profile_offset(double x, double y) const;
+  double profile_offset(double x, double y) const {  // inline: evaluated at every quadrature point
+    const double u = x / length, v = y / width;
+    return -4.0 * crown * u * (1.0 - u) - 4.0 * camber * v * (1.0 - v) + 4.0 * twist * (u - 0.5) * (v - 0.5);
+  }
 };
 
 /// Signed area of a polygon (positive counter-clockwise) [m^2].

@@ -69,12 +69,13 @@ struct FaceMoments {
 
 /// Numerical parameters of the surface evaluator.
 struct SurfaceParams {
-  /// Accuracy of the adaptive quadrature near walls, relative to the largest recess, per unit area. Kinks in wall
+  /// Accuracy of the adaptive quadrature near walls (used with round_wall_corners or exact_strips = false only),
+  /// relative to the largest recess, per unit area. Kinks in wall
   /// profiles converge slowly; tighten it (and raise wall_max_depth) for reference computations. On tfc3 3e-4
   /// leaves the grid-summed mean offset as close to the tight value as 1e-4 did (within 0.0023 nm of 723.677 nm at
   /// 193^2 and 385^2) and builds the adapted 385^2 grid's moments about 30 % faster (docs/geometry.md).
   double wall_tolerance = 3e-4;
-  /// Maximum adaptive subdivision depth (4^depth triangles per starting triangle). On tfc3 (tfc3 mean offset
+  /// Maximum adaptive subdivision depth (4^depth triangles per starting triangle; the adaptive rule only). On tfc3 (tfc3 mean offset
   /// 723.677 nm with tolerance 1e-9 and depth 8), depth 2 and depth 4 both leave the grid-summed mean offset within
   /// 0.0025 nm at 193^2 and 385^2. The flying attitudes at 193^2, 385^2 and 769^2 adaptive agree to 2e-5, and
   /// depth 2 builds the geometry about 40 % faster at 193^2 (docs/geometry.md).
@@ -83,6 +84,11 @@ struct SurfaceParams {
   /// the edge's line, CML Air manual 3.1.3.3, and convex corners are left unfilled), which is what reproduces the
   /// reference's tfc3 forces; true: distance to the edge segment, so walls round convex corners.
   bool round_wall_corners = false;
+  /// true (default, with the strip rule): where the zone of one wall alone reaches a triangle or segment of the
+  /// quadrature, it is cut into parts with a plane surface and integrated exactly, without adaptive subdivision
+  /// (wall_tolerance and wall_max_depth then apply only where the zones of two or more walls overlap, at corners);
+  /// false: the adaptive rule everywhere (for checking one against the other).
+  bool exact_strips = true;
   std::vector<std::string> validate() const;
 };
 
