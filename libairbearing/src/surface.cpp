@@ -178,18 +178,19 @@ double poly_area(const Poly& p) {
 }
 
 // Keeps the part of a convex polygon where s(P) = c0 + cx x + cy y >= 0.
+// Thrown by clip when a polygon would outgrow Poly (the exact wall rule then gives the region to the adaptive one).
+struct PolyOverflow {};
+
 Poly clip(const Poly& in, double c0, double cx, double cy) {
   Poly out;
   constexpr int cap = static_cast<int>(std::tuple_size_v<decltype(out.v)>);
   for (int i = 0; i < in.n; ++i) {
-    if (out.n + 2 > cap)  // never on a real surface: each clip of a convex polygon adds at most one vertex
-      throw NumericalError(fmt::format("surface quadrature: a polygon of {} vertices cannot be clipped again (at most {})",
-                                       in.n, cap));
+    if (out.n + 2 > cap) throw PolyOverflow{};  // each clip of a convex polygon adds at most one vertex
     const Point2& p = in.v[static_cast<std::size_t>(i)];
     const Point2& q = in.v[static_cast<std::size_t>((i + 1) % in.n)];
     double sp = c0 + cx * p.x + cy * p.y, sq = c0 + cx * q.x + cy * q.y;
     if (sp >= 0) out.v[static_cast<std::size_t>(out.n++)] = p;
-    if ((sp >= 0) != (sq >= 0)) {
+    if ((sp > 0 && sq < 0) || (sp < 0 && sq > 0)) {  // a proper crossing (a vertex on the line is kept once)
       double t = sp / (sp - sq);
       out.v[static_cast<std::size_t>(out.n++)] = {p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
     }
@@ -544,7 +545,8 @@ struct SurfaceModel::Impl {
     double ulo, uhi, slo, shi;  // u = ux x + uy y - cu, s = ux y - uy x - nc over the region
     value_range(r, -e.cu, e.ux, e.uy, ulo, uhi);
     value_range(r, -e.nc, -e.uy, e.ux, slo, shi);
-    if (uhi <= 0 || ulo >= e.len || slo >= reach || shi <= -reach) return next(r);  // the zone is not here
+    // the zone is not here (its boundary counts as inside, as in z_with: a face may lie on it)
+    if (uhi < 0 || ulo > e.len || slo > reach || shi < -reach) return next(r);
     Region in = r;
     if (ulo < 0) next(clip(r, e.cu, -e.ux, -e.uy)), in = clip(in, -e.cu, e.ux, e.uy);  // past the strip's ends
     if (uhi > e.len) next(clip(r, -e.cu - e.len, e.ux, e.uy)), in = clip(in, e.cu + e.len, -e.ux, -e.uy);
@@ -575,7 +577,9 @@ struct SurfaceModel::Impl {
     for (int piece = -1; piece < m; ++piece) {  // -1: before the first point, m - 1: after the last
       const double lo = piece < 0 ? -inf : D[static_cast<std::size_t>(piece)];
       const double hi = piece + 1 < m ? D[static_cast<std::size_t>(piece + 1)] : inf;
-      if (!(hi > lo) || hi <= dlo || lo >= dhi) continue;
+      if (!(hi > lo)) continue;
+      // a region at one distance (a face along the edge) takes the one piece holding it, as WallProfile::at does
+      if (dlo == dhi ? !(lo <= dlo && dlo < hi) : (hi <= dlo || lo >= dhi)) continue;
       Region part = r;
       if (lo > dlo) part = clip(part, c0 - lo, cx, cy);
       if (hi < dhi) part = clip(part, hi - c0, -cx, -cy);
@@ -610,8 +614,14 @@ struct SurfaceModel::Impl {
     const int all = static_cast<int>(t.wend - t.wbeg);
     if (nw.n < 0 && all > PlaneStack::kCapacity) return false;
     PlaneStack st;
-    if (nw.n >= 0) integrate_walls(r, t, nw.edge, nw.n, 0, st, 0, 0, acc);
-    else integrate_walls(r, t, wall_refs.data() + t.wbeg, all, 0, st, 0, 0, acc);
+    Acc local = acc;  // so that a region given up on midway leaves acc as it was
+    try {
+      if (nw.n >= 0) integrate_walls(r, t, nw.edge, nw.n, 0, st, 0, 0, local);
+      else integrate_walls(r, t, wall_refs.data() + t.wbeg, all, 0, st, 0, 0, local);
+    } catch (const PolyOverflow&) {
+      return false;
+    }
+    acc = local;
     return true;
   }
   template <class Acc>

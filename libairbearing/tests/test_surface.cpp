@@ -232,8 +232,9 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
     rounded.round_wall_corners = true;
     SurfaceModel sr(g, rounded);
     CHECK(sr.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-7));
-    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(strip).epsilon(1e-7));
-    CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(strip).epsilon(1e-7));
+    // the strip rule is integrated exactly (corners included): to rounding
+    CHECK(s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(strip).epsilon(1e-12));
+    CHECK(grid_integral(s, uniform(g, 41, 37)) == Approx(strip).epsilon(1e-12));
     CHECK(s.recess(0.7 * mm + w / 2, 0.5 * mm) == Approx(R / 2).epsilon(1e-12));
   }
   SECTION("a wall straddling the edge: half inside the rail, half outside") {
@@ -244,7 +245,7 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
     // straight parts cancel (+R w/8 inside, -R w/8 outside); corners: -R w^2/24 inside (both strips overlap
     // there), and outside -pi R w^2/96 when rounded, nothing with the strip rule
     const double strip = R * (1 * mm * 1 * mm - side * side) - 4 * R * w * w / 24;
-    CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(strip).epsilon(1e-7));
+    CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(strip).epsilon(1e-12));  // exact, own-rail walls too
     SurfaceParams rounded = tight;
     rounded.round_wall_corners = true;
     CHECK(grid_integral(SurfaceModel(g, rounded), uniform(g, 29, 31)) ==
@@ -296,11 +297,28 @@ TEST_CASE("beside a single wall the exact strip rule gives the closed form at th
   // a horizontal face across the wall, and a vertical one inside it at w / 4 (z = R / 8)
   CHECK(exact.face_moments_y(0.455 * mm, x0, x1).mean_g(1) == Approx(mean).epsilon(1e-13));
   CHECK(exact.face_moments_x(xe + w / 4, 0.45 * mm, 0.46 * mm).mean_g(1) == Approx(R / 8).epsilon(1e-13));
+  // a face along the edge exactly at the profile's kink (one distance all along it), and at its end
+  CHECK(exact.face_moments_x(xe + w / 2, 0.45 * mm, 0.46 * mm).mean_g(1) == Approx(R / 4).epsilon(1e-13));
+  CHECK(exact.face_moments_x(xe + w, 0.45 * mm, 0.46 * mm).mean_g(1) == Approx(R).epsilon(1e-13));
   // the adaptive rule at its default tolerance is only close
   SurfaceParams adaptive;
   adaptive.exact_strips = false;
   const double approx = SurfaceModel(g, adaptive).cell_moments(cell).mean_g(1);
   CHECK(approx == Approx(mean).epsilon(1e-3));
+}
+
+TEST_CASE("a face along a wall's edge at exactly one of its profile's points takes the profile's value there",
+          "[airbearing][surface][walls][faces]") {
+  // Binary-exact sizes, so that the face's distance from the edge is exactly the profile's middle point: the face
+  // lies on the boundary between two linear pieces of the profile all along its length.
+  const double R = 1e-6, e = std::ldexp(1.0, -11), w = std::ldexp(1.0, -17);  // edge at 0.488 mm, wall 7.6 um
+  auto g = bare_slider(1 * mm, 1 * mm, R);
+  g.wall_profiles.push_back({{0.0, w / 2, w}, {0.0, R / 4, R}});
+  g.rails.push_back(rect_rail(std::ldexp(1.0, -12), std::ldexp(1.0, -12), e, e, 0.0, 1));
+  const SurfaceModel s(g);
+  CHECK(s.face_moments_x(e + w / 2, 0.3 * mm, 0.4 * mm).mean_g(1) == Approx(R / 4).epsilon(1e-13));
+  CHECK(s.face_moments_x(e + w, 0.3 * mm, 0.4 * mm).mean_g(1) == Approx(R).epsilon(1e-13));
+  CHECK(s.face_moments_x(e + w / 4, 0.3 * mm, 0.4 * mm).mean_g(1) == Approx(R / 8).epsilon(1e-13));
 }
 
 TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid, and cells as fine sampling",
@@ -335,7 +353,8 @@ TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid,
     INFO("cell x " << c.x0 / mm << ".." << c.x1 / mm << " mm, y " << c.y0 / mm << ".." << c.y1 / mm << " mm: exact "
                    << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sampled * 1e9 << " nm, range "
                    << (hi - lo) * 1e9 << " nm");
-    // a jump across the cell moves the midpoint sum by at most the jump over n; a fifth of that as the bound
+    // an empirical bound, not a rigorous one: a fifth of the range over n (a jump along a row of samples can move
+    // the midpoint sum by up to about half the jump over n); the adaptive rule of before misses it by 10 times
     CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);
   }
 }

@@ -84,10 +84,12 @@ struct SurfaceParams {
   /// the edge's line, CML Air manual 3.1.3.3, and convex corners are left unfilled), which is what reproduces the
   /// reference's tfc3 forces; true: distance to the edge segment, so walls round convex corners.
   bool round_wall_corners = false;
-  /// true (default, with the strip rule): where the zone of one wall alone reaches a triangle or segment of the
-  /// quadrature, it is cut into parts with a plane surface and integrated exactly, without adaptive subdivision
-  /// (wall_tolerance and wall_max_depth then apply only where the zones of two or more walls overlap, at corners);
-  /// false: the adaptive rule everywhere (for checking one against the other).
+  /// true (default, with the strip rule): a piece that walls reach is cut along their strips' ends, their edges'
+  /// lines, their profiles' points and the crossings of the planes that meet there, and integrated exactly, without
+  /// adaptive subdivision (docs/geometry.md). The adaptive rule (wall_tolerance, wall_max_depth) is left for
+  /// round_wall_corners, for exact_strips = false (for checking one rule against the other), and as a fallback for a
+  /// piece with more walls near it than the exact rule's stack holds (64) or whose cuts would exceed 32 vertices
+  /// (neither happens on tfc3).
   bool exact_strips = true;
   std::vector<std::string> validate() const;
 };
