@@ -22,11 +22,12 @@ using namespace hdi::airbearing;
 namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
-    "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--per-pass]\n"
-    "                 [--residual E]\n"
+    "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--adaptive-walls]\n"
+    "                 [--per-pass] [--residual E]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
-    "  thickness, 0 for a planar balance), D and T the wall quadrature's depth and tolerance (SurfaceParams);\n"
+    "  thickness, 0 for a planar balance), D and T the adaptive wall quadrature's depth and tolerance (SurfaceParams;\n"
+    "  used with --round-corners, or with --adaptive-walls, which replaces the exact strip rule by the adaptive one);\n"
     "  grids default to 129 193 257 385 513; R, D, G: the adaptive grid's Max/Min, decay and geometry weight\n"
     "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1); --per-pass: each pass's grid, solve time,\n"
     "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation; E: the Reynolds solves' relative\n"
@@ -48,6 +49,7 @@ int bench_main(int argc, char** argv) {
       sp.wall_max_depth = static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a));
     else if (a == "--wall-tolerance") sp.wall_tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--round-corners") sp.round_wall_corners = true;
+    else if (a == "--adaptive-walls") sp.exact_strips = false;
     else if (a == "--per-pass") per_pass = true;
     else if (a == "--residual") steady.reynolds.tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
