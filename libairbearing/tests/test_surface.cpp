@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -356,6 +357,48 @@ TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid,
     // an empirical bound, not a rigorous one: a fifth of the range over n (a jump along a row of samples can move
     // the midpoint sum by up to about half the jump over n); the adaptive rule of before misses it by 10 times
     CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);
+  }
+}
+
+TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown) integrates exactly too",
+          "[airbearing][surface][walls]") {
+  // Its rails have walls that start 10 um inside their edges (cutting into the rail), a 0.2 mm taper and crown and
+  // camber: additivity over grids, and five cells where walls meet edges, a kink, the taper and a corner, against
+  // 400^2-point sampling of the pointwise surface.
+  const auto g = read_rail_file(hdi::test::data("cmlair_manual_sample_rail.dat")).geometry;
+  REQUIRE(g.taper_length > 0);
+  const SurfaceModel s(g);
+  const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
+  CHECK(grid_integral(s, uniform(g, 37, 41)) == Approx(whole).epsilon(1e-12));
+  CHECK(grid_integral(s, uniform(g, 129, 97)) == Approx(whole).epsilon(1e-12));
+  auto sample = [&](const Rect& c, int n, double& lo, double& hi) {
+    double sum = 0;
+    lo = 1, hi = -1;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
+        sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+    return sum / (double(n) * n);
+  };
+  // cells across a straddling wall (rail 3's edge y = 0.15 mm, -10..10 um), across the kink of rail 2's top edge
+  // at (1.2, 1.5501) mm, where the taper starts (x = 0.2 mm) over a wall, at the trailing-edge corner of rails 1
+  // and 3, and across rail 1's lower edge (its wall 0..20 um outside, onto the base)
+  const Rect cells[] = {{1.00 * mm, 1.05 * mm, 0.13 * mm, 0.17 * mm},
+                        {1.19 * mm, 1.21 * mm, 1.54 * mm, 1.56 * mm},
+                        {0.18 * mm, 0.22 * mm, 0.14 * mm, 0.16 * mm},
+                        {2.03 * mm, 2.05 * mm, 0.33 * mm, 0.42 * mm},
+                        {0.50 * mm, 0.55 * mm, 0.03 * mm, 0.07 * mm}};
+  for (const Rect& c : cells) {
+    const int n = 400;
+    double lo, hi;
+    const double sampled = sample(c, n, lo, hi), exact = s.cell_moments(c).mean_g(1);
+    INFO("cell x " << c.x0 / mm << ".." << c.x1 / mm << " mm, y " << c.y0 / mm << ".." << c.y1 / mm << " mm: exact "
+                   << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sampled * 1e9 << " nm, range "
+                   << (hi - lo) * 1e9 << " nm");
+    // empirical: a tenth of the tfc3 case's bound (these cells' jumps lie across the samples' rows); measured
+    // differences 1e-7 to 0.028 nm against bounds of 0.05 to 0.2 nm
+    CHECK(std::abs(exact - sampled) <= 0.02 * (hi - lo) / n);
   }
 }
 
