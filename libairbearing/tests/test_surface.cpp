@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <numbers>
+#include <random>
 
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
@@ -399,6 +400,67 @@ TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown
     // empirical: a tenth of the tfc3 case's bound (these cells' jumps lie across the samples' rows); measured
     // differences 1e-7 to 0.028 nm against bounds of 0.05 to 0.2 nm
     CHECK(std::abs(exact - sampled) <= 0.02 * (hi - lo) / n);
+  }
+}
+
+TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist integrate exactly",
+          "[airbearing][surface][walls][random]") {
+  // Fixed seeds. Each slider: 2-5 rails (triangles and convex quadrilaterals anywhere on it, overlapping, step
+  // rails and a ramp), every edge with a random wall profile (outside only, straddling the edge, or starting 6 um
+  // inside), a taper, crown, camber and twist. Checks: additivity over three grids, and small cells at rail
+  // vertices (where strips meet and leave wedges) against 300^2-point sampling of the pointwise surface.
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    std::mt19937 rng(seed);
+    auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    auto g = bare_slider(1 * mm, 0.8 * mm, 2.0e-6);
+    g.taper_length = 0.1 * mm, g.taper_angle = 1e-3;
+    g.crown = 10e-9, g.camber = 5e-9, g.twist = 3e-9;
+    g.wall_profiles.push_back({{0.0, 5e-6, 12e-6}, {0.3e-6, 0.9e-6, 1.9e-6}});
+    g.wall_profiles.push_back({{-6e-6, 0.0, 6e-6}, {0.0, 0.4e-6, 1.2e-6}});
+    g.wall_profiles.push_back({{-6e-6, 2e-6, 9e-6, 20e-6}, {0.1e-6, 0.5e-6, 1.0e-6, 1.5e-6}});
+    const int rails = 2 + static_cast<int>(rng() % 4);
+    for (int r = 0; r < rails; ++r) {
+      Rail rail;
+      const double cx = uni(0.2, 0.8) * mm, cy = uni(0.2, 0.6) * mm, rad = uni(0.05, 0.18) * mm;
+      const int nv = 3 + static_cast<int>(rng() % 2);
+      std::vector<double> ang;
+      for (int k = 0; k < nv; ++k) ang.push_back(uni(0, 2 * std::numbers::pi));
+      std::sort(ang.begin(), ang.end());
+      for (double a : ang) rail.vertices.push_back({cx + rad * std::cos(a), cy + 0.8 * rad * std::sin(a)});
+      for (int k = 0; k < nv; ++k) rail.wall.push_back(static_cast<int>(rng() % 4));
+      if (r == 0) {  // a ramp
+        rail.kind = RailKind::Ramp;
+        rail.recess = {uni(0, 0.6e-6), uni(0, 0.6e-6), uni(0, 0.6e-6)};
+      } else {
+        rail.recess = {uni(0, 1.2e-6), 0, 0};
+      }
+      g.rails.push_back(rail);
+    }
+    INFO("seed " << seed);
+    const SurfaceModel s(g);
+    const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
+    CHECK(grid_integral(s, uniform(g, 37, 29)) == Approx(whole).epsilon(1e-11));
+    CHECK(grid_integral(s, uniform(g, 90, 71)) == Approx(whole).epsilon(1e-11));
+    const hdi::core::Grid2D stretched{hdi::core::make_geometric_series_grid(0, g.length, {53, {}, {}, {1.04}}),
+                                      hdi::core::make_geometric_series_grid(0, g.width, {47, {}, {}, {0.97}})};
+    CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-11));
+    for (int r = 0; r < rails; ++r) {
+      const Point2 v = g.rails[static_cast<std::size_t>(r)].vertices[0];
+      const double hx = uni(8, 25) * 1e-6, hy = uni(8, 25) * 1e-6;
+      const Rect c{std::max(0.0, v.x - hx), std::min(g.length, v.x + hx), std::max(0.0, v.y - hy),
+                   std::min(g.width, v.y + hy)};
+      const int n = 300;
+      double sum = 0, lo = 1, hi = -1;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
+          sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
+        }
+      const double sampled = sum / (double(n) * n), exact = s.cell_moments(c).mean_g(1);
+      INFO("rail " << r + 1 << " vertex 1: exact " << std::setprecision(10) << exact * 1e9 << " nm, sampled "
+                   << sampled * 1e9 << " nm, range " << (hi - lo) * 1e9 << " nm");
+      CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);  // the empirical bound of the tfc3 case
+    }
   }
 }
 
