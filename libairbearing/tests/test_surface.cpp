@@ -27,6 +27,30 @@ double grid_integral(const SurfaceModel& s, const hdi::core::Grid2D& grid) {
 hdi::core::Grid2D uniform(const SliderGeometry& g, std::size_t nx, std::size_t ny) {
   return {hdi::core::make_uniform_grid(0, g.length, nx), hdi::core::make_uniform_grid(0, g.width, ny)};
 }
+// Midpoint sampling of the pointwise surface (SurfaceModel::offset) over a cell at n x n points: the mean, and the
+// range of the samples (range = max - min), an independent check of the integrals (it errs by O(1/n) at jumps).
+struct Sampled {
+  double mean, range;
+};
+Sampled sample_cell(const SurfaceModel& s, const Rect& c, int n) {
+  double sum = 0, lo = 1, hi = -1;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
+      sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
+    }
+  return {sum / (double(n) * n), hi - lo};
+}
+// The exact cell mean of g against sampling: within `share` of the samples' range over n. An empirical bound, not a
+// rigorous one (a jump along a row of samples can move the midpoint sum by up to about half the jump over n).
+void check_against_sampling(const SurfaceModel& s, const Rect& c, int n, double share) {
+  const Sampled sm = sample_cell(s, c, n);
+  const double exact = s.cell_moments(c).mean_g(1);
+  INFO("cell x " << c.x0 * 1e3 << ".." << c.x1 * 1e3 << " mm, y " << c.y0 * 1e3 << ".." << c.y1 * 1e3
+                 << " mm: exact " << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sm.mean * 1e9
+                 << " nm, range " << sm.range * 1e9 << " nm");
+  CHECK(std::abs(exact - sm.mean) <= share * sm.range / n);
+}
 }  // namespace
 
 TEST_CASE("cell moments of a rectangular step rail are the exact covered fraction", "[airbearing][surface]") {
@@ -343,22 +367,8 @@ TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid,
                         {0.832 * mm, 0.842 * mm, 0.045 * mm, 0.056 * mm},
                         {0.836 * mm, 0.8405 * mm, 0.30 * mm, 0.33 * mm},
                         {0.10 * mm, 0.12 * mm, 0.15 * mm, 0.17 * mm}};
-  for (const auto& c : cells) {
-    const int n = 600;
-    double sum = 0, lo = 1, hi = -1;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
-        sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
-      }
-    const double sampled = sum / (double(n) * n), exact = s.cell_moments(c).mean_g(1);
-    INFO("cell x " << c.x0 / mm << ".." << c.x1 / mm << " mm, y " << c.y0 / mm << ".." << c.y1 / mm << " mm: exact "
-                   << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sampled * 1e9 << " nm, range "
-                   << (hi - lo) * 1e9 << " nm");
-    // an empirical bound, not a rigorous one: a fifth of the range over n (a jump along a row of samples can move
-    // the midpoint sum by up to about half the jump over n); the adaptive rule of before misses it by 10 times
-    CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);
-  }
+  // a fifth of the range over n: the adaptive rule of before misses it by 10 times
+  for (const auto& c : cells) check_against_sampling(s, c, 600, 0.2);
 }
 
 TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown) integrates exactly too",
@@ -372,16 +382,6 @@ TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown
   const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
   CHECK(grid_integral(s, uniform(g, 37, 41)) == Approx(whole).epsilon(1e-12));
   CHECK(grid_integral(s, uniform(g, 129, 97)) == Approx(whole).epsilon(1e-12));
-  auto sample = [&](const Rect& c, int n, double& lo, double& hi) {
-    double sum = 0;
-    lo = 1, hi = -1;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
-        sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
-      }
-    return sum / (double(n) * n);
-  };
   // cells across a straddling wall (rail 3's edge y = 0.15 mm, -10..10 um), across the kink of rail 2's top edge
   // at (1.2, 1.5501) mm, where the taper starts (x = 0.2 mm) over a wall, at the trailing-edge corner of rails 1
   // and 3, and across rail 1's lower edge (its wall 0..20 um outside, onto the base)
@@ -390,17 +390,9 @@ TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown
                         {0.18 * mm, 0.22 * mm, 0.14 * mm, 0.16 * mm},
                         {2.03 * mm, 2.05 * mm, 0.33 * mm, 0.42 * mm},
                         {0.50 * mm, 0.55 * mm, 0.03 * mm, 0.07 * mm}};
-  for (const Rect& c : cells) {
-    const int n = 400;
-    double lo, hi;
-    const double sampled = sample(c, n, lo, hi), exact = s.cell_moments(c).mean_g(1);
-    INFO("cell x " << c.x0 / mm << ".." << c.x1 / mm << " mm, y " << c.y0 / mm << ".." << c.y1 / mm << " mm: exact "
-                   << std::setprecision(10) << exact * 1e9 << " nm, sampled " << sampled * 1e9 << " nm, range "
-                   << (hi - lo) * 1e9 << " nm");
-    // empirical: a tenth of the tfc3 case's bound (these cells' jumps lie across the samples' rows); measured
-    // differences 1e-7 to 0.028 nm against bounds of 0.05 to 0.2 nm
-    CHECK(std::abs(exact - sampled) <= 0.02 * (hi - lo) / n);
-  }
+  // a tenth of the tfc3 case's share (these cells' jumps lie across the samples' rows); measured differences 1e-7
+  // to 0.028 nm against bounds of 0.05 to 0.2 nm
+  for (const Rect& c : cells) check_against_sampling(s, c, 400, 0.02);
 }
 
 TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist integrate exactly",
@@ -449,17 +441,8 @@ TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist inte
       const double hx = uni(8, 25) * 1e-6, hy = uni(8, 25) * 1e-6;
       const Rect c{std::max(0.0, v.x - hx), std::min(g.length, v.x + hx), std::max(0.0, v.y - hy),
                    std::min(g.width, v.y + hy)};
-      const int n = 300;
-      double sum = 0, lo = 1, hi = -1;
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const double z = s.offset(c.x0 + (i + 0.5) * (c.x1 - c.x0) / n, c.y0 + (j + 0.5) * (c.y1 - c.y0) / n);
-          sum += z, lo = std::min(lo, z), hi = std::max(hi, z);
-        }
-      const double sampled = sum / (double(n) * n), exact = s.cell_moments(c).mean_g(1);
-      INFO("rail " << r + 1 << " vertex 1: exact " << std::setprecision(10) << exact * 1e9 << " nm, sampled "
-                   << sampled * 1e9 << " nm, range " << (hi - lo) * 1e9 << " nm");
-      CHECK(std::abs(exact - sampled) <= 0.2 * (hi - lo) / n);  // the empirical bound of the tfc3 case
+      INFO("rail " << r + 1 << " vertex 1");
+      check_against_sampling(s, c, 300, 0.2);  // the tfc3 case's share
     }
   }
 }
