@@ -177,10 +177,10 @@ double poly_area(const Poly& p) {
   return 0.5 * a;
 }
 
-// Keeps the part of a convex polygon where s(P) = c0 + cx x + cy y >= 0.
 // Thrown by clip when a polygon would outgrow Poly (the exact wall rule then gives the region to the adaptive one).
 struct PolyOverflow {};
 
+// Keeps the part of a convex polygon where s(P) = c0 + cx x + cy y >= 0.
 Poly clip(const Poly& in, double c0, double cx, double cy) {
   Poly out;
   constexpr int cap = static_cast<int>(std::tuple_size_v<decltype(out.v)>);
@@ -510,22 +510,31 @@ struct SurfaceModel::Impl {
   // z = max(min(max(cur, up[0..nu)), down[0..nd)), taper) on the region, split where the planes cross; stage
   // counts the planes applied so far (the ups, then the downs, then the taper plane if there is one).
   template <class Region, class Acc>
-  void integrate_composed(const Region& r, const PlaneZ& cur, const PlaneStack& st, int nu, int nd, bool taper,
-                          int stage, Acc& acc) const {
+  void integrate_composed(const Region& r, const PlaneZ& cur, const PlaneZ* up, int nu, const PlaneZ* down, int nd,
+                          bool taper, int stage, Acc& acc) const {
     if (!has_measure(r)) return;
     if (stage >= nu + nd + (taper ? 1 : 0)) return integrate_plane(r, cur, acc);
     const PlaneZ tp{xt * tan_taper, -tan_taper, 0.0};
-    const PlaneZ& other = stage < nu ? st.up[stage] : stage < nu + nd ? st.down[stage - nu] : tp;
+    const PlaneZ& other = stage < nu ? up[stage] : stage < nu + nd ? down[stage - nu] : tp;
     const bool take_above = stage < nu || stage >= nu + nd;  // max for the ups and the taper, min for the downs
     const double d0 = other.c0 - cur.c0, dx = other.cx - cur.cx, dy = other.cy - cur.cy;  // other - cur
     double lo, hi;
     value_range(r, d0, dx, dy, lo, hi);
     const PlaneZ& where_above = take_above ? other : cur;  // the plane that z follows where other >= cur
     const PlaneZ& where_below = take_above ? cur : other;
-    if (lo >= 0) return integrate_composed(r, where_above, st, nu, nd, taper, stage + 1, acc);
-    if (hi <= 0) return integrate_composed(r, where_below, st, nu, nd, taper, stage + 1, acc);
-    integrate_composed(clip(r, d0, dx, dy), where_above, st, nu, nd, taper, stage + 1, acc);
-    integrate_composed(clip(r, -d0, -dx, -dy), where_below, st, nu, nd, taper, stage + 1, acc);
+    if (lo >= 0) return integrate_composed(r, where_above, up, nu, down, nd, taper, stage + 1, acc);
+    if (hi <= 0) return integrate_composed(r, where_below, up, nu, down, nd, taper, stage + 1, acc);
+    integrate_composed(clip(r, d0, dx, dy), where_above, up, nu, down, nd, taper, stage + 1, acc);
+    integrate_composed(clip(r, -d0, -dx, -dy), where_below, up, nu, down, nd, taper, stage + 1, acc);
+  }
+  // The region on trap t's rail (its plane, max with the taper in the taper's slabs) with the wall planes given
+  // (none for a region no wall reaches: the flat pieces and segments of the adaptive rule too).
+  template <class Region, class Acc>
+  void integrate_on_rail(const Region& r, const Trap& t, const PlaneZ* up, int nu, const PlaneZ* down, int nd,
+                         Acc& acc) const {
+    const auto pl = plane_of(t.owner);
+    const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
+    integrate_composed(r, PlaneZ{pl[0], pl[1], pl[2]}, up, nu, down, nd, taper, 0, acc);
   }
   // Reduces the walls list[k..n) one by one on the region (dropping a wall where its zone does not reach, cutting
   // the region at its strip's ends, its edge's line and its profile's points), then integrates the composition.
@@ -533,11 +542,7 @@ struct SurfaceModel::Impl {
   void integrate_walls(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, PlaneStack& st, int nu,
                        int nd, Acc& acc) const {
     if (!has_measure(r)) return;
-    if (k == n) {
-      const auto pl = plane_of(t.owner);
-      const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
-      return integrate_composed(r, PlaneZ{pl[0], pl[1], pl[2]}, st, nu, nd, taper, 0, acc);
-    }
+    if (k == n) return integrate_on_rail(r, t, st.up, nu, st.down, nd, acc);
     const Edge& e = edges[list[k]];
     const double reach = e.rail == t.owner ? e.reach_in : e.reach_out;
     auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, nu, nd, acc); };
@@ -635,21 +640,6 @@ struct SurfaceModel::Impl {
     return integrate_exact(poly, t, cx, cy, rad, acc);
   }
 
-  template <class Acc>
-  void integrate_flat_piece(const Poly& poly, const Trap& t, Acc& acc) const {
-    auto pl = plane_of(t.owner);
-    if (tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) {
-      // z = max(plane, taper): split where the plane lies deeper than the taper plane.
-      const double tc0 = xt * tan_taper, tcx = -tan_taper;
-      Poly deep = clip(poly, pl[0] - tc0, pl[1] - tcx, pl[2]);
-      Poly cut = clip(poly, tc0 - pl[0], tcx - pl[1], -pl[2]);
-      if (deep.n >= 3) integrate_flat(deep, pl[0], pl[1], pl[2], acc);
-      if (cut.n >= 3) integrate_flat(cut, tc0, tcx, 0.0, acc);
-      return;
-    }
-    integrate_flat(poly, pl[0], pl[1], pl[2], acc);
-  }
-
   // A triangle of a piece that walls may reach: exact rule where no wall reaches, forced subdivision down to
   // the wall feature size (so that no band is stepped over), then adaptive quadrature.
   template <class Acc>
@@ -663,7 +653,7 @@ struct SurfaceModel::Impl {
     if (!std::isfinite(need)) {
       Poly tri;
       tri.n = 3, tri.v[0] = A, tri.v[1] = B, tri.v[2] = C;
-      integrate_flat_piece(tri, t, acc);
+      integrate_on_rail(tri, t, nullptr, 0, nullptr, 0, acc);
       return;
     }
     if (rad > need && depth < 24) {
@@ -690,7 +680,7 @@ struct SurfaceModel::Impl {
                                 acc);
       return;
     }
-    integrate_flat_piece(poly, t, acc);
+    integrate_on_rail(poly, t, nullptr, 0, nullptr, 0, acc);
   }
 
   template <class Acc>
@@ -738,49 +728,20 @@ struct SurfaceModel::Impl {
       integrate_wall_segment(t, P0, P1, len, 0, acc);
       return;
     }
-    integrate_flat_segment(t, P0, P1, acc);
+    integrate_on_rail(Seg{P0, P1, true}, t, nullptr, 0, nullptr, 0, acc);
   }
   template <class Acc>
   void integrate_wall_segment(const Trap& t, Point2 a, Point2 b, double len, int depth, Acc& acc) const {
     const Point2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
     NearWalls nw;
     const double need = walls_near(t, m.x, m.y, 0.5 * len, nw);
-    if (!std::isfinite(need)) return integrate_flat_segment(t, a, b, acc);
+    if (!std::isfinite(need)) return integrate_on_rail(Seg{a, b, true}, t, nullptr, 0, nullptr, 0, acc);
     if (0.5 * len > need && depth < 48) {
       integrate_wall_segment(t, a, m, 0.5 * len, depth + 1, acc);
       integrate_wall_segment(t, m, b, 0.5 * len, depth + 1, acc);
       return;
     }
     adapt_segment(t, nw, a, b, len, 0, acc);
-  }
-  template <class Acc>
-  void integrate_flat_segment(const Trap& t, Point2 P0, Point2 P1, Acc& acc) const {
-    auto pl = plane_of(t.owner);
-    auto flat = [&](Point2 a, Point2 b, double c0, double cx, double cy) {
-      const double l = std::hypot(b.x - a.x, b.y - a.y);
-      for (int q = 0; q < 4; ++q) {
-        double x = a.x + kGLx[q] * (b.x - a.x), y = a.y + kGLx[q] * (b.y - a.y);
-        acc(x, y, c0 + cx * x + cy * y + g.profile_offset(x, y), kGLw[q] * l);
-      }
-    };
-    if (tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) {
-      const double tc0 = xt * tan_taper, tcx = -tan_taper;
-      auto s = [&](Point2 q) { return (pl[0] + pl[1] * q.x + pl[2] * q.y) - (tc0 + tcx * q.x); };
-      double s0 = s(P0), s1 = s(P1);
-      auto piece = [&](Point2 a, Point2 b, double sm) {
-        if (sm >= 0) flat(a, b, pl[0], pl[1], pl[2]);
-        else flat(a, b, tc0, tcx, 0.0);
-      };
-      if ((s0 >= 0) == (s1 >= 0)) {
-        piece(P0, P1, 0.5 * (s0 + s1));
-      } else {
-        double u = s0 / (s0 - s1);
-        Point2 M{P0.x + u * (P1.x - P0.x), P0.y + u * (P1.y - P0.y)};
-        piece(P0, M, s0), piece(M, P1, s1);
-      }
-      return;
-    }
-    flat(P0, P1, pl[0], pl[1], pl[2]);
   }
   template <class Acc>
   void adapt_segment(const Trap& t, const NearWalls& nw, Point2 a, Point2 b, double len, int depth, Acc& acc) const {
