@@ -73,6 +73,11 @@ Action add_convert_command(CLI::App& app) {
                    "hdi: warning: {}: [load] pivot_height = {:g} um is an hdisim setting a run.dat cannot hold; "
                    "flown from the run.dat, the load point is at the slider thickness\n",
                    opt->input, c.run.pivot_height * 1e6);
+      if (!(c.run.models == simulation::ModelChoices::reference()))
+        fmt::print(stderr,
+                   "hdi: warning: {}: [models] {} cannot be held by a run.dat; flown from the run.dat, the case takes "
+                   "the reference's choices ({})\n",
+                   opt->input, c.run.models.describe(), simulation::ModelChoices::reference().describe());
       // A run.dat cannot name its rail file: the CML tools read rail.dat beside it.
       const fs::path beside = fs::absolute(fs::path(opt->output)).parent_path() / "rail.dat";
       if (fs::absolute(c.rail_path).lexically_normal() != beside.lexically_normal())

@@ -23,7 +23,7 @@ namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
     "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--adaptive-walls]\n"
-    "                 [--per-pass] [--residual E]\n"
+    "                 [--per-pass] [--residual E] [--drag reference|consistent] [--gravity G] [--error]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
     "  thickness, 0 for a planar balance), D and T the adaptive wall quadrature's depth and tolerance (SurfaceParams;\n"
@@ -31,26 +31,42 @@ constexpr const char* usage =
     "  grids default to 129 193 257 385 513; R, D, G: the adaptive grid's Max/Min, decay and geometry weight\n"
     "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1); --per-pass: each pass's grid, solve time,\n"
     "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation; E: the Reynolds solves' relative\n"
-    "  residual (default 1e-8; tfc3's run.dat asks for 1e-7, akmax, which `hdi fly` uses)\n";
+    "  residual (default 1e-8; tfc3's run.dat asks for 1e-7, akmax, which `hdi fly` uses); --drag: the air drag's\n"
+    "  model (default consistent; reference: the reference solver's, issue 19); G: the load's gravity (default\n"
+    "  9.80665 m/s^2; the reference's 9.81); --error: each answer's Richardson error estimate (one more solve on\n"
+    "  a grid of half the intervals)\n";
 
 int bench_main(int argc, char** argv) {
   std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
   std::vector<int> pass_counts;
   double pivot_um = -1;  // load point height above the ABS (drag moment arm); negative: the slider thickness
   SurfaceParams sp;
+  DragSettings drag;       // --drag: the air drag's model (default consistent; tfc3's accommodation 1: sigma 1)
+  double gravity = 9.80665;  // --gravity: the load's 0.8 g in newtons (the reference uses 9.81)
   AdaptiveGridOptions grid_opts;  // run.dat's tfc3 values are the defaults (Max/Min 100 / 40, decay 50)
   bool per_pass = false;
+  bool estimate = false;  // --error: the Richardson error estimate of each answer (one more solve on half the grid)
   SteadyOptions steady;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--passes") pass_counts.push_back(static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a)));
     else if (a == "--pivot") pivot_um = bench::to_number(bench::option_value(argc, argv, i), a);
+    else if (a == "--drag") {
+      const std::string v(bench::option_value(argc, argv, i));
+      const auto m = parse_drag_model(v);
+      if (!m) {
+        fmt::print(stderr, "bench_fly: --drag: expected reference or consistent, got '{}'\n", v);
+        return 2;
+      }
+      drag.model = *m;
+    } else if (a == "--gravity") gravity = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--wall-depth")
       sp.wall_max_depth = static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a));
     else if (a == "--wall-tolerance") sp.wall_tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--round-corners") sp.round_wall_corners = true;
     else if (a == "--adaptive-walls") sp.exact_strips = false;
     else if (a == "--per-pass") per_pass = true;
+    else if (a == "--error") estimate = true;
     else if (a == "--residual") steady.reynolds.tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-y") grid_opts.difmax_y = bench::to_number(bench::option_value(argc, argv, i), a);
@@ -70,7 +86,7 @@ int bench_main(int argc, char** argv) {
   const double pi = std::numbers::pi;
   const DiskMotion motion{10000 * 2 * pi / 60, 27e-3, 5.5 * pi / 180, g.length / 2, g.width / 2};
   SuspensionLoad load;
-  load.force = 0.8 * 9.80665e-3;
+  load.force = 0.8e-3 * gravity;
   load.x = g.length / 2 + 63e-6, load.y = g.width / 2;
   load.pitch_torque = 0.32e-6;
   load.pivot_height = pivot_um < 0 ? -1.0 : pivot_um * 1e-6;
@@ -81,9 +97,11 @@ int bench_main(int argc, char** argv) {
   fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4, Reynolds residual {:g}; adaptive: run.dat's\n"
              "Max/Min 100 / 40, ", steady.reynolds.tolerance);
   fmt::print("decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"
-             "air drag moment arm (pivot height) {}; peak MB is the process's so far (give one grid for its own)\n",
+             "air drag {} (moment arm, the pivot height, {}); load 0.8 g at g = {:g} m/s^2; peak MB is the process's so far (give one grid for its own)\n",
+             to_string(drag.model),
              pivot_um < 0 ? fmt::format("{:.0f} um (the slider thickness)", g.thickness * 1e6)
-                          : fmt::format("{:g} um", pivot_um));
+                          : fmt::format("{:g} um", pivot_um),
+             gravity);
   fmt::print("{:>6} {:>8} {:>9} {:>10} {:>9} {:>9} | {:>7} {:>7} | {:>6} {:>7} | {:>8}\n", "grid", "kind", "hm nm",
              "pitch ur", "roll ur", "FH1 nm", "geom s", "solve s", "solves", "cycles", "peak MB");
   for (auto [n, m] : sizes)
@@ -91,11 +109,13 @@ int bench_main(int argc, char** argv) {
       AdaptiveSteadyOptions ao;
       ao.passes = passes;
       ao.grid = grid_opts;
+      ao.estimate_error = estimate;
       const hdi::core::Grid2D initial{hdi::core::make_uniform_grid(0, g.length, n),
                                       hdi::core::make_uniform_grid(0, g.width, m)};
       auto res = solve_steady_adaptive(surface, g, initial, motion, standard_air_25c(),
                                        FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
-                                       {5e-9, 100e-6, 0.0}, load, steady, ao);
+                                       {5e-9, 100e-6, 0.0}, load, steady, ao,
+                                       [&](SteadySolver& s) { s.set_drag(drag); });
       const auto& rep = res.report;
       rusage u{};
       getrusage(RUSAGE_SELF, &u);
@@ -106,6 +126,17 @@ int bench_main(int argc, char** argv) {
                  surface.spacing(rep.attitude, p.x, p.y) * 1e9, res.geometry_seconds, rep.seconds,
                  rep.reynolds_solves, rep.cycles, static_cast<double>(u.ru_maxrss) / 1024.0,
                  rep.converged() ? "" : "(not converged)");
+      if (estimate) {
+        const auto& e = res.error;
+        if (e.valid)
+          fmt::print("{:>22} error estimate (converged - this; coarse {}x{}, order {:g}): hm {:+.4f} nm, pitch {:+.3f} "
+                     "urad, roll {:+.3f} urad -> {:.4f} / {:.3f} / {:.3f}\n",
+                     "", e.coarse_nx, e.coarse_ny, e.order, e.hm * 1e9, e.pitch * 1e6, e.roll * 1e6,
+                     (rep.attitude.hm + e.hm) * 1e9, (rep.attitude.pitch + e.pitch) * 1e6,
+                     (rep.attitude.roll + e.roll) * 1e6);
+        else
+          fmt::print("{:>22} no error estimate: {}\n", "", e.note);
+      }
       if (per_pass)  // the grids solved on are the coarse start grids (if any), then one per pass
         for (std::size_t k = 0; k < res.passes.size(); ++k) {
           const auto& pr = res.passes[k];

@@ -18,9 +18,9 @@ int main(int argc, char** argv) {
   try {
     const auto result = hdi::simulation::run_fly_job(options);
     for (const auto& run : result.cases)
-      fmt::print("run {}: {} hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} urad, load {:.4f} g\n", run.index,
+      fmt::print("run {}: {} hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} urad, load {:.3f} mN\n", run.index,
                  run.status, run.attitude.hm * 1e9, run.attitude.pitch * 1e6, run.attitude.roll * 1e6,
-                 run.force / 9.80665e-3);
+                 run.force * 1e3);
     return result.cases.empty() || !result.cases[0].ok ? 1 : 0;
   } catch (const hdi::Error& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -47,9 +47,9 @@ endif()
 if(TARGET example_fly_case)
   add_test(NAME "example: fly_case finds the tfc3 attitude"
            COMMAND example_fly_case ${PROJECT_SOURCE_DIR}/examples/tfc3 ${CMAKE_CURRENT_BINARY_DIR}/example_fly)
-  # run.dat's load tolerance is 1e-4 of the 0.8 g: 0.79992-0.80008 g, printed 0.7999, 0.8000 or 0.8001
+  # run.dat's 0.8 g at the reference's g = 9.81 is 7.848 mN; its load tolerance 1e-4: 7.8472-7.8488 mN
   set_tests_properties("example: fly_case finds the tfc3 attitude" PROPERTIES
-    PASS_REGULAR_EXPRESSION "run 1: converged hm [0-9.]+ nm.*load 0\\.(7999|800[01]) g")
+    PASS_REGULAR_EXPRESSION "run 1: converged hm [0-9.]+ nm.*load 7\\.84[78] mN")
 endif()
 if(TARGET example_geometry_summary)
   add_test(NAME "example: geometry_summary on tfc3"

@@ -2,11 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
+#include <cmath>
 
 #include "hdi/core/error.hpp"
 
 namespace hdi::airbearing {
+
+double AttitudeError::relative(const Attitude& a) const {
+  if (!valid) return std::numeric_limits<double>::infinity();
+  const double hs = std::max(std::abs(a.hm), 1e-12), ps = std::max(std::abs(a.pitch), 1e-9);
+  return std::max({std::abs(hm) / hs, std::abs(pitch) / ps, std::abs(roll) / ps});
+}
 
 AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const SliderGeometry& slider,
                                            const core::Grid2D& initial, const DiskMotion& motion,
@@ -90,6 +99,41 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     const auto t1 = Clock::now();
     grid = adapt_grid(out.geometry->grid, out.solver->last_pressure(), initial.nx(), initial.ny(), slider, options.grid);
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+  }
+  if (options.estimate_error && out.report.converged()) {
+    // The coarse grid: half the intervals of the last grid, adapted to its pressure like the passes (or every other
+    // node of a uniform or given grid), solved from the fine attitude with its Jacobian.
+    const core::Grid2D& fine = out.geometry->grid;
+    const bool adapted = options.passes > 0;
+    const std::size_t cx = (fine.nx() - 1) / 2 + 1, cy = (fine.ny() - 1) / 2 + 1;
+    AttitudeError& e = out.error;
+    if (cx < 9 || cy < 9) {
+      e.note = fmt::format("the {} x {} grid is too small to halve for an error estimate", fine.nx(), fine.ny());
+    } else {
+      const auto t1 = Clock::now();
+      const core::Grid2D coarse =
+          adapted ? adapt_grid(fine, out.solver->last_pressure(), cx, cy, slider, options.grid) : halve(fine);
+      out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+      attitude = out.report.attitude;
+      jacobian = out.report.jacobian;
+      const auto st = solve_on(coarse);
+      out.grids.pop_back();  // `grids` lists the grids that led to the answer
+      out.report.reynolds_solves = solves, out.report.cycles = cycles, out.report.seconds = seconds;
+      e.coarse_nx = coarse.nx(), e.coarse_ny = coarse.ny();
+      if (!st.report.converged()) {
+        e.note = fmt::format("the coarse {} x {} solve failed: {}", coarse.nx(), coarse.ny(), st.report.message);
+      } else {
+        e.valid = true;
+        e.coarse = st.report.attitude;
+        e.order = adapted ? options.adapted_order : options.uniform_order;
+        // Intervals per side, the geometric mean of the two directions.
+        e.ratio = std::sqrt(double(fine.nx() - 1) * double(fine.ny() - 1) /
+                            (double(coarse.nx() - 1) * double(coarse.ny() - 1)));
+        const double d = std::pow(e.ratio, e.order) - 1;
+        const Attitude& a = out.report.attitude;
+        e.hm = (a.hm - e.coarse.hm) / d, e.pitch = (a.pitch - e.coarse.pitch) / d, e.roll = (a.roll - e.coarse.roll) / d;
+      }
+    }
   }
   return out;
 }

@@ -25,7 +25,17 @@ std::vector<std::string> GasParams::validate() const {
   return out;
 }
 
-GasParams standard_air_25c() { return {101325.0, 68.63e-9, 1.8372e-5}; }
+GasParams standard_air(double temperature_c) {
+  if (!(temperature_c >= -60.0 && temperature_c <= 200.0))
+    throw ConfigError(fmt::format("air temperature must lie in [-60, 200] C, got {:g} C", temperature_c));
+  const double T = 273.15 + temperature_c, p = 101325.0;
+  const double mu = 1.458e-6 * std::pow(T, 1.5) / (T + 110.4);  // Sutherland
+  constexpr double k_boltzmann = 1.380649e-23, d = 3.65e-10;     // [J/K], molecular diameter of air [m]
+  const double lambda = k_boltzmann * T / (std::sqrt(2.0) * 3.14159265358979323846 * d * d * p);
+  return {p, lambda, mu};
+}
+
+GasParams standard_air_25c() { return standard_air(25.0); }
 
 GasParams standard_atmosphere(double altitude, double sea_level_mfp) {
   if (!(sea_level_mfp > 0) || !std::isfinite(sea_level_mfp))

@@ -547,9 +547,16 @@ inline FaceShear face_shear(const ReynoldsProblem& p, double lambda, double h, d
 }
 }  // namespace
 
-FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P) {
+FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P, const DragSettings& drag) {
   op.check_field(P, {}, "flow fields");
   const auto& p = op.problem();
+  const bool reference = drag.model == DragModel::Reference;
+  const double kn_a = 0.5 * 1.7724538509055160 / p.D0 * drag.slip_sigma;  // sigma lambda_a / hm
+  auto face_shear = [&](const ReynoldsProblem& q, double lambda, double h, double Pa, double Pb, double ds) {
+    FaceShear s = hdi::airbearing::face_shear(q, lambda, h, Pa, Pb, ds);
+    if (reference) s.couette = -lambda / (6 * h * (1 + 2 * kn_a / h));
+    return s;
+  };
   const std::size_t nx = op.nx(), ny = op.ny();
   const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();
   FlowFields f;
@@ -574,23 +581,36 @@ FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P)
   return f;
 }
 
-SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P) {
+SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P, const DragSettings& settings) {
   op.check_field(P, {}, "slider drag");
+  if (!(settings.slip_sigma >= 0) || !std::isfinite(settings.slip_sigma))
+    throw ConfigError(fmt::format("slider drag: the slip coefficient sigma must be finite and >= 0, got {:g}",
+                                  settings.slip_sigma));
   const auto& p = op.problem();
   const std::size_t nx = op.nx(), ny = op.ny();
   const auto ex = p.grid.x.dual_edges(), ey = p.grid.y.dual_edges();
+  const bool reference = settings.model == DragModel::Reference;
+  // Ambient Knudsen number lambda_a / h = (sqrt(pi) / 2) / (D0 H), times the slip coefficient.
+  const double kn_a = 0.5 * 1.7724538509055160 / p.D0 * settings.slip_sigma;
+  // Per face: reference = Couette stress with the ambient slip - (H/2) dP/ds; consistent = the local-slip Couette
+  // stress + (H/2) dP/ds (shear plus the pressure's push).
+  auto per_face = [&](double lambda, double h, double Pa, double Pb, double ds) {
+    if (reference) return lambda / (6 * h * (1 + 2 * kn_a / h)) - 0.5 * h * (Pb - Pa) / ds;
+    const auto s = face_shear(p, lambda, h, Pa, Pb, ds);
+    return -s.couette + s.poiseuille;
+  };
   SliderDrag d;
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i + 1 < nx; ++i) {
       const std::size_t k = i + (nx - 1) * j, a = i + nx * j;
-      const auto s = face_shear(p, p.lambda_x[k], p.film.east_h[k], P[a], P[a + 1], p.grid.x.spacing(i));
-      d.x += (-s.couette + s.poiseuille) * p.grid.x.spacing(i) * (ey[j + 1] - ey[j]);
+      d.x += per_face(p.lambda_x[k], p.film.east_h[k], P[a], P[a + 1], p.grid.x.spacing(i)) * p.grid.x.spacing(i) *
+             (ey[j + 1] - ey[j]);
     }
   for (std::size_t j = 0; j + 1 < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t k = i + nx * j;
-      const auto s = face_shear(p, p.lambda_y[k], p.film.north_h[k], P[k], P[k + nx], p.grid.y.spacing(j));
-      d.y += (-s.couette + s.poiseuille) * p.grid.y.spacing(j) * (ex[i + 1] - ex[i]);
+      d.y += per_face(p.lambda_y[k], p.film.north_h[k], P[k], P[k + nx], p.grid.y.spacing(j)) * p.grid.y.spacing(j) *
+             (ex[i + 1] - ex[i]);
     }
   return d;
 }

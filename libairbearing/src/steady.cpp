@@ -80,7 +80,7 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
     P.clear();
     return out;
   }
-  set_air_bearing_loads(op, P, slider_, gas_, h_ref_, load, out);
+  set_air_bearing_loads(op, P, slider_, gas_, h_ref_, load, out, drag_);
   if (extra_) {
     const ExtraLoads e = extra_(att, load);
     const double k = extra_scale;
@@ -92,7 +92,8 @@ BearingLoads SteadySolver::loads_scaled(const Attitude& att, const SuspensionLoa
 }
 
 void set_air_bearing_loads(const ReynoldsOperator& op, const std::vector<double>& P, const SliderGeometry& slider,
-                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out) {
+                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out,
+                           const DragSettings& drag_settings) {
   const auto f = pressure_forces(op, P);
   const double L = slider.length, s = gas.pressure * L * L;  // normalized area integrals to newtons
   out.ok = true;
@@ -101,7 +102,7 @@ void set_air_bearing_loads(const ReynoldsOperator& op, const std::vector<double>
   out.moment_y = f.moment_about(load.x / L, load.y / L, 1) * s * L;
   out.xc = f.x_center * L, out.yc = f.y_center * L;
   out.p_max = f.p_max * gas.pressure;
-  const auto drag = slider_drag(op, P);
+  const auto drag = slider_drag(op, P, drag_settings);
   const double z0 = load.pivot_height < 0 ? slider.thickness : load.pivot_height;
   out.drag_x = drag.x * gas.pressure * h_ref * L, out.drag_y = drag.y * gas.pressure * h_ref * L;
   out.shear_moment_x = z0 * out.drag_x, out.shear_moment_y = z0 * out.drag_y;

@@ -148,3 +148,46 @@ TEST_CASE("a start with steep angles that stalls is solved again from the flat s
     f.check_same_attitude(r);
   }
 }
+
+TEST_CASE("the error estimate of an adapted grid points at a much finer grid's attitude",
+          "[airbearing][steady][adaptive][error]") {
+  // Independent expectation: the attitude on an adapted grid three times finer (385^2, itself about 0.4 % from
+  // converged in hm, docs/validation.md) stands in for the converged one. The 129^2 answer is 2-3 % off in hm; its
+  // Richardson estimate (from 65^2 adapted) must carry it at least half way there and be of the right size (within
+  // a factor 3 of the true distance: a two-grid estimate with an assumed order is not better than that).
+  Tfc3 t;
+  AdaptiveSteadyOptions ao;
+  ao.passes = 1;
+  ao.estimate_error = true;
+  const auto coarse = solve_steady_adaptive(t.surface, t.g, t.uniform(129), t.motion, standard_air_25c(),
+                                            FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
+                                            {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, ao);
+  const auto fine = t.fly(385, 1);
+  REQUIRE(coarse.report.converged());
+  REQUIRE(fine.report.converged());
+  const auto& e = coarse.error;
+  REQUIRE(e.valid);
+  CHECK(e.coarse_nx == 65);
+  CHECK(e.ratio == Approx(2.0));
+  CHECK(e.order == 2.0);
+  const double true_hm = fine.report.attitude.hm - coarse.report.attitude.hm;
+  WARN("129^2 adapted hm " << coarse.report.attitude.hm * 1e9 << " nm, estimate " << e.hm * 1e9 << " nm, 385^2 "
+                            << fine.report.attitude.hm * 1e9 << " nm");
+  CHECK(std::abs(true_hm - e.hm) < 0.5 * std::abs(true_hm));
+  CHECK(std::abs(e.hm) > std::abs(true_hm) / 3);
+  CHECK(std::abs(e.hm) < 3 * std::abs(true_hm));
+  CHECK(e.relative(coarse.report.attitude) >= std::abs(e.hm) / coarse.report.attitude.hm);
+  // Asked for on a grid too small to halve, the estimate says why instead.
+  const auto tiny = solve_steady_adaptive(t.surface, t.g, t.uniform(15), t.motion, standard_air_25c(),
+                                          FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
+                                          {5e-9, 100e-6, 0.0}, t.load, SteadyOptions{}, [] {
+                                            AdaptiveSteadyOptions o;
+                                            o.passes = 0;
+                                            o.estimate_error = true;
+                                            return o;
+                                          }());
+  if (tiny.report.converged()) {
+    CHECK_FALSE(tiny.error.valid);
+    CHECK(tiny.error.note.find("too small") != std::string::npos);
+  }
+}

@@ -564,12 +564,27 @@ TEST_CASE("drive air at an altitude: standard-atmosphere pressure, the drive's t
   CHECK(high.pressure == Approx(70121.0).epsilon(2e-4));
   CHECK(hot.pressure == high.pressure);
   // the mean free path goes as T / p, the viscosity rises with temperature and does not depend on pressure
-  CHECK(high.mean_free_path == Approx(68.63e-9 * 101325.0 / 70121.0).epsilon(2e-4));
+  CHECK(high.mean_free_path == Approx(68.636e-9 * 101325.0 / 70121.0).epsilon(2e-4));
   CHECK(hot.mean_free_path / high.mean_free_path == Approx(333.15 / 298.15));
   CHECK(hot.viscosity > high.viscosity);
   CHECK(high.viscosity == sea.viscosity);
   CHECK_THROWS_AS(drive_air(20000.0), hdi::ConfigError);
   CHECK_THROWS_AS(drive_air(0.0, -300.0), hdi::ConfigError);
+}
+
+TEST_CASE("standard air at a temperature: 101325 Pa, Sutherland's viscosity, the kinetic mean free path",
+          "[airbearing][gas]") {
+  // Hand values: lambda = k T / (sqrt(2) pi d^2 p) with k = 1.380649e-23 J/K, d = 3.65e-10 m, p = 101325 Pa:
+  // 298.15 K -> 4.11640e-21 / 5.99741e-14 = 68.636 nm (the reference's 68.635 nm, issue 19); Sutherland
+  // 1.458e-6 T^1.5 / (T + 110.4): 1.8372e-5 Pa s at 25 C (the reference's figure), 1.99883e-5 Pa s at 60 C.
+  const auto a = standard_air(25.0), b = standard_air(60.0);
+  CHECK(a.pressure == 101325.0);
+  CHECK(a.mean_free_path == Approx(68.636e-9).epsilon(2e-5));  // 5 digits of the hand value
+  CHECK(a.viscosity == Approx(1.8372e-5).epsilon(3e-5));       // the 5 digits the reference prints
+  CHECK(b.viscosity == Approx(1.99883e-5).epsilon(2e-5));
+  CHECK(b.mean_free_path / a.mean_free_path == Approx(333.15 / 298.15).epsilon(1e-14));  // lambda ~ T at fixed p
+  CHECK(standard_air_25c().mean_free_path == a.mean_free_path);
+  CHECK_THROWS_AS(standard_air(-100.0), hdi::ConfigError);
 }
 
 TEST_CASE("the disk velocity field is a rigid rotation with the stated skew", "[airbearing][bearing]") {
@@ -673,6 +688,33 @@ TEST_CASE("slider drag between parallel plates: Couette mu U / (h + 2 lambda) an
     CHECK(d.x == Approx((12.0 / 12.0 + 0.5 * 2.0 * 0.5) * A).epsilon(1e-10));
     CHECK(d.y == Approx((3.0 / 12.0 + 0.5 * 2.0 * 2.0) * A).epsilon(1e-10));
   }
+  SECTION("the reference's drag: slip with the ambient mean free path, whatever the pressure, times sigma") {
+    // Kn_a = 1 at H = 2; under P = 4 the local Kn is 1/4 (consistent: 1 + 2 Kn = 1.5), the ambient one stays 1
+    // (reference: 1 + 2 sigma Kn_a = 3 for full accommodation, 5 for sigma = (2 - 2/3) / (2/3) = 2).
+    p.flow = FlowFactor(FlowModel::FirstOrderSlip);
+    p.D0 = 0.5 * std::sqrt(std::acos(-1.0)) / 2.0;
+    ReynoldsOperator op(p);
+    const std::vector<double> P(66, 4.0);
+    const auto c = slider_drag(op, P);
+    CHECK(c.x == Approx(12.0 / (6 * 2.0 * 1.5) * A).epsilon(1e-12));
+    const auto r1 = slider_drag(op, P, {DragModel::Reference, 1.0});
+    CHECK(r1.x == Approx(12.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
+    CHECK(r1.y == Approx(3.0 / (6 * 2.0 * 3.0) * A).epsilon(1e-12));
+    const auto r2 = slider_drag(op, P, {DragModel::Reference, 2.0});
+    CHECK(r2.x == Approx(12.0 / (6 * 2.0 * 5.0) * A).epsilon(1e-12));
+    CHECK_THROWS_AS(slider_drag(op, P, {DragModel::Reference, -1.0}), hdi::ConfigError);
+  }
+  SECTION("the reference's drag takes the shear's -(H / 2) grad P and leaves the push out") {
+    p.flow = FlowFactor(FlowModel::Continuum);
+    p.D0 = 1e12;
+    ReynoldsOperator op(p);
+    std::vector<double> P(66);
+    for (std::size_t j = 0; j < 6; ++j)
+      for (std::size_t i = 0; i < 11; ++i) P[i + 11 * j] = 1 + 0.5 * p.grid.x[i] + 2 * p.grid.y[j];
+    const auto d = slider_drag(op, P, {DragModel::Reference, 1.0});
+    CHECK(d.x == Approx((12.0 / 12.0 - 0.5 * 2.0 * 0.5) * A).epsilon(1e-10));
+    CHECK(d.y == Approx((3.0 / 12.0 - 0.5 * 2.0 * 2.0) * A).epsilon(1e-10));
+  }
 }
 
 TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure's push on the incline",
@@ -695,6 +737,9 @@ TEST_CASE("the film's in-plane force on a wedge: Couette drag plus the pressure'
   CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * W / 2).epsilon(1e-4));   // the same solution's load
   CHECK(drag == Approx(lambda / 6 * std::log(1 + k) / k + k * 0.026481 * lambda / 2).epsilon(5e-4));  // analytic
   CHECK(std::abs(slider_drag(op, P).y) < 1e-12);
+  // The reference's drag is the shear alone: Couette minus integral (H / 2) P' = (Lambda / 6) ln(1 + k) / k - k W / 2.
+  const double ref = slider_drag(op, P, {DragModel::Reference, 1.0}).x / width;
+  CHECK(ref == Approx(lambda / 6 * std::log(1 + k) / k - k * W / 2).epsilon(1e-4));
 }
 
 TEST_CASE("whole-field functions, moment indices, tables and steady options refuse what they cannot use",

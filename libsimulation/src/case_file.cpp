@@ -591,6 +591,8 @@ const std::vector<std::string_view> kScheme = {"upwind", "hybrid", "power_law"};
 const std::vector<std::string_view> kSlip = {"continuum", "first_order", "second_order", "fukui_kaneko"};
 const std::vector<std::string_view> kContact = {"none", "greenwood_williamson", "elastic_plastic"};
 const std::vector<std::string_view> kWidthScaling = {"fixed", "proportional"};
+// [models] gravity: the reference's 9.81 m/s^2 or standard gravity 9.80665 m/s^2.
+const std::vector<std::string_view> kGravity = {"reference", "standard"};
 
 // The dotted key on a line of TOML text (for messages about malformed TOML): the last table header before it
 // plus the key of "key = ..." on the line, or the header on the line itself.
@@ -902,6 +904,28 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
     s.finish();
   }
   {
+    // Modelling choices (docs/formats.md "[models]"): a TOML case defaults to the consistent drag and standard gravity;
+    // its walls keep rail.dat's meaning (the reference's rules). hdi convert writes the table, so a converted run.dat
+    // keeps the reference's choices.
+    Section s = root.table("models");
+    f.models = ModelChoices::consistent();
+    auto pick = [&](std::string_view key, auto parse, auto& out, const char* list) {
+      const toml::node* n = s.get(key);
+      if (!n) return;
+      if (!n->is_string()) throw s.error(*n, key, fmt::format("expected one of {}, found {}", list, type_name(*n)));
+      const auto v = parse(n->as_string()->get());
+      if (!v) throw s.error(*n, key, fmt::format("unknown value \"{}\"; expected one of {}", n->as_string()->get(), list));
+      out = *v;
+    };
+    pick("drag", airbearing::parse_drag_model, f.models.drag, "\"reference\", \"consistent\"");
+    pick("wall_corners", airbearing::parse_wall_corners, f.models.wall_corners, "\"reference\", \"strip\", \"round\"");
+    pick("wall_visibility", airbearing::parse_wall_visibility, f.models.wall_visibility, "\"reference\", \"rail-order\"");
+    int gravity = f.models.gravity == ModelChoices::reference_gravity ? 0 : 1;
+    s.choice("gravity", gravity, kGravity, true);
+    f.models.gravity = gravity == 0 ? ModelChoices::reference_gravity : ModelChoices::standard_gravity;
+    s.finish();
+  }
+  {
     Section s = root.table("options");
     f.has_additional = s.present();
     s.flag("output_shear", f.output_shear);
@@ -1121,6 +1145,12 @@ std::string format_case_toml(const CaseFile& c) {
   w.line("roll_torque", Q(f.rtrqinc, "uN*m", "uN*m", "rtrqinc"), "rtrqinc");
   w.line("base_recess", Q(f.recessinc, "m", "nm", "recessinc"), "recessinc");
   w.line("width_scaling", Writer::word(f.iwscale, kWidthScaling), "iwscale: fixed | proportional");
+  w.table("models");
+  w.line("drag", fmt::format("\"{}\"", to_string(f.models.drag)), "reference | consistent (run.dat: reference)");
+  w.line("wall_corners", fmt::format("\"{}\"", to_string(f.models.wall_corners)), "reference | strip | round");
+  w.line("wall_visibility", fmt::format("\"{}\"", to_string(f.models.wall_visibility)), "reference | rail-order");
+  w.line("gravity", f.models.gravity == ModelChoices::reference_gravity ? "\"reference\"" : "\"standard\"",
+         "reference (9.81 m/s^2) | standard (9.80665 m/s^2): kg and g loads to N");
   if (f.has_additional) {
     w.table("options");
     w.line("output_shear", Writer::flag(f.output_shear), "output_shear");

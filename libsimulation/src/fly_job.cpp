@@ -59,18 +59,23 @@ core::Grid1D initial_grid(const RunFile& run, const std::string& file, const std
   }
 }
 
-// The air of a run: run.dat's Air Parameters (or standard air at 25 C with use_standard_air) at altitude 0; at any
-// other altitude the manual ignores them and the air follows from the altitude and the drive temperature
-// (drive_air; the temperature of the Additional Parameters, 25 C when absent).
+// The air of a run: run.dat's Air Parameters (or, with use_standard_air, standard air at the temperature of the
+// Additional Parameters, 25 C when absent: the reference then ignores p0, al and vis) at altitude 0; at any other
+// altitude the manual ignores them and the air follows from the altitude and the drive temperature (drive_air).
+bool standard_air_on(const RunFile& run) { return run.has_use_standard_air && run.use_standard_air; }
 GasParams gas_for(const RunFile& run, double altitude) {
   if (altitude != 0.0) return drive_air(altitude, run.temperature);
-  if (run.has_use_standard_air && run.use_standard_air) return standard_air_25c();
+  if (standard_air_on(run)) return standard_air(run.temperature);
   return {run.p0, run.mean_free_path, run.viscosity};
 }
-// Its temperature [K]: the drive temperature at altitude, else the 25 C of standard air (run.dat's own air
+// Its temperature [K]: the drive temperature at altitude or with standard air, else 25 C (run.dat's own air
 // parameters carry no temperature; 25 C is the one the CML defaults describe).
 double air_temperature(const RunFile& run, double altitude) {
-  return 273.15 + (altitude != 0.0 ? run.temperature : 25.0);
+  return 273.15 + (altitude != 0.0 || standard_air_on(run) ? run.temperature : 25.0);
+}
+// The drag of a run's model choices, with the slip coefficient of run.dat's accommodation.
+DragSettings drag_for(const RunFile& run) {
+  return {run.models.drag, (2.0 - run.accommodation) / run.accommodation};
 }
 
 FlowFactor flow_for(const RunFile& run) {
@@ -576,7 +581,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
       if (!contact_params.surface_forces) write("imf", core::Field2D(nx, ny), 1.0);
     }
     const ReynoldsOperator op(problem);
-    const FlowFields ff = flow_fields(op, Pv);
+    const FlowFields ff = flow_fields(op, Pv, drag_for(run));
     const auto ex = problem.grid.x.dual_edges(), ey = problem.grid.y.dual_edges();
     if (run.isave) {
       // Mass flow per unit width [kg/(m s)], the magnitude of the face fluxes averaged to each cell centre:
@@ -720,7 +725,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
       return cl;
     };
     SuspensionLoad load;
-    load.force = variant.f0 * units::kg_force;
+    load.force = variant.f0 * run.models.gravity;  // kg to N with the case's gravity
     load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
     load.pitch_torque = variant.xfs * units::uNm, load.roll_torque = variant.yfs * units::uNm;
     load.use_stiffness = run.usestiff != 0;
@@ -776,6 +781,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                 ao.grid = adapt_options;
                 ar = solve_steady_adaptive(*surface, g, initial, motion, gas, flow, scheme, start, load, so, ao,
                                            [&](SteadySolver& s) {
+                                             s.set_drag(drag_for(run));
                                              if (auto* cl = contact_for(s.grid().grid, motion))
                                                s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
                                            });
@@ -785,6 +791,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                 c.adapted = ar.passes.size() > 1;
               } else {
                 own = std::make_unique<SteadySolver>(base_geometry(), g, motion, gas, flow, scheme);
+                own->set_drag(drag_for(run));
                 if (auto* cl = contact_for(initial, motion)) own->set_extra_loads(cl->model(), cl->settings()), contact = cl;
                 sr = own->solve(start, load, so);
                 solver = own.get();
@@ -870,7 +877,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
             c.ok = true;
             c.status = "converged";
             BearingLoads b;
-            set_air_bearing_loads(ReynoldsOperator(problem), Pf, g, gas, href, load, b);
+            set_air_bearing_loads(ReynoldsOperator(problem), Pf, g, gas, href, load, b, drag_for(run));
             take_air_loads(c, b);
             ContactLoads* fixed_contact = contact_for(geo->grid, motion);
             contact_results(c, g, fixed_contact, att);
@@ -879,6 +886,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
               // The stiffness at the given attitude, as a fly-height run gives it at the solved one.
               try {
                 SteadySolver stiff(*geo, g, motion, gas, flow, scheme);
+                stiff.set_drag(drag_for(run));
                 if (fixed_contact) stiff.set_extra_loads(fixed_contact->model(), fixed_contact->settings());
                 SteadyOptions so;
                 so.reynolds = solver_opts;

@@ -20,7 +20,7 @@ using airbearing::Attitude;
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double gram = 9.80665e-3;
+constexpr double gram = 9.81e-3;  // run.dat loads are in kg at the reference's g = 9.81
 using hdi::test::src;
 using hdi::test::tfc3_case;
 
@@ -169,7 +169,7 @@ TEST_CASE("with icmodel 0 a tfc3 fly-height run carries the load by air alone an
   const auto& c = res.cases[0];
   REQUIRE(c.ok);
   // run.dat: 0.8 g and 0.32 uN m, load error 1e-4: the air bearing alone balances them
-  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(1.5e-4));
   CHECK(c.total_force() == c.force);
   CHECK(c.contact_force == 0);
   CHECK(c.imf_force == 0);

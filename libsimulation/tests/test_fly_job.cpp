@@ -231,7 +231,7 @@ TEST_CASE("a fly-height run balances the load and the pitch torque of run.dat", 
   REQUIRE(c.ok);
   CHECK(c.solved_attitude);
   // run.dat: f0 0.8 g, xfs 0.32 uN m, emax 1e-4 (normalized by F and F L)
-  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(1.5e-4));  // run.dat: f0 in kg at the reference's g = 9.81
   // the pressure's torque plus the air drag's (the load point on the slider's back) balance xfs
   CHECK(c.pitch_torque + c.shear_pitch_torque == Approx(0.32e-6).margin(1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3));
   CHECK(std::abs(c.roll_torque + c.shear_roll_torque) <= 1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3);
@@ -287,7 +287,7 @@ TEST_CASE("a fly-height search that starts with the slider in the disk is lifted
   INFO(c.status);
   REQUIRE(c.ok);
   CHECK(c.min_fh > 0);
-  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(1.5e-4));  // run.dat: f0 in kg at the reference's g = 9.81
   bool warned = false;
   for (const auto& w : res.warnings) warned = warned || w.find("initial attitude touches the disk") != std::string::npos;
   CHECK(warned);
@@ -424,8 +424,9 @@ TEST_CASE("result.json stays UTF-8 when a warning quotes a Latin-1 line of run.d
 }
 
 TEST_CASE("the shear files add up to the air drag the job reports", "[simulation][fly][fields]") {
-  // drag = integral of (Couette - Poiseuille) shear over the slider (reynolds.hpp: the pressure's push on inclines
-  // turns the Poiseuille part's sign), so the files' faces, units and signs must all be right to give it
+  // A run.dat case takes the reference's drag, the film's shear on the slider alone: drag = integral of (Couette +
+  // Poiseuille) over the slider (reynolds.hpp; the consistent drag's push on inclines would turn the Poiseuille
+  // part's sign), so the files' faces, units and signs must all be right to give it
   auto dir = fixed_tfc3_case("shear_sum", [](RunFile& r) { r.istiff = 0, r.output_shear = 1; });
   FlyJobOptions opt;
   opt.folder = dir.string();
@@ -443,9 +444,9 @@ TEST_CASE("the shear files add up to the air drag the job reports", "[simulation
   const auto py = hdi::core::read_matrix_file((dir / "PShearY01.dat").string(), nx, ny - 1);
   double dx = 0, dy = 0;
   for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i + 1 < nx; ++i) dx += (cx(i, j) - px(i, j)) * x.spacing(i) * (ey[j + 1] - ey[j]);
+    for (std::size_t i = 0; i + 1 < nx; ++i) dx += (cx(i, j) + px(i, j)) * x.spacing(i) * (ey[j + 1] - ey[j]);
   for (std::size_t j = 0; j + 1 < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) dy += (cy(i, j) - py(i, j)) * y.spacing(j) * (ex[i + 1] - ex[i]);
+    for (std::size_t i = 0; i < nx; ++i) dy += (cy(i, j) + py(i, j)) * y.spacing(j) * (ex[i + 1] - ex[i]);
   CHECK(dx * 101325.0 == Approx(c.drag_x).epsilon(1e-4));  // the files hold 6 significant digits
   CHECK(dy * 101325.0 == Approx(c.drag_y).epsilon(2e-3));
   CHECK(c.drag_x > 0);  // the disk drags the slider toward the trailing edge

@@ -75,7 +75,7 @@ TEST_CASE("runs over radii and rpms come in the reference's order", "[simulation
   for (const auto& c : res.cases) {
     INFO(c.index << ": " << c.status);
     REQUIRE(c.ok);
-    CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(2e-4));
+    CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(2e-4));
   }
   // the rows differ: each run solved its own conditions (the suction of this slider grows with speed, so the
   // fly height need not rise with it; only that the runs are distinct is asserted here)
@@ -97,7 +97,7 @@ TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its ow
     const auto& c = res.cases[static_cast<std::size_t>(k)];
     INFO(c.variant << ": " << c.status);
     REQUIRE(c.ok);
-    CHECK(c.force / 9.80665e-3 == Approx(want[k]).epsilon(2e-4));
+    CHECK(c.force / 9.81e-3 == Approx(want[k]).epsilon(2e-4));
   }
   CHECK(res.cases[0].variant == "base");
   CHECK(res.cases[1].variant.rfind("load +", 0) == 0);
@@ -120,7 +120,7 @@ TEST_CASE("a crown sensitivity run flies as the slider with that crown; twist mo
   for (const auto& c : res.cases) {
     INFO(c.variant << ": " << c.status);
     REQUIRE(c.ok);
-    CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(2e-4));
+    CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(2e-4));
   }
   CHECK(res.cases[1].variant.rfind("crown +", 0) == 0);
   CHECK(res.cases[3].variant.rfind("twist +", 0) == 0);

@@ -23,6 +23,28 @@ struct AdaptiveSteadyOptions {
   bool coarse_first_pass = true;
   int first_pass_nodes = 97;
   AdaptiveGridOptions grid;     ///< how each new grid is made (same node counts as the initial grid)
+  /// After the last pass, estimate the attitude's discretization error (AttitudeError) by solving once more on a
+  /// grid with half the intervals: adapted to the last pressure when passes > 0, else every other node.
+  bool estimate_error = false;
+  /// Observed orders of convergence that turn the fine-coarse difference into the estimate, for adapted and for
+  /// uniform grids (docs/validation.md, "Error estimate": tfc3's adapted grids converge at about second order in hm
+  /// from 193^2 to 769^2, its uniform grids at about first).
+  double adapted_order = 2.0, uniform_order = 1.0;
+};
+
+/// Richardson's estimate of the discretization error of an attitude: with the fine grid's attitude a_h and the
+/// coarse grid's a_2h (about half the intervals: ratio r), the converged attitude is about
+/// a_h + (a_h - a_2h) / (r^p - 1); `hm`, `pitch` and `roll` hold that correction (converged minus fine).
+struct AttitudeError {
+  bool valid = false;            ///< false: not asked for, or the coarse solve failed (see `note`)
+  double hm = 0, pitch = 0, roll = 0;  ///< estimated converged minus computed [m], [rad], [rad]
+  double order = 0, ratio = 0;   ///< p and r used
+  std::size_t coarse_nx = 0, coarse_ny = 0;
+  Attitude coarse;               ///< the coarse grid's attitude
+  std::string note;              ///< why it is not valid
+  /// Largest of |hm| / hm_ref, |pitch| / pitch_ref and |roll| / pitch_ref (roll against the pitch's scale, as roll
+  /// is often near zero): the relative accuracy `--accuracy` compares.
+  double relative(const Attitude& a) const;
 };
 
 /// Everything the adaptive solve produced: the last grid, its solver (for stiffness) and the pass history.
@@ -36,6 +58,7 @@ struct AdaptiveSteadyResult {
   double geometry_seconds = 0;          ///< building grids and their moments (all passes)
   bool flat_restart = false;            ///< some solve (a start grid's or a pass's) needed the flat restart
   std::string flat_restart_note;        ///< the first such solve: its grid and why its start failed
+  AttitudeError error;                  ///< with AdaptiveSteadyOptions::estimate_error
   const core::Grid2D& grid() const { return geometry->grid; }
 };
 

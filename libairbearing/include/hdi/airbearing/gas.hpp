@@ -19,7 +19,12 @@ struct GasParams {
   std::vector<std::string> validate() const;
 };
 
-/// Standard air at 25 C as the CML codes use it with use_standard_air: 101325 Pa, 68.63 nm, 1.8372e-5 Pa s.
+/// Standard air at a temperature as the reference static solver uses it with use_standard_air = 1 (measured, issue
+/// 19): 101325 Pa, Sutherland's viscosity at that temperature (1.458e-6 T^1.5 / (T + 110.4)), and the kinetic-theory
+/// mean free path k T / (sqrt(2) pi d^2 p) with the molecular diameter d = 3.65e-10 m. At 25 C: 1.8372e-5 Pa s and
+/// 68.635 nm. Throws ConfigError outside [-60, 200] C.
+GasParams standard_air(double temperature_c);
+/// standard_air(25): 101325 Pa, 68.635 nm, 1.8372e-5 Pa s.
 GasParams standard_air_25c();
 /// 1976 standard atmosphere (troposphere, altitude <= 11 km): p, lambda proportional to T/p, Sutherland viscosity.
 /// The mean free path scales from `sea_level` (lambda at 288.15 K and 101325 Pa).

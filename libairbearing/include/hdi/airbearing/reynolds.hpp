@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hdi/airbearing/gas.hpp"
+#include "hdi/airbearing/models.hpp"
 #include "hdi/core/field.hpp"
 #include "hdi/core/grid.hpp"
 
@@ -210,6 +211,13 @@ struct PressureForces {
 };
 PressureForces pressure_forces(const ReynoldsOperator& op, const std::vector<double>& P);
 
+/// Which drag, and the reference's slip coefficient.
+struct DragSettings {
+  DragModel model = DragModel::Consistent;
+  /// sigma = (2 - alpha) / alpha of DragModel::Reference's Couette slip (alpha: the accommodation coefficient);
+  /// DragModel::Consistent takes its slip from the first-order form with the local Knudsen number.
+  double slip_sigma = 1.0;
+};
 /// Mass flow and shear of a solution, normalized. Shear on the slider surface in units of pa hm / L:
 /// Couette -Lambda / (6 H (1 + 2 Kn)) (first-order slip form, used for every flow model: it joins the continuum
 /// mu U / h and the free-molecular limit p U / sqrt(2 pi R T), and stays finite on a clamped contact film) and Poiseuille
@@ -220,7 +228,9 @@ struct FlowFields {
   std::vector<double> couette_y, poiseuille_y;          ///< on north faces
   double shear_force_x = 0, shear_force_y = 0;          ///< integrals of the total shear over the bearing
 };
-FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P);
+/// With DragModel::Reference in `drag` the Couette shear takes the reference's ambient slip
+/// -Lambda / (6 H (1 + 2 sigma Kn_a)) (slider_drag), so that the fields add up to that drag.
+FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P, const DragSettings& drag = {});
 
 /// Air drag on the slider, normalized (units pa hm L): the whole in-plane force of the film on the slider, positive
 /// along +X / +Y (the disk drags the slider along with it). It is the film's shear on the slider surface,
@@ -228,9 +238,14 @@ FlowFields flow_fields(const ReynoldsOperator& op, const std::vector<double>& P)
 /// stepped parts, -integral (P - 1) grad H = integral H grad P (by parts, P = 1 on the sides), so per component
 /// Lambda / (6 H (1 + 2 Kn)) + (H / 2) grad P: the film's traction on the disk, reversed (the film carries no net
 /// force). Face values as in FlowFields, without building the fields.
+///
+/// DragModel::Reference (the reference static solver's, measured by running it, issue 19): the viscous stress on the
+/// slider surface only, Couette part Lambda / (6 H (1 + 2 sigma Kn_a)) with the AMBIENT Knudsen number
+/// Kn_a = lambda_a / h (not scaled by the local pressure) and sigma = (2 - alpha) / alpha, Poiseuille part
+/// -(H / 2) grad P; the pressure's push on steps and inclines is left out.
 struct SliderDrag {
   double x = 0, y = 0;
 };
-SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P);
+SliderDrag slider_drag(const ReynoldsOperator& op, const std::vector<double>& P, const DragSettings& settings = {});
 
 }  // namespace hdi::airbearing

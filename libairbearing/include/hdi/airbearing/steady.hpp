@@ -112,8 +112,10 @@ struct BearingLoads {
 /// pivot height (SuspensionLoad::pivot_height; negative: the slider's thickness). `h_ref` is the film scale hm of the
 /// normalization and `gas.pressure` the ambient pressure pa. Sets those fields of `out` and ok; leaves the rest (the
 /// Reynolds report, the film clamp count, the extra loads) as they are.
+/// `drag` chooses the drag's model (reynolds.hpp DragSettings).
 void set_air_bearing_loads(const ReynoldsOperator& op, const std::vector<double>& P, const SliderGeometry& slider,
-                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out);
+                           const GasParams& gas, double h_ref, const SuspensionLoad& load, BearingLoads& out,
+                           const DragSettings& drag = {});
 
 /// Outcome of the attitude iteration.
 struct SteadyReport {
@@ -146,6 +148,9 @@ class SteadySolver {
                FlowFactor flow, ConvectionScheme scheme = ConvectionScheme::PowerLaw);
   /// Sets (or, with an empty function, removes) the model of the loads besides the air bearing's.
   void set_extra_loads(ExtraLoadModel model, ExtraLoadSettings settings = {});
+  /// Chooses the air drag's model in the moment balance (default DragModel::Consistent).
+  void set_drag(const DragSettings& drag) { drag_ = drag; }
+  const DragSettings& drag() const { return drag_; }
   /// Solves the Reynolds equation at an attitude (warm-started from and updating `P`) and integrates the loads,
   /// adding the extra loads when a model is set.
   BearingLoads loads_at(const Attitude& attitude, const SuspensionLoad& load, std::vector<double>& P,
@@ -179,6 +184,7 @@ class SteadySolver {
   double h_ref_ = 10e-9;
   ExtraLoadModel extra_;
   ExtraLoadSettings extra_settings_;
+  DragSettings drag_;
   mutable std::vector<double> last_P_;
 };
 

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "hdi/simulation/model_choices.hpp"
+
 namespace hdi::simulation {
 
 /// One mesh refinement band of run.dat.
@@ -43,6 +45,9 @@ struct RunFile {
   /// Height of the load point above the ABS [m], the arm of the air drag's pitch and roll moments; negative: the
   /// slider thickness of rail.dat. An hdisim extension (TOML [load] pivot_height); run.dat cannot hold it.
   double pivot_height = -1;
+  /// The modelling choices (model_choices.hpp): a run.dat gets the reference's; a TOML case names them in [models]
+  /// (default ModelChoices::consistent()). run.dat cannot hold them.
+  ModelChoices models = ModelChoices::reference();
   // Grid control
   int nx = 0, ny = 0, nsx = 1, nsy = 1, isymm = 0;
   std::vector<double> xnt, ynt;  ///< control points i = 2..ns [m]
