@@ -23,7 +23,7 @@ namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
     "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--adaptive-walls]\n"
-    "                 [--per-pass] [--residual E] [--drag reference|consistent] [--gravity G] [--error]\n"
+    "                 [--per-pass] [--residual E] [--drag reference|consistent] [--gravity G] [--error] [--max-cell C]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
     "  thickness, 0 for a planar balance), D and T the adaptive wall quadrature's depth and tolerance (SurfaceParams;\n"
@@ -34,7 +34,7 @@ constexpr const char* usage =
     "  residual (default 1e-8; tfc3's run.dat asks for 1e-7, akmax, which `hdi fly` uses); --drag: the air drag's\n"
     "  model (default consistent; reference: the reference solver's, issue 19); G: the load's gravity (default\n"
     "  9.80665 m/s^2; the reference's 9.81); --error: each answer's Richardson error estimate (one more solve on\n"
-    "  a grid of half the intervals)\n";
+    "  a grid of half the intervals); C: AdaptiveGridOptions::max_cell_factor (default 3, 0 none)\n";
 
 int bench_main(int argc, char** argv) {
   std::vector<std::pair<std::size_t, std::size_t>> sizes;  // nx, ny
@@ -67,6 +67,7 @@ int bench_main(int argc, char** argv) {
     else if (a == "--adaptive-walls") sp.exact_strips = false;
     else if (a == "--per-pass") per_pass = true;
     else if (a == "--error") estimate = true;
+    else if (a == "--max-cell") grid_opts.max_cell_factor = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--residual") steady.reynolds.tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-y") grid_opts.difmax_y = bench::to_number(bench::option_value(argc, argv, i), a);

@@ -166,7 +166,7 @@ std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<dou
 core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, double size, std::size_t n_new,
                         double difmax, double decay, const std::vector<RefinementBand>& bands,
                         const std::vector<double>& edges, bool snap, double min_ratio, bool faces,
-                        const std::vector<int>& sides) {
+                        const std::vector<int>& sides, double max_cell_factor) {
   if (*std::max_element(weights.begin(), weights.end()) <= kNoiseGradient)
     std::fill(weights.begin(), weights.end(), 0.0);
   std::vector<double> s = old.nodes();
@@ -195,7 +195,7 @@ core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, do
     for (std::size_t k : order)
       if (s.empty() || s2[k] > s.back()) s.push_back(s2[k]), weights.push_back(w2[k]);
   }
-  const auto density = density_from_weights(s, weights, difmax, decay, bands);
+  const auto density = floor_density(s, density_from_weights(s, weights, difmax, decay, bands), max_cell_factor);
   auto grid = equidistribute(s, density, n_new);
   if (snap && !edges.empty())
     grid = faces ? snap_faces_to_edges(grid, edges, min_ratio, 1e-3, sides) : snap_to_edges(grid, edges, min_ratio);
@@ -231,7 +231,34 @@ std::vector<std::string> AdaptiveGridOptions::validate(double length, double wid
       p.push_back(fmt::format("geometry_weight_{} must be >= 0 (0 = pressure gradient only), got {:g}", axis, gw));
   if (!(snap_min_cell_ratio > 0 && snap_min_cell_ratio < 1))
     p.push_back(fmt::format("snap_min_cell_ratio must lie in (0, 1), got {:g}", snap_min_cell_ratio));
+  if (!(max_cell_factor == 0 || max_cell_factor > 1) || !std::isfinite(max_cell_factor))
+    p.push_back(fmt::format("max_cell_factor must be 0 (no floor) or > 1 (largest cell over the uniform one), got {:g}",
+                            max_cell_factor));
   return p;
+}
+
+std::vector<double> floor_density(const std::vector<double>& s, const std::vector<double>& w, double factor) {
+  if (s.size() != w.size() || s.size() < 2)
+    throw ConfigError(fmt::format("floor_density: {} sample points and {} densities (need equal counts, >= 2)",
+                                  s.size(), w.size()));
+  if (!(factor > 0)) return w;
+  const double span = s.back() - s.front();
+  auto mean_floored = [&](double f) {  // (1 / span) integral of max(w, f), trapezoid on the samples
+    double a = 0;
+    for (std::size_t k = 0; k + 1 < s.size(); ++k) a += 0.5 * (std::max(w[k], f) + std::max(w[k + 1], f)) * (s[k + 1] - s[k]);
+    return a / span;
+  };
+  const double wmax = *std::max_element(w.begin(), w.end());
+  if (factor <= 1) return std::vector<double>(w.size(), wmax);
+  // g(f) = f - mean(max(w, f)) / factor rises strictly (slope >= 1 - 1 / factor > 0): bisection on [0, wmax].
+  double lo = 0, hi = wmax;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * wmax; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid - mean_floored(mid) / factor < 0 ? lo : hi) = mid;
+  }
+  std::vector<double> out(w);
+  for (double& v : out) v = std::max(v, hi);
+  return out;
 }
 
 std::vector<double> density_from_weights(const std::vector<double>& s, const std::vector<double>& weights,
@@ -484,9 +511,11 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   // x edges: the face upstream (below); y edges: the face on the raised side.
   const auto sy = options.snap_to_rail_edges && options.snap_y_faces ? raised_sides(slider, 1, ey) : std::vector<int>{};
   out.x = adapt_axis(grid.x, std::move(wx), slider.length, nx_new, options.difmax_x, options.decay_x, options.x_bands,
-                     ex, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces, {});
+                     ex, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces, {},
+                     options.max_cell_factor);
   out.y = adapt_axis(grid.y, std::move(wy), slider.width, ny_new, options.difmax_y, options.decay_y, options.y_bands,
-                     ey, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_y_faces, sy);
+                     ey, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_y_faces, sy,
+                     options.max_cell_factor);
   return out;
 }
 

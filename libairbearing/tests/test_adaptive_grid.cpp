@@ -191,6 +191,42 @@ TEST_CASE("the density ratio of a grid adapted to a step weight equals difmax", 
   }
 }
 
+TEST_CASE("the density floor is the fixed point f = mean(max(w, f)) / factor", "[airbearing][adaptive]") {
+  // w = 1 on [0, 0.9], 100 on (0.9, 1] (a jump over 1e-9): for factor 3 the floor f > 1 solves
+  // f = (0.9 f + 0.1 * 100) / 3 (to the jump's 1e-9 width), so f = 10 / 2.1 = 4.76190476.
+  std::vector<double> s = {0.0, 0.9, 0.9 + 1e-9, 1.0}, w = {1.0, 1.0, 100.0, 100.0};
+  const auto d = floor_density(s, w, 3.0);
+  CHECK(d[0] == Approx(10.0 / 2.1).epsilon(1e-8));
+  CHECK(d[1] == d[0]);
+  CHECK(d[2] == 100.0);  // above the floor: unchanged
+  // No floor asked for, or a floor below the density everywhere: unchanged.
+  CHECK(floor_density(s, w, 0.0) == w);
+  const std::vector<double> flat = {2.0, 2.0, 2.0, 2.0};
+  CHECK(floor_density(s, flat, 3.0) == flat);
+  CHECK_THROWS_AS(floor_density(s, {1.0, 2.0}, 3.0), hdi::ConfigError);
+}
+
+TEST_CASE("with the floor no equidistributed cell is much larger than factor times the uniform cell",
+          "[airbearing][adaptive]") {
+  // A weight with a peak difmax 100 times the floor elsewhere: without the floor the far cells are about
+  // mean(w) / 1 times the uniform cell (here > 10); with it, at most factor times (the density is floored at the
+  // samples and linear between them, so a cell next to a steep rise may come out a little larger: 2 % allowed).
+  const auto s = linspace(0.0, 1.0, 2001);
+  std::vector<double> w(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) w[i] = std::exp(-std::pow((s[i] - 0.8) / 0.05, 2));
+  const auto d = density_from_weights(s, w, 100.0, 50.0);
+  for (double factor : {2.0, 3.0, 5.0}) {
+    INFO("factor " << factor);
+    const auto raw = equidistribute(s, d, 257), floored = equidistribute(s, floor_density(s, d, factor), 257);
+    double raw_max = 0, max = 0;
+    for (std::size_t i = 0; i + 1 < 257; ++i)
+      raw_max = std::max(raw_max, raw.spacing(i)), max = std::max(max, floored.spacing(i));
+    CHECK(raw_max > 10.0 / 256);
+    CHECK(max <= 1.02 * factor / 256);
+    CHECK(max >= 0.9 * factor / 256);  // the floor binds: the far cells are about factor times the uniform one
+  }
+}
+
 TEST_CASE("a larger decay factor gives a sharper density transition", "[airbearing][adaptive]") {
   // The kernel exp(-a |x - x'|) smooths a unit step into 1/2 exp(-a d) on either side: the 10 % to 90 % rise
   // is 2 ln 5 / a wide (a = decay / L, L = 1); the grid resolves it with cells of ~1e-3.
@@ -457,6 +493,7 @@ TEST_CASE("geometry mode clusters the nodes at the step edges of tfc3", "[airbea
   AdaptiveGridOptions opt;
   opt.adapt_mode_x = opt.adapt_mode_y = 0;
   opt.snap_to_rail_edges = false;
+  opt.max_cell_factor = 0;  // the clustering alone; the floor (tested above) keeps a share of the nodes on the flats
   const auto out = adapt_grid(grid, {}, 129, 129, slider, opt);  // no pressure needed
   CHECK(strictly_increasing(out.x));
   CHECK(strictly_increasing(out.y));
@@ -474,6 +511,8 @@ TEST_CASE("geometry mode clusters the nodes at the step edges of tfc3", "[airbea
   const double adapted = mean_distance(out.x, ex), uniform = mean_distance(grid.x, ex);
   UNSCOPED_INFO("geometry mode: mean node distance to an x step line " << adapted << " m, uniform " << uniform << " m");
   CHECK(adapted < 0.8 * uniform);
+  opt.max_cell_factor = 3;  // the default floor: still nearer the steps than the uniform grid
+  CHECK(mean_distance(adapt_grid(grid, {}, 129, 129, slider, opt).x, ex) < 0.9 * uniform);
 }
 
 TEST_CASE("invalid adaptive grid options and inputs are refused with a message naming them", "[airbearing][adaptive]") {
@@ -496,6 +535,9 @@ TEST_CASE("invalid adaptive grid options and inputs are refused with a message n
   o = {};
   o.adapt_mode_x = 3;
   refused(o, "adapt_mode_x");
+  o = {};
+  o.max_cell_factor = 0.5;
+  refused(o, "max_cell_factor");
   o = {};
   o.x_bands = {{0.5e-3, 1.2e-3, 2.0}};
   refused(o, "within the slider");

@@ -48,6 +48,11 @@ struct AdaptiveGridOptions {
   /// A snap is refused when it would leave an adjacent cell smaller than this fraction of its neighbour (or make a
   /// pair that was already below it worse); in (0, 1).
   double snap_min_cell_ratio = 0.3;
+  /// No cell larger than this many times the uniform grid's (L / (n - 1)) before snapping: the density gets the
+  /// floor (integral of the floored density) / (max_cell_factor L), which keeps every rail edge, pad and wall in
+  /// reach of a few nodes whatever the weights elsewhere (floor_density; docs/grids.md 2). 0: no floor (the earlier
+  /// behaviour: on model1 with difmax 60 it left 48 um cells over the leading pads, 27 uniform cells).
+  double max_cell_factor = 3.0;
   /// Lists every problem (empty when valid) for a slider of the given length and width [m].
   std::vector<std::string> validate(double length, double width) const;
 };
@@ -59,6 +64,12 @@ struct AdaptiveGridOptions {
 /// Throws ConfigError on invalid arguments.
 std::vector<double> density_from_weights(const std::vector<double>& s, const std::vector<double>& weights,
                                          double difmax, double decay, const std::vector<RefinementBand>& bands = {});
+
+/// The density raised to a floor f = (integral of max(w, f)) / (factor (s_back - s_front)), so that equidistributed
+/// cells are at most about `factor` times the uniform grid's: the fixed point is unique for factor > 1 (found by
+/// bisection to 1e-12 relative), integrals by the trapezoid rule on the sample points (the density is linear between
+/// them). factor <= 0 returns w unchanged; 0 < factor <= 1 (a floor at or above the mean) gives the constant density.
+std::vector<double> floor_density(const std::vector<double>& s, const std::vector<double>& w, double factor);
 
 /// n nodes on [s_front, s_back] that equidistribute the density w (> 0 at the points s, linear in between):
 /// node i satisfies integral from s_front to x_i of w = i / (n - 1) times the whole integral, solved exactly on
