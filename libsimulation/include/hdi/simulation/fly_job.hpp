@@ -3,11 +3,13 @@
 /// with result.dat, result.csv, result.json and the field files written in the folder.
 #include <array>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/surface.hpp"
+#include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/run_file.hpp"
 
 namespace hdi::simulation {
@@ -77,6 +79,13 @@ struct FlyCaseResult {
   int attitude_iterations = 0, reynolds_solves = 0;
   bool has_stiffness = false;
   std::array<std::array<double, 3>, 3> stiffness{};  ///< CML units (g, uN m per nm, urad)
+  /// The modelling choices the run used (drag, wall corners, wall visibility), which every result file states.
+  ModelChoices models = ModelChoices::reference();
+  /// Estimated discretization error of the attitude (|converged - this run's|) [m, rad, rad]; NaN when no estimate
+  /// was made. The result files print it where they have room.
+  double err_hm = std::numeric_limits<double>::quiet_NaN();
+  double err_pitch = std::numeric_limits<double>::quiet_NaN();
+  double err_roll = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Everything the job did.
