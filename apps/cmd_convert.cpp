@@ -73,6 +73,11 @@ Action add_convert_command(CLI::App& app) {
                    "hdi: warning: {}: [load] pivot_height = {:g} um is an hdisim setting a run.dat cannot hold; "
                    "flown from the run.dat, the load point is at the slider thickness\n",
                    opt->input, c.run.pivot_height * 1e6);
+      if (c.run.accuracy > 0)
+        fmt::print(stderr,
+                   "hdi: warning: {}: [solution] accuracy = {:g} is an hdisim setting a run.dat cannot hold; use hdi "
+                   "fly --accuracy with the run.dat\n",
+                   opt->input, c.run.accuracy);
       if (!(c.run.models == simulation::ModelChoices::reference()))
         fmt::print(stderr,
                    "hdi: warning: {}: [models] {} cannot be held by a run.dat; flown from the run.dat, the case takes "

@@ -38,6 +38,13 @@ Action add_fly_command(CLI::App& app) {
                   "with run.dat iadpt = 1: grid adaptations per run after the first solve (0: keep the initial grid)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
+  cmd->add_option("--accuracy", opt->accuracy,
+                  "fly-height runs: refine the grid (a node between every two) until the estimated discretization "
+                  "error of hm, pitch and roll is at most this fraction of hm and of the pitch (e.g. 0.005)")
+      ->check(CLI::Range(0.0, 0.5));
+  cmd->add_option("--accuracy-max-nodes", opt->accuracy_max_nodes,
+                  "the largest grid side --accuracy refines to (default 2049)")
+      ->check(CLI::Range(17, 100000));
   cmd->add_flag("--fixed-attitude", opt->force_fixed_attitude, "solve at the attitude even if run.dat says isolv != 0");
   cmd->add_flag("--fly-height", opt->fly_height, "solve for the flying attitude even if run.dat says isolv != 1");
   cmd->add_option("--attitude", *att, "attitude instead of run.dat's: hm [nm] pitch [urad] roll [urad]")

@@ -101,41 +101,67 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
   }
   if (options.estimate_error && out.report.converged()) {
-    // The coarse grid: half the intervals of the last grid, adapted to its pressure like the passes (or every other
-    // node of a uniform or given grid), solved from the fine attitude with its Jacobian.
-    const core::Grid2D& fine = out.geometry->grid;
-    const bool adapted = options.passes > 0;
-    const std::size_t cx = (fine.nx() - 1) / 2 + 1, cy = (fine.ny() - 1) / 2 + 1;
-    AttitudeError& e = out.error;
-    if (cx < 9 || cy < 9) {
-      e.note = fmt::format("the {} x {} grid is too small to halve for an error estimate", fine.nx(), fine.ny());
-    } else {
-      const auto t1 = Clock::now();
-      const core::Grid2D coarse =
-          adapted ? adapt_grid(fine, out.solver->last_pressure(), cx, cy, slider, options.grid) : halve(fine);
-      out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
-      attitude = out.report.attitude;
-      jacobian = out.report.jacobian;
-      const auto st = solve_on(coarse);
-      out.grids.pop_back();  // `grids` lists the grids that led to the answer
-      out.report.reynolds_solves = solves, out.report.cycles = cycles, out.report.seconds = seconds;
-      e.coarse_nx = coarse.nx(), e.coarse_ny = coarse.ny();
-      if (!st.report.converged()) {
-        e.note = fmt::format("the coarse {} x {} solve failed: {}", coarse.nx(), coarse.ny(), st.report.message);
-      } else {
-        e.valid = true;
-        e.coarse = st.report.attitude;
-        e.order = adapted ? options.adapted_order : options.uniform_order;
-        // Intervals per side, the geometric mean of the two directions.
-        e.ratio = std::sqrt(double(fine.nx() - 1) * double(fine.ny() - 1) /
-                            (double(coarse.nx() - 1) * double(coarse.ny() - 1)));
-        const double d = std::pow(e.ratio, e.order) - 1;
-        const Attitude& a = out.report.attitude;
-        e.hm = (a.hm - e.coarse.hm) / d, e.pitch = (a.pitch - e.coarse.pitch) / d, e.roll = (a.roll - e.coarse.roll) / d;
-      }
-    }
+    const auto t1 = Clock::now();
+    SteadyReport cost;
+    out.error = estimate_attitude_error(surface, slider, out.geometry->grid, out.solver->last_pressure(), out.report,
+                                        options.passes > 0, motion, gas, flow, scheme, load, steady, options,
+                                        configure, &cost);
+    out.report.reynolds_solves += cost.reynolds_solves, out.report.cycles += cost.cycles;
+    out.report.seconds += cost.seconds;
+    out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count() - cost.seconds;
   }
   return out;
+}
+
+}  // namespace hdi::airbearing
+
+namespace hdi::airbearing {
+
+AttitudeError estimate_attitude_error(const SurfaceModel& surface, const SliderGeometry& slider,
+                                      const core::Grid2D& fine, const std::vector<double>& fine_pressure,
+                                      const SteadyReport& fine_report, bool adapted, const DiskMotion& motion,
+                                      const GasParams& gas, const FlowFactor& flow, ConvectionScheme scheme,
+                                      const SuspensionLoad& load, const SteadyOptions& steady,
+                                      const AdaptiveSteadyOptions& options,
+                                      const std::function<void(SteadySolver&)>& configure, SteadyReport* cost) {
+  AttitudeError e;
+  const std::size_t cx = (fine.nx() - 1) / 2 + 1, cy = (fine.ny() - 1) / 2 + 1;
+  if (cx < 9 || cy < 9) {
+    e.note = fmt::format("the {} x {} grid is too small to halve for an error estimate", fine.nx(), fine.ny());
+    return e;
+  }
+  auto every_other = [](const core::Grid1D& g) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < g.size(); i += 2) v.push_back(g[i]);
+    if (v.back() != g.back()) v.push_back(g.back());
+    return core::Grid1D(v);
+  };
+  // The coarse grid: half the intervals of the fine one, adapted to its pressure like the passes (or every other
+  // node of a uniform or given grid), solved from the fine attitude with its Jacobian.
+  const core::Grid2D coarse = adapted ? adapt_grid(fine, fine_pressure, cx, cy, slider, options.grid)
+                                      : core::Grid2D{every_other(fine.x), every_other(fine.y)};
+  const GridGeometry geometry = build_grid_geometry(surface, coarse);
+  SteadySolver solver(geometry, slider, motion, gas, flow, scheme);
+  if (configure) configure(solver);
+  SteadyOptions so = steady;
+  so.initial_jacobian = fine_report.jacobian;
+  const SteadyReport rep = solver.solve(fine_report.attitude, load, so);
+  if (cost) cost->reynolds_solves += rep.reynolds_solves, cost->cycles += rep.cycles, cost->seconds += rep.seconds;
+  e.coarse_nx = coarse.nx(), e.coarse_ny = coarse.ny();
+  if (!rep.converged()) {
+    e.note = fmt::format("the coarse {} x {} solve failed: {}", coarse.nx(), coarse.ny(), rep.message);
+    return e;
+  }
+  e.valid = true;
+  e.coarse = rep.attitude;
+  e.order = adapted ? options.adapted_order : options.uniform_order;
+  // Intervals per side, the geometric mean of the two directions.
+  e.ratio = std::sqrt(double(fine.nx() - 1) * double(fine.ny() - 1) /
+                      (double(coarse.nx() - 1) * double(coarse.ny() - 1)));
+  const double d = std::pow(e.ratio, e.order) - 1;
+  const Attitude& a = fine_report.attitude;
+  e.hm = (a.hm - e.coarse.hm) / d, e.pitch = (a.pitch - e.coarse.pitch) / d, e.roll = (a.roll - e.coarse.roll) / d;
+  return e;
 }
 
 }  // namespace hdi::airbearing

@@ -750,6 +750,11 @@ CaseFile parse_case_toml(const std::string& name, const std::string& text) {
     s.choice("initial_grid", f.ioldg, kInitialGrid, false);
     s.flag("adaptive_grid", f.iadpt);
     s.flag("save_pressure", f.isave);
+    if (const toml::node* n = s.get("accuracy")) {
+      f.accuracy = s.number_of(*n, "accuracy");
+      if (!(f.accuracy >= 0 && f.accuracy < 1))
+        throw s.error(*n, "accuracy", "expected a relative accuracy in [0, 1) (0.005 for 0.5 %; 0: the grid as given)");
+    }
     s.finish();
   }
   {
@@ -1044,6 +1049,8 @@ std::string format_case_toml(const CaseFile& c) {
          "ioldg: geometric_series | existing (x.dat, y.dat)");
   w.line("adaptive_grid", Writer::flag(f.iadpt), "iadpt");
   w.line("save_pressure", Writer::flag(f.isave), "isave");
+  if (f.accuracy > 0)
+    w.line("accuracy", fmt::format("{}", f.accuracy), "hdisim: refine until the error estimate is below this");
   w.table("initial_attitude");
   w.line("hm", Q(f.hm, "m", "nm", "hm"), "hm: spacing at the trailing edge centre");
   w.line("pitch", Q(f.pitch, "rad", "urad", "pitch"), "pitch");

@@ -139,34 +139,77 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     const ContactLoads* contact = nullptr;
     SteadyReport sr;
     const core::Grid2D* grid = &fc_.initial;
-    if (fc_.adaptive) {
-      AdaptiveSteadyOptions ao;
-      ao.passes = fc_.adapt_passes;
-      ao.grid = fc_.adapt_options;
-      adaptive_ = solve_steady_adaptive(*surface_, g, fc_.initial, motion, gas, flow, scheme, start, load_, so, ao,
-                                        [&](SteadySolver& s) {
-                                          s.set_drag(drag_for(run));
-                                          if (auto* cl = contact_for(s.grid().grid, motion))
-                                            s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
-                                        });
-      sr = adaptive_.report;
-      solver = adaptive_.solver.get();
-      grid = &adaptive_.grid();
-      c.adapted = adaptive_.passes.size() > 1;
-    } else {
-      own_solver_ = std::make_unique<SteadySolver>(base_geometry(), g, motion, gas, flow, scheme);
-      own_solver_->set_drag(drag_for(run));
-      if (auto* cl = contact_for(fc_.initial, motion))
-        own_solver_->set_extra_loads(cl->model(), cl->settings()), contact = cl;
-      sr = own_solver_->solve(start, load_, so);
-      solver = own_solver_.get();
+    AdaptiveSteadyOptions ao;
+    ao.passes = fc_.adapt_passes;
+    ao.grid = fc_.adapt_options;
+    auto configure = [&](SteadySolver& s) {
+      s.set_drag(drag_for(run));
+      if (auto* cl = contact_for(s.grid().grid, motion)) s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
+    };
+    // The error estimate's coarse solver gets the same loads but leaves `contact` on the answer's grid.
+    auto configure_coarse = [&](SteadySolver& s) {
+      s.set_drag(drag_for(run));
+      if (auto* cl = contact_for(s.grid().grid, motion)) s.set_extra_loads(cl->model(), cl->settings());
+    };
+    AttitudeError error;
+    // With an accuracy asked for, the grid is refined (a node between every two) until the estimate meets it.
+    std::optional<core::Grid2D> refined;
+    for (Attitude from = start;;) {
+      const core::Grid2D& initial = refined ? *refined : fc_.initial;
+      if (fc_.adaptive) {
+        ao.estimate_error = false;  // estimated below, with the coarse solver's own loads
+        adaptive_ = solve_steady_adaptive(*surface_, g, initial, motion, gas, flow, scheme, from, load_, so, ao,
+                                          configure);
+        sr = adaptive_.report;
+        solver = adaptive_.solver.get();
+        grid = &adaptive_.grid();
+        c.adapted = adaptive_.passes.size() > 1;
+        if (sr.converged()) {
+          SteadyReport cost;
+          error = estimate_attitude_error(*surface_, g, *grid, solver->last_pressure(), sr, ao.passes > 0, motion, gas,
+                                          flow, scheme, load_, so, ao, configure_coarse, &cost);
+          sr.reynolds_solves += cost.reynolds_solves, sr.cycles += cost.cycles, sr.seconds += cost.seconds;
+        }
+      } else {
+        own_solver_ = std::make_unique<SteadySolver>(refined ? geometry_for(initial) : base_geometry(), g, motion, gas,
+                                                     flow, scheme);
+        configure(*own_solver_);
+        sr = own_solver_->solve(from, load_, so);
+        solver = own_solver_.get();
+        grid = &solver->grid().grid;
+        if (sr.converged()) {
+          SteadyReport cost;
+          error = estimate_attitude_error(*surface_, g, initial, solver->last_pressure(), sr, false, motion, gas, flow,
+                                          scheme, load_, so, ao, configure_coarse, &cost);
+          sr.reynolds_solves += cost.reynolds_solves, sr.cycles += cost.cycles, sr.seconds += cost.seconds;
+        }
+      }
+      if (!sr.converged() || !(fc_.accuracy > 0)) break;
+      const double rel = error.relative(sr.attitude);
+      if (rel <= fc_.accuracy) break;
+      const std::size_t nx = 2 * initial.nx() - 1, ny = 2 * initial.ny() - 1;
+      if (std::max(nx, ny) > fc_.accuracy_max_nodes) {
+        warnings.push_back(fmt::format("run {}: accuracy {:g} not reached on the {} x {} grid (estimate {:.2g}{}); the "
+                                       "next grid, {} x {}, is beyond the {} nodes a side allowed",
+                                       c.index, fc_.accuracy, initial.nx(), initial.ny(), rel,
+                                       error.valid ? "" : ", " + error.note, nx, ny, fc_.accuracy_max_nodes));
+        break;
+      }
+      auto midpoints = [](const core::Grid1D& a) {
+        std::vector<double> v;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          v.push_back(a[i]);
+          if (i + 1 < a.size()) v.push_back(0.5 * (a[i] + a[i + 1]));
+        }
+        return core::Grid1D(v);
+      };
+      refined = core::Grid2D{midpoints(initial.x), midpoints(initial.y)};
+      from = sr.attitude;
+      c.refinements++;
     }
-    if (sr.converged() && (adaptive_.flat_restart || sr.flat_restart))
-      warnings.push_back(fmt::format("run {}: from the initial attitude (hm {:.3f} nm, pitch {:.2f} urad, roll {:.2f} "
-                                     "urad) a solve stalled and was done again from the flat slider (pitch and roll "
-                                     "0), {}",
-                                     c.index, start.hm * 1e9, start.pitch * 1e6, start.roll * 1e6,
-                                     adaptive_.flat_restart ? adaptive_.flat_restart_note : sr.message));
+    if (error.valid) c.err_hm = error.hm, c.err_pitch = error.pitch, c.err_roll = error.roll;
+    else if (sr.converged()) c.error_note = error.note;
+    c.grid_nx = grid->nx(), c.grid_ny = grid->ny();
     c.solved_attitude = true;
     c.attitude = sr.attitude;
     c.imbalance = sr.imbalance, c.attitude_iterations = sr.iterations, c.reynolds_solves = sr.reynolds_solves;

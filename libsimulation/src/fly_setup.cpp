@@ -181,6 +181,8 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fc.fly_height = opt.fly_height || (run.isolv == 1 && !opt.force_fixed_attitude);
   fc.adaptive = run.iadpt != 0 && opt.adapt_passes > 0;
   fc.adapt_passes = opt.adapt_passes;
+  fc.accuracy = opt.accuracy > 0 ? opt.accuracy : run.accuracy;
+  fc.accuracy_max_nodes = opt.accuracy_max_nodes;
   fc.adapt_options = adaptive_options_for(run);
   if (fc.adaptive) {
     auto problems = fc.adapt_options.validate(rail.geometry.length, rail.geometry.width);

@@ -45,6 +45,10 @@ struct FlyCase {
   std::vector<double> altitudes;      ///< run.dat's altitudes (0 when it lists none) [m]
   std::vector<std::size_t> radius_order;  ///< the order of the radius/skew pairs (Sort Runs)
   int total_runs = 0;                 ///< variants x altitudes x rpms x radii
+  /// Fly-height runs: refine the grid until the error estimate's relative size (AttitudeError::relative) is at most
+  /// this (FlyJobOptions::accuracy, TOML [solution] accuracy); 0: solve on the case's grid only.
+  double accuracy = 0;
+  std::size_t accuracy_max_nodes = 2049;  ///< the largest side the refinement goes to
 };
 
 /// Where a job writes, known before any input is read: --out, else the case folder (a case file's folder).

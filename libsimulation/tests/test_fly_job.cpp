@@ -600,3 +600,41 @@ TEST_CASE("ioldg = 1 starts from the x.dat and y.dat in the case folder", "[simu
     CHECK(std::string(e.what()).find("y.dat") != std::string::npos);
   }
 }
+
+TEST_CASE("every fly-height run carries an error estimate, and --accuracy refines until it is met",
+          "[simulation][fly][error]") {
+  auto dir = tfc3_case("accuracy", 49);
+  FlyJobOptions opt;
+  opt.folder = dir.string();
+  auto plain = run_fly_job(opt);
+  REQUIRE(plain.cases.size() == 1);
+  const auto& p = plain.cases[0];
+  REQUIRE(p.ok);
+  CHECK(p.refinements == 0);
+  CHECK(p.grid_nx == 49);
+  REQUIRE(std::isfinite(p.err_hm));
+  REQUIRE(std::isfinite(p.err_pitch));
+  const double rel0 = std::max(std::abs(p.err_hm) / p.attitude.hm, std::abs(p.err_pitch) / p.attitude.pitch);
+  // 49^2 is coarse: tfc3's adapted grids are a few % off there (docs/validation.md), so 1 % needs refinement.
+  CHECK(rel0 > 0.01);
+  opt.accuracy = 0.01;
+  auto fine = run_fly_job(opt);
+  REQUIRE(fine.cases.size() == 1);
+  const auto& f = fine.cases[0];
+  REQUIRE(f.ok);
+  CHECK(f.refinements >= 1);
+  CHECK(f.grid_nx == 48 * (1u << f.refinements) + 1);  // a node between every two, each time
+  CHECK(std::abs(f.err_hm) <= 0.01 * f.attitude.hm);
+  CHECK(std::abs(f.err_pitch) <= 0.01 * f.attitude.pitch);
+  CHECK(std::abs(f.err_roll) <= 0.01 * f.attitude.pitch);
+  // The refined answer moved the way the first estimate said (toward converged).
+  CHECK((f.attitude.hm - p.attitude.hm) * p.err_hm > 0);
+  // A limit below the next grid stops the refinement with a warning naming the accuracy.
+  opt.accuracy_max_nodes = 60;
+  auto capped = run_fly_job(opt);
+  REQUIRE(capped.cases.size() == 1);
+  CHECK(capped.cases[0].refinements == 0);
+  bool warned = false;
+  for (const auto& w : capped.warnings) warned = warned || w.find("accuracy 0.01 not reached") != std::string::npos;
+  CHECK(warned);
+}

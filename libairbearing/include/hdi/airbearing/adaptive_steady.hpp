@@ -72,4 +72,17 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
                                            const SteadyOptions& steady, const AdaptiveSteadyOptions& options,
                                            const std::function<void(SteadySolver&)>& configure = {});
 
+/// The error estimate on its own, for an attitude solved on `fine` (pressure `fine_pressure`, report `fine_report`):
+/// one more solve, from that attitude and Jacobian, on half the intervals (adapted to the pressure when `adapted`,
+/// else every other node); AdaptiveSteadyOptions gives the orders and the adaptation. Solver cost (solves, cycles,
+/// seconds) is added to `cost` when given. Never throws for a failed coarse solve (the estimate says why).
+AttitudeError estimate_attitude_error(const SurfaceModel& surface, const SliderGeometry& slider,
+                                      const core::Grid2D& fine, const std::vector<double>& fine_pressure,
+                                      const SteadyReport& fine_report, bool adapted, const DiskMotion& motion,
+                                      const GasParams& gas, const FlowFactor& flow, ConvectionScheme scheme,
+                                      const SuspensionLoad& load, const SteadyOptions& steady,
+                                      const AdaptiveSteadyOptions& options,
+                                      const std::function<void(SteadySolver&)>& configure = {},
+                                      SteadyReport* cost = nullptr);
+
 }  // namespace hdi::airbearing

@@ -34,6 +34,11 @@ struct FlyJobOptions {
   /// (`hdi fly --tolerance`).
   bool tolerance_from_run = true;
   int adapt_passes = 1;            ///< with run.dat iadpt = 1: grid adaptations per run after the first solve
+  /// Fly-height runs: refine the grid (nodes per side times about sqrt 2 each time, up to accuracy_max_nodes) until
+  /// the estimated discretization error of hm, pitch and roll is at most this fraction of hm and of the pitch
+  /// (`hdi fly --accuracy`); 0: the case's own (TOML [solution] accuracy), else its grid only.
+  double accuracy = 0;
+  std::size_t accuracy_max_nodes = 2049;
   /// Progress: called after each run's row is written and flushed, with the run and the job's number of runs.
   std::function<void(const FlyCaseResult&, int runs)> on_run;
   /// Called at once with a warning the caller should see before the job runs (a grid that needs gigabytes); it is
@@ -81,11 +86,15 @@ struct FlyCaseResult {
   std::array<std::array<double, 3>, 3> stiffness{};  ///< CML units (g, uN m per nm, urad)
   /// The modelling choices the run used (drag, wall corners, wall visibility), which every result file states.
   ModelChoices models = ModelChoices::reference();
-  /// Estimated discretization error of the attitude (|converged - this run's|) [m, rad, rad]; NaN when no estimate
-  /// was made. The result files print it where they have room.
+  /// Estimated discretization error of the attitude: Richardson's correction, converged minus this run's, from one
+  /// more solve on half the intervals (airbearing::AttitudeError) [m, rad, rad]; NaN when no estimate was made
+  /// (fixed-attitude runs; error_note says why for a fly-height run). The result files print it where they have room.
   double err_hm = std::numeric_limits<double>::quiet_NaN();
   double err_pitch = std::numeric_limits<double>::quiet_NaN();
   double err_roll = std::numeric_limits<double>::quiet_NaN();
+  std::string error_note;        ///< why a fly-height run has no estimate (a grid too small to halve, ...)
+  std::size_t grid_nx = 0, grid_ny = 0;  ///< nodes of the grid the answer was solved on
+  int refinements = 0;           ///< grid refinements made for FlyJobOptions::accuracy
 };
 
 /// Everything the job did.

@@ -48,6 +48,9 @@ struct RunFile {
   /// The modelling choices (model_choices.hpp): a run.dat gets the reference's; a TOML case names them in [models]
   /// (default ModelChoices::consistent()). run.dat cannot hold them.
   ModelChoices models = ModelChoices::reference();
+  /// Fly-height runs: refine the grid until the estimated discretization error is at most this fraction of hm and
+  /// of the pitch (0: the given grid only). An hdisim extension (TOML [solution] accuracy); run.dat cannot hold it.
+  double accuracy = 0;
   // Grid control
   int nx = 0, ny = 0, nsx = 1, nsy = 1, isymm = 0;
   std::vector<double> xnt, ynt;  ///< control points i = 2..ns [m]
