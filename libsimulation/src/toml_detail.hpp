@@ -91,10 +91,10 @@ inline const KindText& kind_text(Kind k) {
   static_assert(std::size(text) == static_cast<std::size_t>(Kind::Frequency) + 1);
   return text[static_cast<std::size_t>(k)];
 }
-const char* kind_name(Kind k) {
+inline const char* kind_name(Kind k) {
   return kind_text(k).name;
 }
-const char* kind_example(Kind k) {
+inline const char* kind_example(Kind k) {
   return kind_text(k).example;
 }
 
@@ -148,8 +148,9 @@ inline const Unit kUnits[] = {
     {"cm/s", Kind::Velocity, -2, 1.0},
     {"rad/s", Kind::AngularVelocity, 0, 1.0}, {"mrad/s", Kind::AngularVelocity, -3, 1.0},
     {"urad/s", Kind::AngularVelocity, -6, 1.0}, {"deg/s", Kind::AngularVelocity, 0, units::deg},
+    {"rpm", Kind::AngularVelocity, 0, units::rpm},
     {"rad/s^2", Kind::AngularAcceleration, 0, 1.0},
-    {"Hz", Kind::Frequency, 0, 1.0}, {"kHz", Kind::Frequency, 3, 1.0}, {"MHz", Kind::Frequency, 6, 1.0},
+    {"Hz", Kind::Frequency, 0, 1.0}, {"1/s", Kind::Frequency, 0, 1.0}, {"kHz", Kind::Frequency, 3, 1.0}, {"MHz", Kind::Frequency, 6, 1.0},
 };
 // clang-format on
 
