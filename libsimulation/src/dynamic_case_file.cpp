@@ -241,7 +241,7 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
   c.coupling_measure = CouplingMeasure::LoadError;
   out.folder = fs::path(name).parent_path().string();
   Section root(name, &doc, "");
-  std::map<std::string, int> lines;  // TOML key -> line
+  std::string steady_rail;  // the steady case's rail, used when [slider] names none
 
   {
     Section s = root.table("steady");
@@ -250,7 +250,9 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
     if (s.present() && steady.empty()) throw s.missing("case", "the steady case (TOML or run.dat) to start from");
     if (!steady.empty()) {
       const std::string path = resolve_beside(name, steady);
-      from_steady(c, read_case(path));
+      const CaseFile steady_case = read_case(path);
+      from_steady(c, steady_case);
+      steady_rail = fs::absolute(steady_case.rail_path).lexically_normal().string();
     }
     s.finish();
   }
@@ -271,6 +273,7 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
   }
   {
     Section& s = table("slider");
+    if (!steady_rail.empty()) out.rail_file = steady_rail;
     s.text("rail", out.rail_file);
     s.text("modes_file", c.modes_file);
   }
@@ -279,7 +282,6 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
     Section& s = table(q.table);
     if (const toml::node* n = s.get(q.key)) {
       c.*q.member = s.quantity_of(*n, q.key, si_of(q));
-      lines[q.def] = line_of(n->source());
       out.sources[q.def] = {fmt::format("{}.{}", q.table, q.key), line_of(n->source())};
     }
   }
@@ -466,7 +468,10 @@ std::string format_dynamic_case_toml(const DynamicCase& c, const std::string& ra
       if (is_scalar(q) && std::string_view(q.table) == t) {
         open(t);
         if (std::string_view(t) == "air" && !c.has_air && std::string_view(q.key) != "altitude") continue;
-        w.line(q.key, Writer::quantity(c.*q.member, si_of(q), display_of(q), q.key), q.def);
+        std::string note = q.def;  // the human value beside what the exact SI value does not show
+        if (q.member == &DynamicCase::disk_speed) note += fmt::format(" ({:.10g} rpm)", c.disk_speed / units::rpm);
+        if (q.member == &DynamicCase::skew) note += fmt::format(" ({:.10g} deg)", c.skew / units::deg);
+        w.line(q.key, Writer::quantity(c.*q.member, si_of(q), display_of(q), q.key), note);
       }
     for (const auto& q : kNumbers)
       if (std::string_view(q.table) == t) {
@@ -613,7 +618,7 @@ void write_dynamic_case_toml(const std::string& path, const DynamicCase& c, cons
 
 DynamicCaseFile read_dynamic_case(const std::string& path, const DynamicsReadOptions& options) {
   const std::string text = core::read_text_file(path, "dynamic case");
-  if (looks_like_dynamics_file(text)) return parse_dynamics_file(path, text, options);
+  if (!looks_like_dynamic_toml(text) && looks_like_dynamics_file(text)) return parse_dynamics_file(path, text, options);
   return parse_dynamic_case_toml(path, text);
 }
 

@@ -127,14 +127,18 @@ int profile_of(DefReader& d, double encoded, const std::string& field) {
 }  // namespace
 
 bool looks_like_dynamics_file(const std::string& text) {
-  std::size_t seen = 0;
+  // The first non-blank line: the 4.039 header ("CML Version 4.039 DYNAMICS.DEF") or, in 4.21, the Problem
+  // Definition section; a 4.039 header of another wording is followed by that section.
   std::istringstream in(text);
-  for (std::string l; std::getline(in, l) && seen < 3;) {
-    if (TextReader::split(l).empty()) continue;
+  int seen = 0;
+  for (std::string l; std::getline(in, l) && seen < 2;) {
+    const auto t = TextReader::split(l);
+    if (t.empty()) continue;
     ++seen;
+    if (t[0][0] == '#' || t[0][0] == '[') return false;  // TOML
     const auto low = detail::lower(l);
-    if (low.find("dynamics.def") != std::string::npos || low.find("problem definition") != std::string::npos)
-      return true;
+    if (detail::is_section(l)) return low.find("problem definition") != std::string::npos;
+    if (seen == 1 && low.find("dynamics.def") != std::string::npos) return true;
   }
   return false;
 }
@@ -434,6 +438,19 @@ std::string ints(std::initializer_list<long> v) {
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s + "\n";
 }
+// The file value x that the reader turns back into `target` (forward(x) == target), with the fewest digits: the
+// reader multiplies normalized and human values by xl, the kilogram-force, a degree, ...; the naive inverse can
+// miss by an ulp (8e-4 kg written as 7.999999999999999E-004). Falls back to the naive inverse when none of 1-17
+// digits maps back exactly.
+template <class F>
+double file_value(double naive, double target, F&& forward) {
+  if (!std::isfinite(naive)) return naive;
+  for (int p = 1; p <= 17; ++p) {
+    const double x = std::strtod(fmt::format("{:.{}e}", naive, p - 1).c_str(), nullptr);
+    if (forward(x) == target) return x;
+  }
+  return naive;
+}
 std::string header(std::string_view title) { return fmt::format("**********************{}**********************\n", title); }
 }  // namespace
 
@@ -466,16 +483,22 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   s += header("Problem Definition");
   s += v4039 ? "xl(m)          yl(/xl)        xg(/xl)        yg(/xl)        zg(/xl)        halt\n"
              : "xl             yl             xg             yg             zg             halt\n";
-  s += row({xl, W / xl, c.cg_x / xl, (c.cg_y - W / 2) / xl, c.cg_depth / xl, c.altitude});
+  const double yl = file_value(W / xl, W, [&](double x) { return x * xl; });
+  const double Wf = yl * xl;  // the width the reader will see
+  auto norm = [&](double v) { return file_value(v / xl, v, [&](double x) { return x * xl; }); };
+  auto centred = [&](double v) { return file_value((v - Wf / 2) / xl, v, [&](double x) { return Wf / 2 + x * xl; }); };
+  auto scaled = [](double v, double unit) { return file_value(v / unit, v, [&](double x) { return x * unit; }); };
+  s += row({xl, yl, norm(c.cg_x), centred(c.cg_y), norm(c.cg_depth), c.altitude});
   s += v4039 ? "f0(kg)         xf0(/xl)       yf0(/xl)       amz            aip            air\n"
              : "f0             xf0            yf0            amz            aip            air\n";
-  s += row({c.load / units::kg_force, c.load_x / xl, (c.load_y - W / 2) / xl, c.mass, c.pitch_inertia, c.roll_inertia});
+  s += row({scaled(c.load, units::kg_force), norm(c.load_x), centred(c.load_y), c.mass, c.pitch_inertia,
+            c.roll_inertia});
   s += "rpm            dt(s)          tf(s)          ra             rif            rof\n";
-  s += row({c.disk_speed / units::rpm, c.time_step, c.end_time, c.radius, c.inner_radius, c.outer_radius});
+  s += row({scaled(c.disk_speed, units::rpm), c.time_step, c.end_time, c.radius, c.inner_radius, c.outer_radius});
   s += header("Suspension");
   s += "iact           xact(m)        dact           vact           ske(deg)\n";
   s += fmt::format(" {:<15}", c.inline_actuator ? 1 : 0) +
-       row({c.arm_length, c.arm_angle, c.arm_velocity, ss * c.skew / units::deg});
+       row({c.arm_length, c.arm_angle, c.arm_velocity, scaled(ss * c.skew, units::deg)});
   s += "isusp          nmodes         ncg            alfa           beta\n";
   s += fmt::format(" {:<15}{:<15}{:<15}", static_cast<int>(c.suspension), c.modes, c.centre_node) +
        row({c.rayleigh_alpha, c.rayleigh_beta});
@@ -499,9 +522,14 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
     for (long x : v) t += fmt::format(" {}", x);
     return t + "\n";
   };
-  s += "xnt(i), i = 2, nsx\n" + row(c.x_sections, xl) + "nxt(i), i = 2, nsx\n" + irow(c.x_section_nodes) +
+  auto norms = [&](const std::vector<double>& v) {
+    std::vector<double> out;
+    for (double x : v) out.push_back(norm(x));
+    return out;
+  };
+  s += "xnt(i), i = 2, nsx\n" + row(norms(c.x_sections)) + "nxt(i), i = 2, nsx\n" + irow(c.x_section_nodes) +
        "dxr(i), i = 1, nsx\n" + row(c.x_ratios);
-  s += "ynt(i), i = 2, nsy\n" + row(c.y_sections, xl) + "nyt(i), i = 2, nsy\n" + irow(c.y_section_nodes) +
+  s += "ynt(i), i = 2, nsy\n" + row(norms(c.y_sections)) + "nyt(i), i = 2, nsy\n" + irow(c.y_section_nodes) +
        "dyr(i), i = 1, nsy\n" + row(c.y_ratios);
   s += "difmax         decay          ipmax\n";
   s += row({c.difmax, c.decay}).substr(0, row({c.difmax, c.decay}).size() - 1) +
@@ -510,11 +538,11 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   if (v4039)
     s += "ims            nfx            dinit          nfy\n" +
          fmt::format(" {:<15}{:<15}{} {}\n", c.track_profile ? 1 : 0, c.track_points,
-                     airbearing::format_cml_real(c.track_offset / xl), c.track_radial_points);
+                     airbearing::format_cml_real(norm(c.track_offset)), c.track_radial_points);
   else
     s += "ims            nfx            dinit\n" + fmt::format(" {:<15}{:<15}{}\n", c.track_profile ? 1 : 0,
                                                             c.track_points,
-                                                            airbearing::format_cml_real(c.track_offset / xl));
+                                                            airbearing::format_cml_real(norm(c.track_offset)));
   s += header("Numerical Generation of Disk Surface Topography");
   s += "nwave          nzone          nasper\n" +
        ints({static_cast<long>(c.disk_waves.size()), static_cast<long>(c.zones.size()),
@@ -523,7 +551,7 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   for (const auto& w : c.disk_waves)
     s += fmt::format(" {:<6}", static_cast<int>(w.shape)) +
          row({w.shape == disk::FeatureShape::Profile ? static_cast<double>(w.profile) : w.amplitude,
-              w.angle / units::deg, w.wavelength_x, w.wavelength_y, w.pulse_x, w.pulse_y, w.start_radius,
+              scaled(w.angle, units::deg), w.wavelength_x, w.wavelength_y, w.pulse_x, w.pulse_y, w.start_radius,
               w.end_radius});
   s += "zr1(m)         zh1(m)         zr2(m)         zh2(m)         zr3(m)         zh3(m)\n";
   for (const auto& z : c.zones) s += row({z.r1, z.h1, z.r2, z.h2, z.r3, z.h3});
@@ -531,7 +559,7 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   for (const auto& a : c.disk_asperities)
     s += fmt::format(" {:<6}", static_cast<int>(a.shape)) +
          row({a.shape == disk::FeatureShape::Profile ? static_cast<double>(a.profile) : a.height,
-              a.angle / units::deg, a.x, a.y, a.size_x, a.size_y});
+              scaled(a.angle, units::deg), a.x, a.y, a.size_x, a.size_y});
   if (!c.snapshot_times.empty()) s += row(c.snapshot_times);
   s += header("Numerical Generation of Slider Surface Topography");
   s += "nswave         nsasper\n" +
@@ -539,17 +567,17 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   s += "iswtype swamp(m) swang(dg) swthx(m) swthy(m) swpdx(m) swpdy(m)\n";
   for (const auto& w : c.slider_waves)
     s += fmt::format(" {:<6}", static_cast<int>(w.shape)) +
-         row({w.amplitude, w.angle / units::deg, w.wavelength_x, w.wavelength_y, w.pulse_x, w.pulse_y});
+         row({w.amplitude, scaled(w.angle, units::deg), w.wavelength_x, w.wavelength_y, w.pulse_x, w.pulse_y});
   s += "isatype saamp(m) saang(dg) salocx(m) salocy(m) sasizx(m) sasizy(m)\n";
   for (const auto& a : c.slider_asperities)
     s += fmt::format(" {:<6}", static_cast<int>(a.shape)) +
-         row({a.height, a.angle / units::deg, a.x, a.y, a.size_x, a.size_y});
+         row({a.height, scaled(a.angle, units::deg), a.x, a.y, a.size_x, a.size_y});
   s += header(v4039 ? "Track Accessing Motion" : "Track Seeking Motion");
   s += fmt::format("nap\n {}\ntac(s)         aac(rad/s^2)\n", c.seek_times.size());
   for (std::size_t i = 0; i < c.seek_times.size(); ++i) s += row({c.seek_times[i], c.seek_accelerations[i]});
   s += header(v4039 ? "Time-Dependent Disk Velocity" : "Time-Dependent Disk Velocity Profile");
   s += fmt::format("nvp\n {}\ntvp(s)         vtd(RPM)\n", c.speed_times.size());
-  for (std::size_t i = 0; i < c.speed_times.size(); ++i) s += row({c.speed_times[i], c.speeds[i] / units::rpm});
+  for (std::size_t i = 0; i < c.speed_times.size(); ++i) s += row({c.speed_times[i], scaled(c.speeds[i], units::rpm)});
   s += header("Sinusoidal Disk Flutter");
   s += "iflut          tsft           teft           fqft           amft\n";
   s += fmt::format(" {:<15}", c.flutter ? 1 : 0) +

@@ -346,27 +346,28 @@ TEST_CASE("a dynamics.def case written as TOML reads back equal", "[simulation][
 }
 
 TEST_CASE("a case written as dynamics.def reads back equal in either layout", "[simulation][dynamics]") {
-  // (a 4.21 file read with its conventions and written in 4.21; the 4.039 ones in 4.039)
+  // Exact: the writer picks for every normalized or human value (yl, xf0, f0 in kg, ske in deg, ...) the shortest
+  // decimal that the reader's conversion maps back to the same double.
   auto check = [](const DynamicCase& c, DynamicsLayout layout) {
     const std::string text = format_dynamics_file(c, layout);
     INFO(text);
     const DynamicCase back = parse_dynamics_file("back.def", text).dyn;
-    // Within 4 ulp: normalized lengths (yl = W / xl ...), kilogram-force and degrees are divided out and multiplied
-    // back in, each a correctly rounded operation.
-    const std::string again = format_dynamics_file(back, layout);
-    CHECK(again == text);
-    CHECK(back.layout == layout);
-    CHECK(back.width == Approx(c.width).epsilon(1e-15));
-    CHECK(back.skew == Approx(c.skew).epsilon(1e-15));
-    CHECK(back.roll == c.roll);
-    CHECK(back.gradient_weight == c.gradient_weight);
-    CHECK(back.coupling_measure == c.coupling_measure);
-    CHECK(back.disk_asperities == c.disk_asperities);
-    CHECK(back.contact_zones == c.contact_zones);
+    DynamicCase expected = c;
+    expected.layout = layout;
+    CHECK(back == expected);
+    CHECK(format_dynamics_file(back, layout) == text);
   };
   check(read_dynamics_file(src(k421)).dyn, DynamicsLayout::Dyn421);
   check(read_dynamics_file(src(k4039)).dyn, DynamicsLayout::CmlAir4039);
+  check(read_dynamics_file(src("examples/tfc3-dynamic/dynamics.def")).dyn, DynamicsLayout::Dyn421);
   check(full_case(), DynamicsLayout::CmlAir4039);
+}
+
+TEST_CASE("the writer prints the manual's own digits for values it converts", "[simulation][dynamics]") {
+  const std::string text = format_dynamics_file(read_dynamics_file(src("examples/tfc3-dynamic/dynamics.def")).dyn);
+  CHECK(text.find(" 8.0000E-004 ") != std::string::npos);   // f0 0.8 g, not 7.999999999999999E-004
+  CHECK(text.find(" -5.5000E+000") != std::string::npos);   // ske
+  CHECK(text.find(" 1.0000E+004 ") != std::string::npos);   // rpm
 }
 
 TEST_CASE("the 4.21 layout refuses what it cannot hold", "[simulation][dynamics]") {
@@ -507,4 +508,69 @@ TEST_CASE("hundreds of corrupted dynamics.def variants parse or are refused nami
   INFO("parsed " << parsed << ", refused " << refused);
   CHECK(parsed + refused == 400);
   CHECK(refused > 250);  // most corruptions are detected
+}
+
+TEST_CASE("the tfc3-dynamic example holds the same flight in its two forms", "[simulation][dynamics][toml]") {
+  const auto def = read_dynamic_case(src("examples/tfc3-dynamic/dynamics.def")).dyn;
+  const auto toml = read_dynamic_case(src("examples/tfc3-dynamic/dynamic.toml")).dyn;
+  for (const auto* c : {&def, &toml}) {
+    CHECK(c->radius == 0.027);
+    CHECK(c->skew == same(5.5 * kDeg));  // IDEMA's sign in both (the 4.21 file says -5.5)
+    CHECK(c->disk_speed == same(10000 * kRpm));
+    CHECK(c->load == same(8e-4 * kGravity));
+    CHECK(c->load_x == same(0.425e-3 + 63e-6));
+    CHECK(c->time_step == same(1e-7));
+    CHECK(c->end_time == same(1e-3));
+    CHECK(c->slip == SlipModel::FukuiKaneko);
+    CHECK(c->suspension == SuspensionModel::SpringDamper);
+    CHECK(c->vz == same(5e-4));
+    CHECK(c->hm == same(6.8718e-9));
+    CHECK(c->roll == same(-2.175e-6));
+    CHECK(c->adaptive_grid);
+    CHECK(c->gradient_weight == GradientWeight::Maximum);
+    // Relative 1e-4: the files give the box's mass and inertias to 5 digits.
+    const double m = 4200.0 * 0.85e-3 * 0.70e-3 * 0.23e-3;
+    CHECK(c->mass == Approx(m).epsilon(1e-4));
+    CHECK(c->pitch_inertia == Approx(m * (0.85e-3 * 0.85e-3 + 0.23e-3 * 0.23e-3) / 12).epsilon(1e-4));
+    CHECK(c->roll_inertia == Approx(m * (0.70e-3 * 0.70e-3 + 0.23e-3 * 0.23e-3) / 12).epsilon(1e-4));
+    CHECK(c->cg_depth == same(0.115e-3));
+  }
+  CHECK(def.nx == 194);   // 16n + 2, as the 4.21 manual asks
+  CHECK(toml.nx == 193);  // the steady case's grid
+}
+
+TEST_CASE("the auxiliary files are read from the case's folder and named when bad", "[simulation][dynamics]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "hdi_dyninput_aux";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(src(k421), dir / "dynamics.def");
+  const auto c = read_dynamics_file((dir / "dynamics.def").string());
+  CHECK_THROWS_WITH(load_dynamic_data(c), Catch::Contains("a1.dat"));  // the type 4 asperity's profile
+  std::ofstream(dir / "a1.dat") << "3\n0 1e-8\n1e-5 5e-9\n2e-5 0\n";
+  const auto data = load_dynamic_data(c);
+  REQUIRE(data.asperity_profiles.count(1) == 1);
+  CHECK(data.asperity_profiles.at(1).height == std::vector<double>{1e-8, 5e-9, 0});
+  const auto surface = disk_surface_params(c.dyn, data);
+  REQUIRE(surface.asperities.size() == 2);
+  CHECK(surface.asperities[1].profile.radius == std::vector<double>{0, 1e-5, 2e-5});
+  CHECK(surface.snapshot_times == c.dyn.snapshot_times);
+  std::ofstream(dir / "a1.dat") << "3\n0 1e-8\n1e-5 abc\n";
+  try {
+    (void)load_dynamic_data(c);
+    FAIL("a bad a1.dat was read");
+  } catch (const hdi::InputError& e) {
+    CHECK(e.file().find("a1.dat") != std::string::npos);
+    CHECK(e.line() == 3);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a TOML dynamic case names a steady case that is missing", "[simulation][dynamics][toml]") {
+  try {
+    (void)parse_dynamic_case_toml("dyn.toml", "[steady]\ncase = \"no-such-case.toml\"\n");
+    FAIL("accepted");
+  } catch (const hdi::InputError& e) {
+    CHECK(e.file().find("no-such-case.toml") != std::string::npos);
+  }
 }
