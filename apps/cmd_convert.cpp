@@ -63,7 +63,12 @@ int convert_dynamic(const std::string& input, const std::string& output, const s
   try {
     simulation::write_dynamics_file(output, c.dyn, l);
   } catch (const hdi::ConfigError& e) {
-    throw hdi::InputError(input, 0, "layout", fmt::format("{} (hdi convert --layout 4.039 writes it)", e.what()));
+    const bool to_421 = l.value_or(c.dyn.layout) == simulation::DynamicsLayout::Dyn421;
+    throw hdi::InputError(input, 0, "layout",
+                          fmt::format("{}{}", e.what(),
+                                      to_421 ? " (hdi convert --layout 4.039 writes it)"
+                                             : " (say in the TOML case which emax is meant: [solution] "
+                                               "coupling_measure = \"load_error\")"));
   }
   fmt::print("wrote {} (dynamics.def, layout {})\n", output, simulation::to_string(l.value_or(c.dyn.layout)));
   const fs::path beside = fs::absolute(fs::path(output)).parent_path() / "rail.dat";

@@ -29,6 +29,9 @@ if(TARGET hdi)
   add_test(NAME "app: hdi convert turns tfc3 run.dat into case.toml and back"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/convert_case.cmake)
+  add_test(NAME "app: hdi convert turns the tfc3-dynamic dynamics.def into a TOML dynamic case and back"
+           COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                   -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic -P ${CMAKE_CURRENT_SOURCE_DIR}/convert_dynamic.cmake)
   add_test(NAME "app: hdi fly refuses a bad command-line value with exit status 2"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_cli.cmake)
