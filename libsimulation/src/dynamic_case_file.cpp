@@ -280,17 +280,11 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
   for (const auto& q : kScalars) {
     if (!is_scalar(q)) continue;
     Section& s = table(q.table);
-    if (const toml::node* n = s.get(q.key)) {
-      c.*q.member = s.quantity_of(*n, q.key, si_of(q));
-      out.sources[q.def] = {fmt::format("{}.{}", q.table, q.key), line_of(n->source())};
-    }
+    if (const toml::node* n = s.get(q.key)) c.*q.member = s.quantity_of(*n, q.key, si_of(q));
   }
   for (const auto& q : kNumbers) {
     Section& s = table(q.table);
-    if (const toml::node* n = s.get(q.key)) {
-      c.*q.member = s.number_of(*n, q.key);
-      out.sources[q.def] = {fmt::format("{}.{}", q.table, q.key), line_of(n->source())};
-    }
+    if (const toml::node* n = s.get(q.key)) c.*q.member = s.number_of(*n, q.key);
   }
   {
     Section& s = table("actuator");
@@ -305,7 +299,6 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
         c.seek_times.push_back(p.quantity_of(*t, "time", unit("s", Kind::Time)));
         c.seek_accelerations.push_back(p.quantity_of(*v, "acceleration", unit("rad/s^2", Kind::AngularAcceleration)));
       });
-      out.sources["seek profile"] = {"actuator.seek_profile", line_of(a->source())};
     }
   }
   {
@@ -319,7 +312,6 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
         c.speed_times.push_back(p.quantity_of(*t, "time", unit("s", Kind::Time)));
         c.speeds.push_back(p.quantity_of(*v, "rpm", unit("rad/s", Kind::AngularVelocity)));
       });
-      out.sources["speed profile"] = {"disk.speed_profile", line_of(a->source())};
     }
   }
   {
@@ -434,11 +426,42 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
   for (auto& [k, s] : tables) s.finish();
   root.finish();
   out.rail_path = resolve_beside(name, out.rail_file);
+  // The line of every key (tables, their keys, the elements of arrays of tables as key[i]), for the messages
+  // about values that are wrong together (a duration below the step, sections that disagree with their ratios).
+  std::map<std::string, int> key_lines;
+  for (auto&& [tk, tv] : doc) {
+    const std::string t(tk.str());
+    key_lines[t] = line_of(tv.source());
+    if (const toml::table* tt = tv.as_table()) {
+      for (auto&& [k, v] : *tt) {
+        key_lines[t + "." + std::string(k.str())] = line_of(v.source());
+        if (const toml::array* a = v.as_array())
+          for (std::size_t i = 0; i < a->size(); ++i)
+            key_lines[fmt::format("{}.{}[{}]", t, k.str(), i + 1)] = line_of(a->get(i)->source());
+      }
+    } else if (const toml::array* a = tv.as_array()) {
+      for (std::size_t i = 0; i < a->size(); ++i) key_lines[fmt::format("{}[{}]", t, i + 1)] = line_of(a->get(i)->source());
+    }
+  }
+  auto key_line = [&](const std::string& def) {
+    std::string key = toml_key_of(def);
+    for (;;) {  // the key, else its table
+      if (auto k = key_lines.find(key); k != key_lines.end()) return k->second;
+      const auto dot = key.rfind('.');
+      if (dot == std::string::npos) return 0;
+      key.resize(dot);
+    }
+  };
+  // sources: by dynamics.def name, as the dynamics.def reader gives them
+  std::vector<std::string> defs = {"nx", "ny", "nmodes", "ncg", "num_susp_nodes", "slider_node", "idisc", "nfx",
+                                   "nfy", "output times", "seek profile", "speed profile", "icmod", "useshock",
+                                   "xnt", "nxt", "dxr", "ynt", "nyt", "dyr"};
+  for (const auto& q : kScalars) defs.emplace_back(q.def);
+  for (const auto& q : kNumbers) defs.emplace_back(q.def);
+  for (const auto& d : defs)
+    if (auto k = key_lines.find(toml_key_of(d)); k != key_lines.end()) out.sources[d] = {k->first, k->second};
   try {
-    check_dynamic_case(c, name, [&](const std::string& f) {
-      auto k = out.sources.find(f);
-      return k == out.sources.end() ? 0 : k->second.second;
-    });
+    check_dynamic_case(c, name, key_line);
   } catch (const InputError& e) {
     throw InputError(name, e.line(), toml_key_of(e.field()), e.problem());
   }

@@ -69,9 +69,8 @@ class DefReader {
     return k == out_.sources.end() ? 0 : k->second.second;
   }
   // A count the file gives (nsx, nwave, ...): a whole number in [lo, hi].
-  int count(double v, long lo, const std::string& field) {
-    return code_of(r(), v, lo, 10000000, field);
-  }
+  // (at most 1e6: no limit a case can reach, but a bound on what a mistyped count makes the reader attempt)
+  int count(double v, long lo, const std::string& field, long hi = 1000000) { return code_of(r(), v, lo, hi, field); }
   int code(double v, long lo, long hi, const std::string& field) { return code_of(r(), v, lo, hi, field); }
   bool flag(double v, const std::string& field) { return code_of(r(), v, 0, 1, field) == 1; }
   // A list of n values after its label; with n = 0 the line the reference reads and discards (the 4.21 sample's
@@ -234,7 +233,7 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
   c.adaptive_grid = d.flag(g[0], "iadpt"), c.symmetric_grid = d.flag(g[1], "isymmetry");
   c.old_grid = d.flag(g[2], "ioldgrid");
   c.nx = d.count(g[3], 3, "nx"), c.ny = d.count(g[4], 3, "ny");
-  const int nsx = d.count(g[5], 1, "nsx"), nsy = d.count(g[6], 1, "nsy");
+  const int nsx = d.count(g[5], 1, "nsx", 100000), nsy = d.count(g[6], 1, "nsy", 100000);
   for (double& v : c.x_sections = d.list(nsx - 1, {"xnt"}, "xnt")) v *= xl;
   for (double v : d.list(nsx - 1, {"nxt"}, "nxt")) c.x_section_nodes.push_back(d.count(v, 1, "nxt"));
   c.x_ratios = d.list(nsx, {"dxr"}, "dxr");

@@ -403,6 +403,17 @@ TEST_CASE("a TOML dynamic case refuses bad keys and values naming the line and k
   refused("nx = ", "nx = 2", "grid.nx");
   refused("slip = ", "slip = \"fast\"", "solution.slip");
   refused("hm = ", "hmm = \"5 nm\"", "initial.hmm");
+  refused("end = ", "end = \"0.01 us\"", "time.end");  // a duration below the sample's 1 us step
+  // values wrong together are named at one of them: two ratios and no section end
+  auto l = lines;
+  l[static_cast<std::size_t>(line_with(l, "x_ratios = ") - 1)] = "x_ratios = [1, 1.1]";
+  try {
+    (void)parse_dynamic_case_toml("bad.toml", join(l));
+    FAIL("accepted");
+  } catch (const hdi::InputError& e) {
+    CHECK(e.field() == "grid.x_section_ends");
+    CHECK(e.line() == line_with(l, "x_section_ends = "));
+  }
 }
 
 TEST_CASE("a TOML dynamic case starts from a steady case plus a time section", "[simulation][dynamics][toml]") {

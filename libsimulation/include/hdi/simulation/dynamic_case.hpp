@@ -93,7 +93,7 @@ struct ContactZoneLine {
 
 /// A dynamic flying case: SI, hdisim's frame and signs (see the file comment).
 struct DynamicCase {
-  DynamicsLayout layout = DynamicsLayout::Dyn421;  ///< the layout it came from / is written in
+  DynamicsLayout layout = DynamicsLayout::CmlAir4039;  ///< the layout it came from / is written in
   std::string header = "CML Version 4.039 DYNAMICS.DEF";  ///< the 4.039 header line (kept verbatim)
 
   // Slider and load (Problem Definition)
@@ -149,7 +149,7 @@ struct DynamicCase {
   SlipModel slip = SlipModel::FukuiKaneko;  ///< iqpo
   double reynolds_tolerance = 1e-7;         ///< akmax: normalized residual of the Reynolds equation
   double coupling_tolerance = 1e-4;         ///< emax
-  CouplingMeasure coupling_measure = CouplingMeasure::AttitudeChange;  ///< what emax measures
+  CouplingMeasure coupling_measure = CouplingMeasure::LoadError;  ///< what emax measures (4.21's: AttitudeChange)
   int convection_scheme = 1;  ///< idisc: 1 power law, 2 central, 3 upwind, 4 hybrid
 
   // Grid control
@@ -164,7 +164,7 @@ struct DynamicCase {
   std::vector<long> y_section_nodes;
   std::vector<double> y_ratios;
   double difmax = 40, decay = 40;   ///< adaptive grid density ratio and decay
-  GradientWeight gradient_weight = GradientWeight::Average;  ///< ipmax, decoded
+  GradientWeight gradient_weight = GradientWeight::Maximum;  ///< ipmax, decoded
 
   // Point-by-point track profile
   bool track_profile = false;  ///< ims
