@@ -46,7 +46,7 @@ int encode_ipmax(GradientWeight w, DynamicsLayout l) {
 class DefReader {
  public:
   DefReader(const std::string& name, const std::string& text, DynamicCaseFile& out)
-      : rr_(name, text, kTitles), name_(name), out_(out) {}
+      : rr_(name, text, kTitles), out_(out) {}
   RunReader& rr() { return rr_; }
   TextReader& r() { return rr_.r(); }
   void section(const std::string& title) { rr_.section(title, out_.warnings); }
@@ -79,8 +79,7 @@ class DefReader {
     rr_.labels(field, n > 0, label, true);
     if (n == 0) {
       auto k = rr_.peek();
-      if (k < rr_.lines().size() && !detail::is_section(rr_.lines()[k]) && detail::starts_numeric(rr_.lines()[k]) &&
-          dummy_ok_) {
+      if (k < rr_.lines().size() && !detail::is_section(rr_.lines()[k]) && detail::starts_numeric(rr_.lines()[k])) {
         while (static_cast<std::size_t>(r().line_number()) <= k) r().read_line(field);
       }
       return {};
@@ -89,26 +88,20 @@ class DefReader {
     note(field);
     return v;
   }
-  bool dummy_ok_ = true;
   // Whether the next non-blank line is a value line (not a label, not a section).
   bool next_is_values() {
     auto k = rr_.peek();
     return k < rr_.lines().size() && !detail::is_section(rr_.lines()[k]) && detail::starts_numeric(rr_.lines()[k]);
   }
-  // The raw label line that comes next (lower case), for the yf0 normalization.
-  std::string label_text_ahead(int skip_label_lines) {
-    std::size_t k = rr_.peek();
-    for (int i = 0; i < skip_label_lines && k < rr_.lines().size(); ++i) {
-      ++k;
-      while (k < rr_.lines().size() && TextReader::split(rr_.lines()[k]).empty()) ++k;
-    }
+  // The next non-blank line (lower case): the label line read next, for the yf0 normalization.
+  std::string line_ahead() {
+    const std::size_t k = rr_.peek();
     return k < rr_.lines().size() ? detail::lower(rr_.lines()[k]) : std::string();
   }
   InputError error(const std::string& field, const std::string& problem) { return r().error(field, problem); }
 
  private:
   RunReader rr_;
-  std::string name_;
   DynamicCaseFile& out_;
 };
 
@@ -181,7 +174,7 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
     throw InputError(name, d.line_of("xl"), "xl", fmt::format("expected a slider length in [10 um, 10 cm], found {:g}", xl));
   c.length = xl, c.width = p1[1] * xl, c.cg_x = p1[2] * xl, c.cg_y = c.width / 2 + p1[3] * xl, c.cg_depth = p1[4] * xl;
   c.altitude = p1[5];
-  const std::string yf0_label = d.label_text_ahead(0);
+  const std::string yf0_label = d.line_ahead();
   auto p2 = d.record({"f0", "xf0", "yf0", "amz", "aip", "air"}, "f0 xf0 yf0 amz aip air");
   const bool yf0_width = options.yf0_over_width.value_or(yf0_label.find("yf0(/yl)") != std::string::npos);
   c.load = p2[0] * units::kg_force, c.load_x = p2[1] * xl, c.load_y = c.width / 2 + p2[2] * (yf0_width ? c.width : xl);

@@ -9,6 +9,7 @@
 #include "hdi/core/error.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
 #include "hdi/simulation/dynamics_file.hpp"
+#include "hdi/suspension/modal_suspension.hpp"
 
 using namespace hdi::simulation;
 using Catch::Detail::Approx;
@@ -584,4 +585,67 @@ TEST_CASE("a TOML dynamic case names a steady case that is missing", "[simulatio
   } catch (const hdi::InputError& e) {
     CHECK(e.file().find("no-such-case.toml") != std::string::npos);
   }
+}
+
+TEST_CASE("the modal suspension, old grid, 2-D track profile and shock files are read with the case",
+          "[simulation][dynamics]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "hdi_dyninput_aux2";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  DynamicCaseFile f;
+  f.folder = dir.string();
+  DynamicCase& c = f.dyn;
+  c = read_dynamics_file(src(k4039)).dyn;
+  // modal suspension: two modes at 3 kHz and 7 kHz, written with libsuspension's own writer, slider node 12
+  c.suspension = SuspensionModel::Modal, c.modes = 2, c.centre_node = 12;
+  hdi::suspension::write_abaqus_modes((dir / "fmesh.inp").string(), (dir / "fmodes.ext").string(),
+                                      {{11, {0, 0, 0}}, {12, {1e-3, 0, 0}}}, {3000.0, 7000.0},
+                                      {{{0, 0, 1, 0, 0, 0}, {0, 0, 2, 0, 0, 0}}, {{0, 0, 0, 1, 0, 0}, {0, 0, 0, 0, 3, 0}}});
+  // x.dat / y.dat normalized by xl
+  c.old_grid = true;
+  std::ofstream(dir / "x.dat") << "0 0.5 1\n";
+  std::ofstream(dir / "y.dat") << "0 0.411764 0.823529\n";
+  // 2-D wave.def, heights in nm (CML Air manual 3.2.3.7.1.5): x(1) h(1,1) h(1,2) x(2) h(2,1) h(2,2) y(1) y(2)
+  c.track_profile = true, c.track_points = 2, c.track_radial_points = 2;
+  std::ofstream(dir / "wave.def") << "0 1 2\n1e-3 3 4\n0.017 0.018\n";
+  // shock_data.dat: time, normal force, pitch and roll torques
+  c.shock = 2;
+  std::ofstream(dir / "shock_data.dat") << "0 0 0 0\n1e-6 0.02 -1e-5 0\n2e-6 0 0 0\n";
+  const auto d = load_dynamic_data(f);
+  REQUIRE(d.modes.size() == 2);
+  CHECK(d.modes[1].frequency == 7000.0);
+  CHECK(d.x_grid.size() == 3);
+  CHECK(d.x_grid[1] == Approx(0.5 * 0.00085).epsilon(1e-15));  // x.dat is normalized by xl
+  CHECK(d.track_profile.is_two_dimensional());
+  CHECK(d.track_profile.height(1e-3, 0.018) == Approx(4e-9).epsilon(1e-12));  // nm in the file
+  CHECK(d.shock_forces == std::vector<double>{0, 0.02, 0});
+  CHECK(d.shock_pitch_moments[1] == -1e-5);
+  std::ofstream(dir / "shock_data.dat") << "0 0 0 0\n0 0.02 -1e-5 0\n";
+  CHECK_THROWS_WITH(load_dynamic_data(f), Catch::Contains("shock_data.dat:2") && Catch::Contains("increasing"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("hundreds of corrupted TOML dynamic cases parse or are refused naming the file and key",
+          "[simulation][dynamics][toml][mutation]") {
+  std::mt19937 rng(20261223);
+  int parsed = 0, refused = 0;
+  const std::string text = format_dynamic_case_toml(full_case());
+  for (int k = 0; k < 300; ++k) {
+    std::string variant = mutate(text, rng);
+    if (k % 3 == 0) variant = mutate(variant, rng);
+    try {
+      const auto f = parse_dynamic_case_toml("variant.toml", variant);
+      CHECK(f.dyn.validate().empty());
+      ++parsed;
+    } catch (const hdi::InputError& e) {
+      INFO(e.what());
+      CHECK(e.file() == "variant.toml");
+      CHECK((e.line() > 0 || !e.field().empty()));
+      ++refused;
+    }
+  }
+  INFO("parsed " << parsed << ", refused " << refused);
+  CHECK(parsed + refused == 300);
+  CHECK(refused > 100);
 }
