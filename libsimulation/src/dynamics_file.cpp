@@ -345,7 +345,8 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
 
   if (v4039) {
     d.section("Intermolecular");
-    auto im = d.record({"imfmode", "constanta", "constantb", "elecpot"}, "imfmode ConstantA ConstantB elecpot");
+    auto im = d.record({"imfmode", "ConstantA", "ConstantB", "elecpot"}, "imfmode ConstantA ConstantB elecpot",
+                       {"imfmode", "constanta", "constantb", "elecpot"});
     c.intermolecular = d.flag(im[0], "imfmode"), c.hamaker_a = im[1], c.hamaker_b = im[2];
     c.electric_potential = im[3];
   }

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -648,4 +649,42 @@ TEST_CASE("hundreds of corrupted TOML dynamic cases parse or are refused naming 
   INFO("parsed " << parsed << ", refused " << refused);
   CHECK(parsed + refused == 300);
   CHECK(refused > 100);
+}
+
+TEST_CASE("bad input in the 4.039 sections names the file, line and field", "[simulation][dynamics]") {
+  const auto base = lines_of(slurp(src(k4039)));
+  struct Edit {
+    std::string needle, replacement, field;  // replacement empty: delete the line
+  };
+  const std::vector<Edit> edits = {
+      {"psa        rsa", "", ""},
+      {"0          1.0000E-019", "", ""},
+      {"0          1.0000E-019", "0 1.0000E-019 NaN 0", "ConstantB"},
+      {"useshock normal", "", ""},
+      {"0         0         0         0         0         0", "3 0 0 0 0 0", "useshock"},
+      {"0         0         0         0         0         0", "1 0.02 0 0 2e-6 1e-6", "tend"},
+      {"1.0135E+005     6.3500E-008", "-1.0135E+005 6.3500E-008 1.8060E-005", "p0"},
+      {"2.3400E-012     6", "2.3400E-012 -6 3 0", "num_susp_nodes"},
+      {"10.000000        10.000000", "", ""},
+      {"0          0          0.000000   0", "0 0 0.0 1", "nfy"},
+  };
+  for (const auto& e : edits) {
+    auto lines = base;
+    auto it = std::find_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(e.needle) != std::string::npos; });
+    REQUIRE(it != lines.end());
+    if (e.replacement.empty())
+      lines.erase(it);
+    else
+      *it = e.replacement;
+    INFO(e.needle << " -> " << e.replacement);
+    try {
+      (void)parse_dynamics_file("bad.def", join(lines));
+      FAIL("accepted");
+    } catch (const hdi::InputError& err) {
+      INFO(err.what());
+      CHECK(err.file() == "bad.def");
+      CHECK(err.line() > 0);
+      if (!e.field.empty()) CHECK(err.field().find(e.field) != std::string::npos);
+    }
+  }
 }
