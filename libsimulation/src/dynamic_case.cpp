@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <numbers>
 
 #include "hdi/core/error.hpp"
@@ -342,6 +343,63 @@ disk::DiskSurfaceParams disk_surface_params(const DynamicCase& c, const DynamicD
   p.track_profile_offset = c.track_offset;
   p.flutter = {c.flutter, c.flutter_start, c.flutter_end, c.flutter_frequency, c.flutter_amplitude};
   p.snapshot_times = c.snapshot_times;
+  return p;
+}
+
+disk::ActuatorParams actuator_params(const DynamicCase& c) {
+  disk::ActuatorParams p;
+  p.inline_actuator = c.inline_actuator, p.arm_length = c.arm_length, p.initial_angle = c.arm_angle;
+  p.initial_velocity = c.arm_velocity, p.reference_radius = c.radius;
+  p.reference_skew = -c.skew;  // libdisk: + = air from the inner to the outer rail (docs/disk.md)
+  p.inner_radius = c.inner_radius, p.outer_radius = c.outer_radius;
+  p.seek_times = c.seek_times, p.seek_accelerations = c.seek_accelerations;
+  return p;
+}
+
+disk::DiskSpeedParams disk_speed_params(const DynamicCase& c) {
+  disk::DiskSpeedParams p;
+  p.speed = c.disk_speed, p.times = c.speed_times, p.speeds = c.speeds;
+  return p;
+}
+
+suspension::SpringDamperParams spring_damper_params(const DynamicCase& c) {
+  suspension::SpringDamperParams p;
+  p.mass = c.mass, p.pitch_inertia = c.pitch_inertia, p.roll_inertia = c.roll_inertia, p.preload = c.load;
+  p.vertical_stiffness = c.vertical_stiffness, p.pitch_stiffness = c.pitch_stiffness;
+  p.roll_stiffness = c.roll_stiffness, p.vertical_damping = c.vertical_damping;
+  p.pitch_damping = c.pitch_damping, p.roll_damping = c.roll_damping;
+  p.static_pitch = c.static_pitch, p.static_roll = c.static_roll;
+  return p;
+}
+
+suspension::ModalSuspensionParams modal_suspension_params(const DynamicCase& c, const DynamicData& data) {
+  suspension::ModalSuspensionParams p;
+  p.modes = data.modes;
+  p.damping.alpha = c.rayleigh_alpha, p.damping.beta = c.rayleigh_beta;
+  p.preload = c.load, p.static_pitch = c.static_pitch, p.static_roll = c.static_roll;
+  return p;
+}
+
+contact::AsperityContactParams asperity_contact_params(const DynamicCase& c) {
+  contact::AsperityContactParams p;
+  p.model = c.contact_model == 2 ? contact::AsperityModel::ChangEtsionBogy : contact::AsperityModel::GreenwoodWilliamson;
+  p.material.elastic_modulus = c.elastic_modulus, p.material.poisson_ratio = c.poisson_ratio;
+  p.material.yield_strength = c.yield_strength, p.material.friction_coefficient = c.friction;
+  p.zones.clear();
+  for (const auto& z : c.contact_zones) {
+    contact::RoughnessZone r;
+    r.sigma = z.sigma, r.density = z.density, r.radius = z.summit_radius;
+    r.start_radius = z.start_radius, r.end_radius = z.end_radius;
+    r.glide_height = z.glide_height > 0 ? z.glide_height : std::numeric_limits<double>::infinity();
+    p.zones.push_back(r);
+  }
+  return p;
+}
+
+contact::SurfaceForceParams surface_force_params(const DynamicCase& c) {
+  contact::SurfaceForceParams p;
+  p.intermolecular = c.intermolecular, p.hamaker_a = c.hamaker_a, p.constant_b = c.hamaker_b;
+  p.potential = c.electric_potential;
   return p;
 }
 

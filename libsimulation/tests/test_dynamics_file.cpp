@@ -688,3 +688,26 @@ TEST_CASE("bad input in the 4.039 sections names the file, line and field", "[si
     }
   }
 }
+
+TEST_CASE("the case maps onto the libraries' parameters with their signs", "[simulation][dynamics]") {
+  const auto c = read_dynamics_file(src(k421)).dyn;
+  const auto a = actuator_params(c);
+  CHECK(a.reference_skew == same(-9.1 * kDeg));  // libdisk takes the 4.21 file's own sign
+  CHECK(a.arm_length == 38.0e-3);
+  CHECK(a.validate().empty());
+  const auto s = spring_damper_params(c);
+  CHECK(s.mass == 6.0e-6);
+  CHECK(s.preload == same(3.0e-3 * kGravity));
+  CHECK(s.vertical_stiffness == 18.0);
+  CHECK(s.validate().empty());
+  CHECK(disk_speed_params(c).speed == same(5400 * kRpm));
+  const auto k = asperity_contact_params(c);
+  CHECK(k.model == hdi::contact::AsperityModel::ChangEtsionBogy);  // icmod 2: elastic-plastic
+  REQUIRE(k.zones.size() == 1);
+  CHECK(k.zones[0].sigma == 3.0e-9);
+  CHECK(std::isinf(k.zones[0].glide_height));  // 4.21 has no glide height: no gating
+  CHECK(k.validate().empty());
+  const auto f = surface_force_params(read_dynamics_file(src(k4039)).dyn);
+  CHECK_FALSE(f.intermolecular);
+  CHECK(f.constant_b == 1.0e-76);
+}

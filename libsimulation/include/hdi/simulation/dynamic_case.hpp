@@ -14,10 +14,15 @@
 #include <utility>
 #include <vector>
 
+#include "hdi/contact/asperity.hpp"
+#include "hdi/contact/surface_forces.hpp"
 #include "hdi/core/grid.hpp"
+#include "hdi/disk/actuator.hpp"
+#include "hdi/disk/disk_speed.hpp"
 #include "hdi/disk/disk_surface.hpp"
 #include "hdi/disk/topography.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
+#include "hdi/suspension/spring_damper.hpp"
 
 namespace hdi::simulation {
 
@@ -247,5 +252,19 @@ DynamicData load_dynamic_data(const DynamicCaseFile& c);
 
 /// The disk surface of a case (waves, zones, asperities with their profiles, track profile, flutter, snapshots).
 disk::DiskSurfaceParams disk_surface_params(const DynamicCase& c, const DynamicData& data);
+
+// The case onto the libraries' parameters (the sign changes in one place; the solver builds its own from these).
+/// Actuator and seek profile; the skew in libdisk's (dynamic simulator's) sign, -c.skew.
+disk::ActuatorParams actuator_params(const DynamicCase& c);
+/// Disk speed: the constant rpm, or the speed profile when it is given.
+disk::DiskSpeedParams disk_speed_params(const DynamicCase& c);
+/// Spring-damper suspension (isusp = 0): mass, inertias, the preload f0, stiffness, damping, psa / rsa.
+suspension::SpringDamperParams spring_damper_params(const DynamicCase& c);
+/// Modal suspension (isusp = 1): the modes read by load_dynamic_data, alfa / beta, the preload, psa / rsa.
+suspension::ModalSuspensionParams modal_suspension_params(const DynamicCase& c, const DynamicData& data);
+/// Asperity contact (icmod, material, zones; a zero glide height means no gating of that zone).
+contact::AsperityContactParams asperity_contact_params(const DynamicCase& c);
+/// Intermolecular and electrostatic forces (imfmode, ConstantA, ConstantB, elecpot).
+contact::SurfaceForceParams surface_force_params(const DynamicCase& c);
 
 }  // namespace hdi::simulation
