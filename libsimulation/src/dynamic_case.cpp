@@ -380,6 +380,11 @@ suspension::ModalSuspensionParams modal_suspension_params(const DynamicCase& c, 
   return p;
 }
 
+suspension::RayleighDamping fe_rayleigh_damping(const DynamicCase& c, suspension::RayleighConvention convention) {
+  return suspension::rayleigh_from_ratios(c.damping_a / 100, c.frequency_a, c.damping_b / 100, c.frequency_b,
+                                          convention);
+}
+
 contact::AsperityContactParams asperity_contact_params(const DynamicCase& c) {
   contact::AsperityContactParams p;
   p.model = c.contact_model == 2 ? contact::AsperityModel::ChangEtsionBogy : contact::AsperityModel::GreenwoodWilliamson;

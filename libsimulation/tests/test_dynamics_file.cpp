@@ -711,3 +711,17 @@ TEST_CASE("the case maps onto the libraries' parameters with their signs", "[sim
   CHECK_FALSE(f.intermolecular);
   CHECK(f.constant_b == 1.0e-76);
 }
+
+TEST_CASE("the FE suspension's Rayleigh damping follows the CML Air manual's example", "[simulation][dynamics]") {
+  DynamicCase c = read_dynamics_file(src(k4039)).dyn;
+  c.damping_a = 5, c.frequency_a = 10, c.damping_b = 5, c.frequency_b = 50000;
+  // CML Air 8.01 manual 3.2.3.6.1: "for 5% damping at 10Hz and 50 KHz we would have a1 = 0.9998 a2 = 2.0e-6"
+  // (printed to 4 and 2 digits: the tolerances)
+  const auto cml = fe_rayleigh_damping(c, hdi::suspension::RayleighConvention::CmlHertz);
+  CHECK(cml.alpha == Approx(0.9998).margin(5e-5));
+  CHECK(cml.beta == Approx(2.0e-6).margin(5e-8));
+  // physical reading: the damping ratio at 2 pi f is the one asked for (relative 1e-12: a 2 x 2 solve)
+  const auto phys = fe_rayleigh_damping(c, hdi::suspension::RayleighConvention::AngularFrequency);
+  CHECK(phys.damping_ratio(2 * std::numbers::pi * 10) == Approx(0.05).epsilon(1e-12));
+  CHECK(phys.damping_ratio(2 * std::numbers::pi * 50000) == Approx(0.05).epsilon(1e-12));
+}

@@ -262,6 +262,9 @@ disk::DiskSpeedParams disk_speed_params(const DynamicCase& c);
 suspension::SpringDamperParams spring_damper_params(const DynamicCase& c);
 /// Modal suspension (isusp = 1): the modes read by load_dynamic_data, alfa / beta, the preload, psa / rsa.
 suspension::ModalSuspensionParams modal_suspension_params(const DynamicCase& c, const DynamicData& data);
+/// Rayleigh damping of the FE suspension (isusp = 2) from damping_a % at frequency_a and damping_b % at
+/// frequency_b; `CmlHertz` reproduces the reference's coefficients (docs/formats.md "dynamics.def").
+suspension::RayleighDamping fe_rayleigh_damping(const DynamicCase& c, suspension::RayleighConvention convention);
 /// Asperity contact (icmod, material, zones; a zero glide height means no gating of that zone).
 contact::AsperityContactParams asperity_contact_params(const DynamicCase& c);
 /// Intermolecular and electrostatic forces (imfmode, ConstantA, ConstantB, elecpot).
