@@ -95,8 +95,8 @@ Action add_convert_command(CLI::App& app) {
                                  "Examples: hdi convert examples/tfc3/run.dat out/tfc3/case.toml\n"
                                  "          hdi convert out/tfc3/case.toml out/tfc3/run.dat\n"
                                  "          hdi convert examples/tfc3-dynamic/dynamics.def out/dyn/case.toml\n"
-                                 "          hdi convert out/dyn/case.toml out/dyn/dynamics.def --layout 4.039");
-  cmd->add_option("input", opt->input, "run.dat or TOML case to read")->required()->check(CLI::ExistingFile);
+                                 "          hdi convert examples/tfc3-dynamic/dynamic.toml out/dyn/dynamics.def");
+  cmd->add_option("input", opt->input, "run.dat, dynamics.def or TOML case to read")->required()->check(CLI::ExistingFile);
   cmd->add_option("output", opt->output, "file to write: *.toml, *.dat or *.def")
       ->required()
       ->check(CLI::Validator(
