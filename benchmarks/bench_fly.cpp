@@ -23,11 +23,14 @@ namespace {
 constexpr const char* usage =
     "usage: bench_fly [--passes K] [--pivot UM] [--wall-depth D] [--wall-tolerance T] [--difmax-x R] [--difmax-y R]\n"
     "                 [--decay-x D] [--decay-y D] [--geometry-weight G] [--round-corners] [--adaptive-walls]\n"
+    "                 [--wall-corners reference|strip|round] [--wall-visibility reference|rail-order]\n"
     "                 [--per-pass] [--residual E]\n"
     "                 [grid sizes: N or NxM ...]\n"
     "  K adaptive passes (repeatable; default 0, 1 and 2), UM the drag moment arm in um (default the slider\n"
     "  thickness, 0 for a planar balance), D and T the adaptive wall quadrature's depth and tolerance (SurfaceParams;\n"
-    "  used with --round-corners, or with --adaptive-walls, which replaces the exact strip rule by the adaptive one);\n"
+    "  used with --adaptive-walls, which replaces the exact wall rule by the adaptive one); --wall-corners and\n"
+    "  --wall-visibility: what rail.dat's walls mean (SurfaceParams; default reference for both; --round-corners is\n"
+    "  --wall-corners round);\n"
     "  grids default to 129 193 257 385 513; R, D, G: the adaptive grid's Max/Min, decay and geometry weight\n"
     "  (AdaptiveGridOptions; defaults run.dat's 100 / 40 and 50, and 1); --per-pass: each pass's grid, solve time,\n"
     "  Reynolds solves, V-cycles and the imbalance after each attitude evaluation; E: the Reynolds solves' relative\n"
@@ -48,8 +51,17 @@ int bench_main(int argc, char** argv) {
     else if (a == "--wall-depth")
       sp.wall_max_depth = static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a));
     else if (a == "--wall-tolerance") sp.wall_tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
-    else if (a == "--round-corners") sp.round_wall_corners = true;
-    else if (a == "--adaptive-walls") sp.exact_strips = false;
+    else if (a == "--round-corners") sp.wall_corners = WallCorners::Round;
+    else if (a == "--adaptive-walls") sp.exact_walls = false;
+    else if (a == "--wall-corners") {
+      const auto v = parse_wall_corners(bench::option_value(argc, argv, i));
+      if (!v) throw bench::UsageError("--wall-corners: expected reference, strip or round");
+      sp.wall_corners = *v;
+    } else if (a == "--wall-visibility") {
+      const auto v = parse_wall_visibility(bench::option_value(argc, argv, i));
+      if (!v) throw bench::UsageError("--wall-visibility: expected reference or rail-order");
+      sp.wall_visibility = *v;
+    }
     else if (a == "--per-pass") per_pass = true;
     else if (a == "--residual") steady.reynolds.tolerance = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--difmax-x") grid_opts.difmax_x = bench::to_number(bench::option_value(argc, argv, i), a);
@@ -78,6 +90,8 @@ int bench_main(int argc, char** argv) {
     fmt::print(stderr, "bench_fly: --residual: {}\n", problems.front());
     return 2;
   }
+  fmt::print("walls: corners {}, visibility {}{}\n", to_string(sp.wall_corners), to_string(sp.wall_visibility),
+             sp.exact_walls ? "" : " (adaptive quadrature)");
   fmt::print("tfc3 fly height, FK slip, standard air 25 C, load error 1e-4, Reynolds residual {:g}; adaptive: run.dat's\n"
              "Max/Min 100 / 40, ", steady.reynolds.tolerance);
   fmt::print("decay 50, from the uniform grid of the same size (passes = adaptations after the first solve);\n"

@@ -1,5 +1,6 @@
 // Benchmark: time to build the exact cell and face moments of tfc3 on uniform grids.
-//   bench_geometry [rail.dat] [grid sizes...]     (default: examples/tfc3/rail.dat 257 513 1025)
+//   bench_geometry [--wall-corners reference|strip|round] [--wall-visibility reference|rail-order] [--adaptive-walls]
+//                  [rail.dat] [grid sizes...]     (default: examples/tfc3/rail.dat 257 513 1025)
 #include <fmt/core.h>
 
 #include <chrono>
@@ -14,17 +15,37 @@
 static int bench_main(int argc, char** argv) {
   hdi::core::reuse_freed_memory();  // as the hdi tool does (no passive OpenMP wait: the geometry uses std::thread)
   using clock = std::chrono::steady_clock;
-  std::string rail = argc > 1 ? argv[1] : std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat";
+  std::string rail = std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat";
   std::vector<std::size_t> sizes;
-  for (int i = 1; i < argc; ++i) bench::no_unknown_option(argv[i]);
-  for (int i = 2; i < argc; ++i) sizes.push_back(static_cast<std::size_t>(bench::to_integer(argv[i], "grid size", 2)));
+  hdi::airbearing::SurfaceParams sp;
+  bool have_rail = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--wall-corners") {
+      const auto v = hdi::airbearing::parse_wall_corners(bench::option_value(argc, argv, i));
+      if (!v) throw bench::UsageError("--wall-corners: expected reference, strip or round");
+      sp.wall_corners = *v;
+    } else if (a == "--wall-visibility") {
+      const auto v = hdi::airbearing::parse_wall_visibility(bench::option_value(argc, argv, i));
+      if (!v) throw bench::UsageError("--wall-visibility: expected reference or rail-order");
+      sp.wall_visibility = *v;
+    } else if (a == "--adaptive-walls") {
+      sp.exact_walls = false;
+    } else {
+      bench::no_unknown_option(a);
+      if (!have_rail) rail = a, have_rail = true;
+      else sizes.push_back(static_cast<std::size_t>(bench::to_integer(a, "grid size", 2)));
+    }
+  }
   if (sizes.empty()) sizes = {257, 513, 1025};
   auto file = hdi::airbearing::read_rail_file(rail);
+  for (const auto& w : file.warnings) fmt::print("warning: {}\n", w);
   auto t0 = clock::now();
-  hdi::airbearing::SurfaceModel surface(file.geometry);
+  hdi::airbearing::SurfaceModel surface(file.geometry, sp);
   double t_build = std::chrono::duration<double>(clock::now() - t0).count();
-  fmt::print("geometry {}: {} rails, decomposition {} pieces built in {:.3f} ms\n", rail, file.geometry.rails.size(),
-             surface.piece_count(), 1e3 * t_build);
+  fmt::print("geometry {}: {} rails, decomposition {} pieces built in {:.3f} ms; walls: corners {}, visibility {}{}\n",
+             rail, file.geometry.rails.size(), surface.piece_count(), 1e3 * t_build, to_string(sp.wall_corners),
+             to_string(sp.wall_visibility), sp.exact_walls ? "" : " (adaptive quadrature)");
   fmt::print("{:>6} {:>10} {:>10} {:>12} {:>14} {:>14}\n", "grid", "cells", "faces", "time [s]", "us per cell",
              "integral [nm]");
   const auto& g = file.geometry;
@@ -43,5 +64,7 @@ static int bench_main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
-  return bench::run(argc, argv, "usage: bench_geometry [rail.dat] [grid sizes...]     (default: examples/tfc3/rail.dat 257 513 1025)\n", [&] { return bench_main(argc, argv); });
+  return bench::run(argc, argv, "usage: bench_geometry [--wall-corners reference|strip|round] [--wall-visibility reference|rail-order]\n"
+                           "                      [--adaptive-walls] [rail.dat] [grid sizes...]\n"
+                           "  (default: examples/tfc3/rail.dat 257 513 1025)\n", [&] { return bench_main(argc, argv); });
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -69,18 +71,50 @@ void check_slider_size(TextReader& r, const SliderGeometry& g) {
     throw r.error("slider thickness", fmt::format("expected a thickness in [0, 0.1] m, found {:g} m", g.thickness));
 }
 
-void check_rail(TextReader& r, const Rail& rail, std::size_t index, int header_line, double length, double width,
-                const std::vector<int>& point_lines) {
+// Rail points a little outside the slider (model1 of flying-td has two at y = 701 um on a 700 um slider; the
+// reference flies it unchanged) are moved onto the outline with a warning; a ramp keeps its plane (its anchors'
+// recesses are recomputed from the plane through the points as given). Points farther out than this share of the
+// slider's size in that direction are refused: a mistyped coordinate, not a rounding of the outline.
+constexpr double kOutsideShare = 0.01;
+
+void check_rail(TextReader& r, Rail& rail, std::size_t index, int header_line, double length, double width,
+                const std::vector<int>& point_lines, std::vector<std::string>& warnings) {
   const std::string name = fmt::format("rail {}", index + 1);
   if (length > 0 && width > 0) {
     const double tol = 1e-9 * std::max(length, width);
+    std::array<double, 3> plane{};
+    bool plane_known = false;
+    bool moved = false;
     for (std::size_t i = 0; i < rail.vertices.size(); ++i) {
-      const auto& p = rail.vertices[i];
-      if (p.x < -tol || p.x > length + tol || p.y < -tol || p.y > width + tol)
-        throw r.error_at(point_lines[std::min(i, point_lines.size() - 1)], fmt::format("{} point {}", name, i + 1),
-                         fmt::format("({:g}, {:g}) m lies outside the slider [0, {:g}] x [0, {:g}] m", p.x, p.y,
-                                     length, width));
+      auto& p = rail.vertices[i];
+      if (!(p.x < -tol || p.x > length + tol || p.y < -tol || p.y > width + tol)) continue;
+      const int line = point_lines[std::min(i, point_lines.size() - 1)];
+      const double dx = std::max({0.0, -p.x, p.x - length}), dy = std::max({0.0, -p.y, p.y - width});
+      if (!(dx <= kOutsideShare * length && dy <= kOutsideShare * width))
+        throw r.error_at(line, fmt::format("{} point {}", name, i + 1),
+                         fmt::format("({:g}, {:g}) m lies outside the slider [0, {:g}] x [0, {:g}] m by more than {:g} "
+                                     "% of its size (points up to {:g} m outside in x and {:g} m in y are moved onto "
+                                     "the outline; beyond that a coordinate is taken as mistyped)",
+                                     p.x, p.y, length, width, 100 * kOutsideShare, kOutsideShare * length,
+                                     kOutsideShare * width));
+      if (rail.kind == RailKind::Ramp && !plane_known) {
+        try {
+          plane = rail.plane(), plane_known = true;
+        } catch (const ConfigError& e) {
+          throw r.error_at(header_line, name, e.what());
+        }
+      }
+      const Point2 was = p;
+      p.x = std::clamp(p.x, 0.0, length), p.y = std::clamp(p.y, 0.0, width);
+      moved = true;
+      warnings.push_back(fmt::format("{}:{}: {} point {} ({:g}, {:g}) m lies {:g} um outside the slider [0, {:g}] x [0, "
+                                     "{:g}] m: moved onto its outline, to ({:g}, {:g}) m{}",
+                                     r.name(), line, name, i + 1, was.x, was.y, 1e6 * std::hypot(dx, dy), length, width,
+                                     p.x, p.y, rail.kind == RailKind::Ramp ? " (the ramp keeps its plane)" : ""));
     }
+    if (moved && rail.kind == RailKind::Ramp)
+      for (std::size_t i = 0; i < 3 && i < rail.vertices.size(); ++i)
+        rail.recess[i] = plane[0] + plane[1] * rail.vertices[i].x + plane[2] * rail.vertices[i].y;
   }
   auto problems = detail::polygon_problems(rail.vertices);
   if (!problems.empty())
@@ -162,7 +196,7 @@ RailFile parse_quick400(TextReader& r, RailFile out) {
       rail.recess = {z[0], z[1], z[2]};
     }
     tidy_polygon(rail, static_cast<std::size_t>(k), out.warnings);
-    check_rail(r, rail, static_cast<std::size_t>(k), header_line, g.length, g.width, point_lines);
+    check_rail(r, rail, static_cast<std::size_t>(k), header_line, g.length, g.width, point_lines, out.warnings);
     g.rails.push_back(std::move(rail));
   }
   std::vector<long> npoints;
@@ -255,7 +289,7 @@ RailFile parse_quick300(TextReader& r, RailFile out, const RailReadOptions& opt)
     }
     rail.wall.assign(rail.vertices.size(), profile);
     tidy_polygon(rail, static_cast<std::size_t>(k), out.warnings);
-    check_rail(r, rail, static_cast<std::size_t>(k), header_line, g.length, g.width, {points_line});
+    check_rail(r, rail, static_cast<std::size_t>(k), header_line, g.length, g.width, {points_line}, out.warnings);
     g.rails.push_back(std::move(rail));
   }
   std::vector<std::string> names{"base recess"};

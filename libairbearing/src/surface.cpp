@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "geometry_detail.hpp"
 #include "hdi/core/error.hpp"
@@ -243,6 +244,14 @@ struct Edge {
   // on the strip, normal coordinate s = ux y - uy x - nc (its sign tells the side of the edge's line)
   double ux = 0, uy = 0, len = 0, cu = 0, nc = 0;
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+  // the reference's zone (WallCorners::Reference): s_out = out_sign s is the distance outside the rail's polygon; the
+  // zone of the side over a lower surface is 0 <= s_out <= reach_out, u >= a_out s_out / reach_out and
+  // u <= len + (b_out - len) s_out / reach_out (the lines from the edge's ends to the crossings of the neighbours'
+  // offset lines, at u = a_out and u = b_out on the edge's own offset line); into the own rail likewise with
+  // s_in = -s_out, reach_in, a_in, b_in
+  double out_sign = 1;
+  double a_out = 0, b_out = 0, a_in = 0, b_in = 0;
+  bool step = true;  // the edge belongs to a step rail (WallVisibility::Reference applies only step rails' walls)
 };
 
 struct Trap {
@@ -280,6 +289,65 @@ double strip_distance(const Edge& e, double x, double y) {
   if (t < 0.0 || t > 1.0) return std::numeric_limits<double>::infinity();
   const double px = e.a.x + t * dx - x, py = e.a.y + t * dy - y;
   return std::sqrt(px * px + py * py);
+}
+
+// Distance from c to a convex polygon (0 inside) or a segment.
+double min_distance(const Poly& r, Point2 c) {
+  bool inside = true;
+  const double o = poly_area(r) > 0 ? 1.0 : -1.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < r.n; ++i) {
+    const Point2 a = r.v[static_cast<std::size_t>(i)], b = r.v[static_cast<std::size_t>((i + 1) % r.n)];
+    if (o * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)) < 0) inside = false;
+    const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+    const double t = l2 > 0 ? std::clamp(((c.x - a.x) * dx + (c.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(a.x + t * dx - c.x, a.y + t * dy - c.y));
+  }
+  return inside ? 0.0 : best;
+}
+double min_distance(const Seg& r, Point2 c) {
+  const double dx = r.b.x - r.a.x, dy = r.b.y - r.a.y, l2 = dx * dx + dy * dy;
+  const double t = l2 > 0 ? std::clamp(((c.x - r.a.x) * dx + (c.y - r.a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(r.a.x + t * dx - c.x, r.a.y + t * dy - c.y);
+}
+
+// Thrown when rounded corners of two different vertices meet on one part (the exact rule then gives the region to
+// the adaptive one: along a ray from one vertex the distance to another is not linear).
+struct RadialOverlap {};
+
+// Gauss-Legendre on [0, 1] with 12 points (degree 23), for the angle and along segments in the polar rule.
+struct GL12 {
+  double x[12], w[12];
+  GL12() {
+    constexpr int n = 12;
+    for (int i = 0; i < n / 2; ++i) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1, p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-17) break;
+      }
+      double p0 = 1, p1 = z;
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+        p0 = p1, p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1);
+      const double wt = 1.0 / ((1 - z * z) * dp * dp);  // weight on [-1, 1] is 2 / ((1 - z^2) P'^2), halved for [0, 1]
+      x[i] = 0.5 * (1 - z), x[n - 1 - i] = 0.5 * (1 + z);
+      w[i] = w[n - 1 - i] = wt;
+    }
+  }
+};
+const GL12& gl12() {
+  static const GL12 r;
+  return r;
 }
 
 // Accumulators receive quadrature points (x, y, g, weight).
@@ -352,8 +420,26 @@ struct SurfaceModel::Impl {
   std::array<double, 3> plane_of(int owner) const {
     return owner < 0 ? std::array<double, 3>{g.base_recess, 0.0, 0.0} : planes[static_cast<std::size_t>(owner)];
   }
-  double wall_distance(const Edge& e, double x, double y) const {
-    return p.round_wall_corners ? segment_distance(e, x, y) : strip_distance(e, x, y);
+  // The argument of wall e's profile at (x, y): the distance to the edge (>= 0 over a lower surface, negated into
+  // the own rail), by the corner rule in force; NaN where the wall's zone does not reach (x, y).
+  double wall_arg(const Edge& e, bool own, double x, double y) const {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    double d;
+    if (p.wall_corners == WallCorners::Round) {
+      d = segment_distance(e, x, y);
+    } else if (p.wall_corners == WallCorners::Strip) {
+      d = strip_distance(e, x, y);
+      if (!std::isfinite(d)) return nan;
+    } else {
+      const double r = own ? e.reach_in : e.reach_out;
+      if (!(e.len > 0) || !(r > 0)) return nan;
+      const double sg = own ? -e.out_sign : e.out_sign;
+      const double u = e.ux * x + e.uy * y - e.cu, so = sg * (e.ux * y - e.uy * x - e.nc);
+      const double ap = own ? e.a_in : e.a_out, bp = own ? e.b_in : e.b_out;
+      if (so < 0 || so > r || u - ap * so / r < 0 || e.len + (bp - e.len) * so / r - u < 0) return nan;
+      d = u < 0 ? std::hypot(x - e.a.x, y - e.a.y) : u > e.len ? std::hypot(x - e.b.x, y - e.b.y) : so;
+    }
+    return own ? -d : d;
   }
   // Recess at (x, y) in trap t, with the walls of the list (edge indices) applied.
   template <class EdgeList>
@@ -364,14 +450,14 @@ struct SurfaceModel::Impl {
       const Edge& e = edges[list[r]];
       if (e.rail != t.owner) continue;
       const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
-      double d = -wall_distance(e, x, y);
+      const double d = wall_arg(e, true, x, y);
       if (d >= w.first_distance()) z = std::max(z, w.at(d));
     }
-    for (int r = 0; r < count; ++r) {  // walls of later rails standing on this surface
+    for (int r = 0; r < count; ++r) {  // walls of other rails standing on this surface
       const Edge& e = edges[list[r]];
       if (e.rail == t.owner) continue;
       const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(e.profile)];
-      double d = wall_distance(e, x, y);
+      const double d = wall_arg(e, false, x, y);
       if (d <= w.last_distance()) z = std::min(z, w.at(d));
     }
     if (tan_taper > 0 && x < xt) z = std::max(z, (xt - x) * tan_taper);
@@ -477,16 +563,17 @@ struct SurfaceModel::Impl {
     return nw.n >= 0 ? z_near(t, nw, x, y) : z_point(t, x, y);
   }
 
-  // Exact integration under the strip rule. An edge's wall shapes the surface only on its zone: the strip of
-  // points whose foot lies on the edge, within the profile's reach of the edge's line (reach_in into the wall's own
-  // rail, reach_out over a lower surface). On the part of a region inside a zone and on one side of the edge's line
+  // Exact integration of the walls. Under the strip rule an edge's wall shapes the surface only on its zone: the
+  // strip of points whose foot lies on the edge, within the profile's reach of the edge's line (reach_in into the
+  // wall's own rail, reach_out over a lower surface); under the reference's rule the zone is its quadrilateral
+  // (integrate_zone), under the round rule the strip and the half discs beyond the edge's ends. On the part of a region inside a zone and on one side of the edge's line
   // the profile's argument is linear (d = k s, the normal distance, negative into the own rail), and on each of the
   // profile's linear pieces the wall is a plane. So every wall reduces, region part by region part, to a plane or
   // to nothing, and the surface to z = min(max(rail, own walls...), other walls...) (then max with the taper): a
   // composition of planes, split along their crossings into parts with one plane each, integrated by the flat
   // rules exactly. No adaptive subdivision, and the thin wedges the strip rule leaves unfilled at convex corners
   // are integrated as they are (an adaptive rule can step over them).
-  bool exact_here() const { return p.exact_strips && !p.round_wall_corners; }
+  bool exact_here() const { return p.exact_walls; }
   struct PlaneZ {
     double c0, cx, cy;
   };
@@ -502,10 +589,22 @@ struct SurfaceModel::Impl {
       acc(x, y, z.c0 + z.cx * x + z.cy * y + g.profile_offset(x, y), kGLw[q] * l);
     }
   }
-  // The planes of one region part: the walls over the own rail (taken by max) and over a lower surface (by min).
+  // A wall whose profile runs in the distance to a vertex on a region part (a rounded corner).
+  struct Radial {
+    Point2 c;     // the vertex
+    int profile;  // 0-based wall profile
+    bool own;     // into the own rail (argument minus the distance, taken by max), else over a lower surface (min)
+  };
+  // The planes of one region part: the walls over the own rail (taken by max) and over a lower surface (by min),
+  // and the radial walls.
   struct PlaneStack {
     static constexpr int kCapacity = 64;  // walls per region (a longer list takes the adaptive rule)
+    static constexpr int kRadial = 8;
     PlaneZ up[kCapacity], down[kCapacity];
+    Radial rad[kRadial];
+  };
+  struct Counts {
+    int nu = 0, nd = 0, nr = 0;  // planes taken by max, by min, radial walls
   };
   // z = max(min(max(cur, up[0..nu)), down[0..nd)), taper) on the region, split where the planes cross; stage
   // counts the planes applied so far (the ups, then the downs, then the taper plane if there is one).
@@ -537,38 +636,100 @@ struct SurfaceModel::Impl {
     integrate_composed(r, PlaneZ{pl[0], pl[1], pl[2]}, up, nu, down, nd, taper, 0, acc);
   }
   // Reduces the walls list[k..n) one by one on the region (dropping a wall where its zone does not reach, cutting
-  // the region at its strip's ends, its edge's line and its profile's points), then integrates the composition.
+  // the region at its zone's boundaries, its edge's line and its profile's points; a part where the profile runs
+  // in the distance to a vertex takes it as a radial wall), then integrates the composition.
   template <class Region, class Acc>
-  void integrate_walls(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, PlaneStack& st, int nu,
-                       int nd, Acc& acc) const {
+  void integrate_walls(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, PlaneStack& st,
+                       Counts c, Acc& acc) const {
     if (!has_measure(r)) return;
-    if (k == n) return integrate_on_rail(r, t, st.up, nu, st.down, nd, acc);
+    if (k == n) {
+      if (c.nr > 0) return integrate_polar(r, t, st, c, acc);
+      return integrate_on_rail(r, t, st.up, c.nu, st.down, c.nd, acc);
+    }
     const Edge& e = edges[list[k]];
     const double reach = e.rail == t.owner ? e.reach_in : e.reach_out;
-    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, nu, nd, acc); };
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, c, acc); };
     if (!(e.len > 0) || !(reach > 0)) return next(r);
+    if (p.wall_corners == WallCorners::Reference) return integrate_zone(r, t, list, n, k, st, c, acc);
+    const bool round = p.wall_corners == WallCorners::Round;
     double ulo, uhi, slo, shi;  // u = ux x + uy y - cu, s = ux y - uy x - nc over the region
     value_range(r, -e.cu, e.ux, e.uy, ulo, uhi);
     value_range(r, -e.nc, -e.uy, e.ux, slo, shi);
     // the zone is not here (its boundary counts as inside, as in z_with: a face may lie on it)
-    if (uhi < 0 || ulo > e.len || slo > reach || shi < -reach) return next(r);
+    if (slo > reach || shi < -reach || (!round && (uhi < 0 || ulo > e.len))) return next(r);
     Region in = r;
-    if (ulo < 0) next(clip(r, e.cu, -e.ux, -e.uy)), in = clip(in, -e.cu, e.ux, e.uy);  // past the strip's ends
-    if (uhi > e.len) next(clip(r, -e.cu - e.len, e.ux, e.uy)), in = clip(in, e.cu + e.len, -e.ux, -e.uy);
+    // past the strip's ends: nothing (Strip), or the distance to the vertex (Round)
+    auto end = [&](const Region& part, Point2 v) {
+      if (round) integrate_cap(part, t, list, n, k, v, st, c, acc);
+      else next(part);
+    };
+    if (ulo < 0) end(clip(r, e.cu, -e.ux, -e.uy), e.a), in = clip(in, -e.cu, e.ux, e.uy);
+    if (uhi > e.len) end(clip(r, -e.cu - e.len, e.ux, e.uy), e.b), in = clip(in, e.cu + e.len, -e.ux, -e.uy);
     if (slo < 0 && shi > 0) {  // both sides of the edge's line
-      integrate_wall_side(clip(in, -e.nc, -e.uy, e.ux), t, list, n, k, 1.0, st, nu, nd, acc);
-      integrate_wall_side(clip(in, e.nc, e.uy, -e.ux), t, list, n, k, -1.0, st, nu, nd, acc);
+      integrate_wall_side(clip(in, -e.nc, -e.uy, e.ux), t, list, n, k, 1.0, st, c, acc);
+      integrate_wall_side(clip(in, e.nc, e.uy, -e.ux), t, list, n, k, -1.0, st, c, acc);
       return;
     }
-    integrate_wall_side(in, t, list, n, k, shi > 0 ? 1.0 : -1.0, st, nu, nd, acc);
+    integrate_wall_side(in, t, list, n, k, shi > 0 ? 1.0 : -1.0, st, c, acc);
+  }
+  // The reference's zone of wall list[k] (WallCorners::Reference): the quadrilateral between the edge, its offset
+  // line at the reach and the lines from the edge's ends to the crossings of the neighbours' offset lines, on the
+  // side of the lower surface (or into the own rail). Outside it the wall does nothing; inside, beside the edge, the
+  // profile runs in the normal distance, beyond the edge's ends in the distance to the vertex.
+  template <class Region, class Acc>
+  void integrate_zone(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, PlaneStack& st,
+                      Counts c, Acc& acc) const {
+    const Edge& e = edges[list[k]];
+    const bool own = e.rail == t.owner;
+    const double reach = own ? e.reach_in : e.reach_out;
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, c, acc); };
+    const double sg = own ? -e.out_sign : e.out_sign;          // the zone's side: sg s >= 0
+    const double s0 = -sg * e.nc, sx = -sg * e.uy, sy = sg * e.ux;  // sg s = s0 + sx x + sy y
+    const double ka = (own ? e.a_in : e.a_out) / reach, kb = ((own ? e.b_in : e.b_out) - e.len) / reach;
+    const double H[4][3] = {{s0, sx, sy},
+                            {reach - s0, -sx, -sy},
+                            {-e.cu - ka * s0, e.ux - ka * sx, e.uy - ka * sy},
+                            {e.len + e.cu + kb * s0, kb * sx - e.ux, kb * sy - e.uy}};
+    Region in = r;
+    for (const auto& h : H) {  // the zone's boundary counts as inside, as in wall_arg
+      double lo, hi;
+      value_range(in, h[0], h[1], h[2], lo, hi);
+      if (hi < 0) return next(in);
+      if (lo < 0) {
+        next(clip(in, -h[0], -h[1], -h[2]));
+        in = clip(in, h[0], h[1], h[2]);
+        if (!has_measure(in)) return;
+      }
+    }
+    double ulo, uhi;
+    value_range(in, -e.cu, e.ux, e.uy, ulo, uhi);
+    if (ulo < 0) integrate_cap(clip(in, e.cu, -e.ux, -e.uy), t, list, n, k, e.a, st, c, acc), in = clip(in, -e.cu, e.ux, e.uy);
+    if (uhi > e.len)
+      integrate_cap(clip(in, -e.cu - e.len, e.ux, e.uy), t, list, n, k, e.b, st, c, acc),
+          in = clip(in, e.cu + e.len, -e.ux, -e.uy);
+    integrate_wall_side(in, t, list, n, k, sg, st, c, acc);
+  }
+  // A part beyond an end of wall list[k]'s edge, where its profile runs in the distance to the vertex v.
+  template <class Region, class Acc>
+  void integrate_cap(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, Point2 v, PlaneStack& st,
+                     Counts c, Acc& acc) const {
+    if (!has_measure(r)) return;
+    const Edge& e = edges[list[k]];
+    const bool own = e.rail == t.owner;
+    if (min_distance(r, v) > (own ? e.reach_in : e.reach_out)) return integrate_walls(r, t, list, n, k + 1, st, c, acc);
+    if (c.nr >= PlaneStack::kRadial || (c.nr > 0 && !(st.rad[0].c == v))) throw RadialOverlap{};
+    st.rad[c.nr] = {v, e.profile, own};
+    Counts c2 = c;
+    ++c2.nr;
+    integrate_walls(r, t, list, n, k + 1, st, c2, acc);
   }
   // The region inside the strip of wall list[k], on the side sigma of its edge's line (+1: s >= 0): d = kd s.
   template <class Region, class Acc>
   void integrate_wall_side(const Region& r, const Trap& t, const std::uint32_t* list, int n, int k, double sigma,
-                           PlaneStack& st, int nu, int nd, Acc& acc) const {
+                           PlaneStack& st, Counts c, Acc& acc) const {
     if (!has_measure(r)) return;
     const Edge& e = edges[list[k]];
-    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, nu, nd, acc); };
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, c, acc); };
     const bool own = e.rail == t.owner;
     const double kd = own ? -sigma : sigma;
     const double c0 = -kd * e.nc, cx = -kd * e.uy, cy = kd * e.ux;
@@ -605,9 +766,379 @@ struct SurfaceModel::Impl {
         b = (R[q + 1] - R[q]) / (D[q + 1] - D[q]), a = R[q] - b * D[q];
       }
       const PlaneZ wp{a + b * c0, b * cx, b * cy};
-      if (own) st.up[nu] = wp;
-      else st.down[nd] = wp;
-      integrate_walls(part, t, list, n, k + 1, st, own ? nu + 1 : nu, own ? nd : nd + 1, acc);
+      Counts c2 = c;
+      if (own) st.up[c2.nu++] = wp;
+      else st.down[c2.nd++] = wp;
+      integrate_walls(part, t, list, n, k + 1, st, c2, acc);
+    }
+  }
+
+  // ---- Rounded corners: polar coordinates about the vertex -------------------------------------------------------
+  // Along a ray from the vertex, or along a segment as a function of the distance to it, every plane is linear in
+  // the parameter and every radial wall is linear in the distance on each piece of its profile, so the surface is a
+  // max / min of such functions, split exactly where two of them cross. The radial direction (and a segment's
+  // pieces where the surface is a plane) is integrated by 4-point Gauss-Legendre, exact for the moments there; the
+  // angle by 12-point Gauss-Legendre on sub-intervals split at the polygon's vertices, where its edges and the
+  // crossing lines of two planes meet the profiles' circles and the circles where a radial wall meets a level
+  // surface, and graded towards the poles of the lines that bound a ray (docs/geometry.md has the accuracy).
+  struct Fn {  // a + b t + q rho(t): a function along a ray (t = rho, q = 0) or a segment
+    double a, b, q;
+    double at(double t, double rho) const { return a + b * t + q * rho; }
+  };
+  // Radial wall q at distance rho: false where it does not apply, else its piece as a + b rho.
+  bool radial_piece(const Radial& q, double rho, double& a, double& b) const {
+    const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(q.profile)];
+    const double d = q.own ? -rho : rho;
+    if (q.own ? !(d >= w.first_distance()) : !(d <= w.last_distance())) return false;
+    const auto& D = w.distance;
+    const auto& R = w.recess;
+    if (!(d > D.front())) return a = R.front(), b = 0, true;
+    if (d >= D.back()) return a = R.back(), b = 0, true;
+    const auto i = static_cast<std::size_t>(std::upper_bound(D.begin(), D.end(), d) - D.begin()) - 1;
+    const double sl = (R[i + 1] - R[i]) / (D[i + 1] - D[i]);
+    a = R[i] - sl * D[i], b = q.own ? -sl : sl;
+    return true;
+  }
+  // The distances where the surface's pieces change along every ray: the profiles' points, and where a radial wall
+  // meets a level surface (the rail or a flat wall piece).
+  void polar_radii(const Trap& t, const PlaneStack& st, Counts c, std::vector<double>& radii) const {
+    radii.clear();
+    std::vector<double> levels;
+    const auto pl = plane_of(t.owner);
+    if (pl[1] == 0 && pl[2] == 0) levels.push_back(pl[0]);
+    for (int i = 0; i < c.nu; ++i)
+      if (st.up[i].cx == 0 && st.up[i].cy == 0) levels.push_back(st.up[i].c0);
+    for (int i = 0; i < c.nd; ++i)
+      if (st.down[i].cx == 0 && st.down[i].cy == 0) levels.push_back(st.down[i].c0);
+    for (int i = 0; i < c.nr; ++i) {
+      const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(st.rad[i].profile)];
+      const double sgn = st.rad[i].own ? -1.0 : 1.0;
+      for (std::size_t j = 0; j < w.distance.size(); ++j) {
+        if (sgn * w.distance[j] > 0) radii.push_back(sgn * w.distance[j]);
+        if (j + 1 < w.distance.size() && w.recess[j + 1] != w.recess[j])
+          for (double z : levels) {  // the crossing with a level z on this piece
+            const double u = (z - w.recess[j]) / (w.recess[j + 1] - w.recess[j]);
+            if (u > 0 && u < 1) {
+              const double rho = sgn * (w.distance[j] + u * (w.distance[j + 1] - w.distance[j]));
+              if (rho > 0) radii.push_back(rho);
+            }
+          }
+      }
+    }
+  }
+  // The planes of the part (the rail, the flat walls, the taper), for the crossings of two of them.
+  int polar_planes(const Trap& t, const PlaneStack& st, Counts c, PlaneZ* out) const {
+    const auto pl = plane_of(t.owner);
+    int m = 0;
+    out[m++] = {pl[0], pl[1], pl[2]};
+    for (int i = 0; i < c.nu; ++i) out[m++] = st.up[i];
+    for (int i = 0; i < c.nd; ++i) out[m++] = st.down[i];
+    if (tan_taper > 0 && t.xb <= xt * (1 + 1e-12)) out[m++] = {xt * tan_taper, -tan_taper, 0.0};
+    return m;
+  }
+  // Integrates the surface along the ray C + rho dir, rho in [r0, r1], with weight wt per unit of rho dA / drho.
+  template <class Acc>
+  void integrate_ray(Point2 C, Point2 dir, double r0, double r1, double wt, const Trap& t, const PlaneStack& st,
+                     Counts c, Acc& acc) const {
+    thread_local std::vector<double> br, cr;
+    thread_local std::vector<Fn> ups, downs;
+    br.assign({r0, r1});
+    for (int i = 0; i < c.nr; ++i) {
+      const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(st.rad[i].profile)];
+      for (double d : w.distance) {
+        const double rho = st.rad[i].own ? -d : d;
+        if (rho > r0 && rho < r1) br.push_back(rho);
+      }
+    }
+    std::sort(br.begin(), br.end());
+    auto along = [&](const PlaneZ& z) { return Fn{z.c0 + z.cx * C.x + z.cy * C.y, z.cx * dir.x + z.cy * dir.y, 0.0}; };
+    const auto pl = plane_of(t.owner);
+    const Fn cur = along({pl[0], pl[1], pl[2]});
+    const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
+    const Fn tp = along({xt * tan_taper, -tan_taper, 0.0});
+    for (std::size_t s = 0; s + 1 < br.size(); ++s) {
+      const double a0 = br[s], a1 = br[s + 1];
+      if (!(a1 > a0)) continue;
+      const double mid = 0.5 * (a0 + a1);
+      ups.clear(), downs.clear();
+      for (int i = 0; i < c.nu; ++i) ups.push_back(along(st.up[i]));
+      for (int i = 0; i < c.nd; ++i) downs.push_back(along(st.down[i]));
+      for (int i = 0; i < c.nr; ++i) {
+        double a, b;
+        if (radial_piece(st.rad[i], mid, a, b)) (st.rad[i].own ? ups : downs).push_back({a, b, 0.0});
+      }
+      // crossings of any two of the lines
+      cr.assign({a0, a1});
+      auto cross = [&](const Fn& f, const Fn& h) {
+        if (f.b != h.b) {
+          const double x = (h.a - f.a) / (f.b - h.b);
+          if (x > a0 && x < a1) cr.push_back(x);
+        }
+      };
+      for (std::size_t i = 0; i < ups.size(); ++i) {
+        cross(cur, ups[i]);
+        for (std::size_t j = i + 1; j < ups.size(); ++j) cross(ups[i], ups[j]);
+        for (const Fn& d : downs) cross(ups[i], d);
+        if (taper) cross(ups[i], tp);
+      }
+      for (std::size_t i = 0; i < downs.size(); ++i) {
+        cross(cur, downs[i]);
+        for (std::size_t j = i + 1; j < downs.size(); ++j) cross(downs[i], downs[j]);
+        if (taper) cross(downs[i], tp);
+      }
+      if (taper) cross(cur, tp);
+      std::sort(cr.begin(), cr.end());
+      for (std::size_t q = 0; q + 1 < cr.size(); ++q) {
+        const double b0 = cr[q], b1 = cr[q + 1];
+        if (!(b1 > b0)) continue;
+        const double m = 0.5 * (b0 + b1);
+        Fn z = cur;
+        for (const Fn& f : ups)
+          if (f.at(m, 0) > z.at(m, 0)) z = f;
+        for (const Fn& f : downs)
+          if (f.at(m, 0) < z.at(m, 0)) z = f;
+        if (taper && tp.at(m, 0) > z.at(m, 0)) z = tp;
+        for (int gq = 0; gq < 4; ++gq) {
+          const double rho = b0 + kGLx[gq] * (b1 - b0);
+          const double x = C.x + rho * dir.x, y = C.y + rho * dir.y;
+          acc(x, y, z.at(rho, 0) + g.profile_offset(x, y), wt * kGLw[gq] * (b1 - b0) * rho);
+        }
+      }
+    }
+  }
+  // The polygon in polar coordinates about the radial walls' vertex.
+  template <class Acc>
+  void integrate_polar(const Poly& r0, const Trap& t, const PlaneStack& st, Counts c, Acc& acc) const {
+    const Point2 C = st.rad[0].c;
+    // without the near-repeated vertices clipping leaves (an edge of length ~1e-20 m has no direction to cut rays by)
+    Poly r;
+    double extent = 0;
+    for (int i = 0; i < r0.n; ++i)
+      extent = std::max(extent, std::hypot(r0.v[static_cast<std::size_t>(i)].x - r0.v[0].x,
+                                           r0.v[static_cast<std::size_t>(i)].y - r0.v[0].y));
+    for (int i = 0; i < r0.n; ++i) {
+      const Point2 v = r0.v[static_cast<std::size_t>(i)];
+      const Point2 w = r.n > 0 ? r.v[static_cast<std::size_t>(r.n - 1)] : r0.v[static_cast<std::size_t>(r0.n - 1)];
+      if (std::hypot(v.x - w.x, v.y - w.y) > 1e-9 * extent) r.v[static_cast<std::size_t>(r.n++)] = v;
+    }
+    if (r.n < 3) return;
+    const double o = poly_area(r) > 0 ? 1.0 : -1.0;
+    double scale = 0;
+    Point2 G{0, 0};
+    for (int i = 0; i < r.n; ++i) {
+      const Point2 v = r.v[static_cast<std::size_t>(i)];
+      G.x += v.x / r.n, G.y += v.y / r.n;
+      scale = std::max(scale, std::hypot(v.x - C.x, v.y - C.y));
+    }
+    const double tiny = 1e-12 * scale;
+    bool strictly_inside = true;
+    for (int i = 0; i < r.n; ++i) {
+      const Point2 a = r.v[static_cast<std::size_t>(i)], b = r.v[static_cast<std::size_t>((i + 1) % r.n)];
+      const double l = std::hypot(b.x - a.x, b.y - a.y);
+      if (!(o * ((b.x - a.x) * (C.y - a.y) - (b.y - a.y) * (C.x - a.x)) > tiny * l)) strictly_inside = false;
+    }
+    if (strictly_inside) {  // (not met: a cap has its vertex on its boundary) split through the vertex
+      integrate_polar(clip(r, -C.x, 1.0, 0.0), t, st, c, acc);
+      integrate_polar(clip(r, C.x, -1.0, 0.0), t, st, c, acc);
+      return;
+    }
+    double gx = G.x - C.x, gy = G.y - C.y;
+    const double gl = std::hypot(gx, gy);
+    if (!(gl > tiny)) return;
+    gx /= gl, gy /= gl;
+    auto angle = [&](double x, double y) {
+      const double dx = x - C.x, dy = y - C.y;
+      return std::atan2(gx * dy - gy * dx, gx * dx + gy * dy);
+    };
+    thread_local std::vector<double> th, radii, poles;
+    th.clear(), poles.clear();
+    double tmin = std::numbers::pi, tmax = -std::numbers::pi;
+    for (int i = 0; i < r.n; ++i) {
+      const Point2 v = r.v[static_cast<std::size_t>(i)];
+      if (std::hypot(v.x - C.x, v.y - C.y) <= tiny) continue;
+      const double a = angle(v.x, v.y);
+      th.push_back(a), tmin = std::min(tmin, a), tmax = std::max(tmax, a);
+    }
+    if (!(tmax > tmin)) return;
+    polar_radii(t, st, c, radii);
+    // a line f0 + fx x + fy y = 0: its crossings with the circles, and its poles (foot angle +- pi / 2)
+    auto line_marks = [&](double f0, double fx, double fy) {
+      const double fl = std::hypot(fx, fy);
+      if (!(fl > 0)) return;
+      const double dist = (f0 + fx * C.x + fy * C.y) / fl;  // signed distance of C; the foot is C - dist n
+      const double nx = fx / fl, ny = fy / fl;
+      if (std::abs(dist) <= tiny) return;
+      const double fa = angle(C.x - dist * nx, C.y - dist * ny);
+      poles.push_back(fa + 0.5 * std::numbers::pi), poles.push_back(fa - 0.5 * std::numbers::pi);
+      for (double R : radii)
+        if (R > std::abs(dist)) {
+          const double h = std::sqrt(R * R - dist * dist);
+          th.push_back(angle(C.x - dist * nx - h * ny, C.y - dist * ny + h * nx));
+          th.push_back(angle(C.x - dist * nx + h * ny, C.y - dist * ny - h * nx));
+        }
+    };
+    for (int i = 0; i < r.n; ++i) {  // the polygon's edges: their circle crossings (within the edge) and poles
+      const Point2 a = r.v[static_cast<std::size_t>(i)], b = r.v[static_cast<std::size_t>((i + 1) % r.n)];
+      line_marks(a.x * b.y - b.x * a.y, a.y - b.y, b.x - a.x);
+    }
+    PlaneZ pz[PlaneStack::kCapacity * 2 + 2];
+    const int np = polar_planes(t, st, c, pz);
+    for (int i = 0; i < np; ++i)  // the crossing lines of two planes: where they meet the polygon and the circles
+      for (int j = i + 1; j < np; ++j) {
+        const double f0 = pz[i].c0 - pz[j].c0, fx = pz[i].cx - pz[j].cx, fy = pz[i].cy - pz[j].cy;
+        if (fx == 0 && fy == 0) continue;
+        line_marks(f0, fx, fy);
+        for (int k = 0; k < r.n; ++k) {
+          const Point2 a = r.v[static_cast<std::size_t>(k)], b = r.v[static_cast<std::size_t>((k + 1) % r.n)];
+          const double va = f0 + fx * a.x + fy * a.y, vb = f0 + fx * b.x + fy * b.y;
+          if ((va < 0) != (vb < 0)) {
+            const double u = va / (va - vb);
+            th.push_back(angle(a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)));
+          }
+        }
+      }
+    std::sort(th.begin(), th.end());
+    // half-planes of the polygon along a ray: h0 + rho h1 >= 0
+    auto ray = [&](double theta, double w) {
+      const double cs = std::cos(theta), sn = std::sin(theta);
+      const Point2 dir{gx * cs - gy * sn, gy * cs + gx * sn};
+      double lo = 0, hi = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < r.n; ++i) {
+        const Point2 a = r.v[static_cast<std::size_t>(i)], b = r.v[static_cast<std::size_t>((i + 1) % r.n)];
+        const double ex = b.x - a.x, ey = b.y - a.y;
+        const double h0 = o * (ex * (C.y - a.y) - ey * (C.x - a.x)), h1 = o * (ex * dir.y - ey * dir.x);
+        if (h1 > 0) lo = std::max(lo, -h0 / h1);
+        else if (h1 < 0) hi = std::min(hi, -h0 / h1);
+        else if (h0 < 0) return;
+      }
+      if (hi > lo) integrate_ray(C, dir, lo, hi, w, t, st, c, acc);
+    };
+    const GL12& R = gl12();
+    auto gauss = [&](auto& self, double ta, double tb, int depth) -> void {
+      double best = std::numeric_limits<double>::infinity();
+      int side = 0;
+      for (double pole : poles)
+        for (double q : {pole - 2 * std::numbers::pi, pole, pole + 2 * std::numbers::pi}) {
+          if (q > ta && q < tb) continue;  // a line parallel to a ray inside the interval bounds none of its rays
+          const double dist = q <= ta ? ta - q : q - tb;
+          if (dist < best) best = dist, side = q <= ta ? -1 : 1;
+        }
+      if (depth < 60 && tb - ta > 2 * best && best > 1e-9 * (tb - ta)) {
+        const double m = side > 0 ? tb - 2 * best : ta + 2 * best;
+        self(self, ta, m, depth + 1);
+        self(self, m, tb, depth + 1);
+        return;
+      }
+      for (int q = 0; q < 12; ++q) ray(ta + R.x[q] * (tb - ta), R.w[q] * (tb - ta));
+    };
+    double prev = tmin;
+    th.push_back(tmax);
+    for (double a : th) {
+      if (!(a > prev)) continue;
+      if (a > tmax) a = tmax;
+      const int parts = std::max(1, static_cast<int>(std::ceil((a - prev) / (std::numbers::pi / 8))));
+      for (int q = 0; q < parts; ++q)
+        gauss(gauss, prev + (a - prev) * q / parts, prev + (a - prev) * (q + 1) / parts, 0);
+      prev = a;
+      if (prev >= tmax) break;
+    }
+  }
+  // A segment, as a function of the distance rho(t) = |P(t) - C| to the radial walls' vertex.
+  template <class Acc>
+  void integrate_polar(const Seg& r, const Trap& t, const PlaneStack& st, Counts c, Acc& acc) const {
+    const Point2 C = st.rad[0].c;
+    const double lx = r.b.x - r.a.x, ly = r.b.y - r.a.y, l = std::hypot(lx, ly);
+    if (!(l > 0)) return;
+    const double tf = ((C.x - r.a.x) * lx + (C.y - r.a.y) * ly) / (l * l);
+    const double dd = std::abs(lx * (C.y - r.a.y) - ly * (C.x - r.a.x)) / l;
+    auto rho = [&](double s) { return std::hypot(dd, l * (s - tf)); };
+    thread_local std::vector<double> bt, cr, radii;
+    thread_local std::vector<Fn> ups, downs;
+    polar_radii(t, st, c, radii);
+    bt.assign({0.0, 1.0});
+    if (tf > 0 && tf < 1) bt.push_back(tf);
+    for (double R : radii)
+      if (R > dd)
+        for (double u : {tf - std::sqrt(R * R - dd * dd) / l, tf + std::sqrt(R * R - dd * dd) / l})
+          if (u > 0 && u < 1) bt.push_back(u);
+    std::sort(bt.begin(), bt.end());
+    auto along = [&](const PlaneZ& z) {
+      return Fn{z.c0 + z.cx * r.a.x + z.cy * r.a.y, z.cx * lx + z.cy * ly, 0.0};
+    };
+    const auto pl = plane_of(t.owner);
+    const Fn cur = along({pl[0], pl[1], pl[2]});
+    const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
+    const Fn tp = along({xt * tan_taper, -tan_taper, 0.0});
+    const GL12& R = gl12();
+    for (std::size_t s = 0; s + 1 < bt.size(); ++s) {
+      const double t0 = bt[s], t1 = bt[s + 1];
+      if (!(t1 > t0)) continue;
+      const double mid = 0.5 * (t0 + t1);
+      ups.clear(), downs.clear();
+      for (int i = 0; i < c.nu; ++i) ups.push_back(along(st.up[i]));
+      for (int i = 0; i < c.nd; ++i) downs.push_back(along(st.down[i]));
+      for (int i = 0; i < c.nr; ++i) {
+        double a, b;
+        if (radial_piece(st.rad[i], rho(mid), a, b)) (st.rad[i].own ? ups : downs).push_back({a, 0.0, b});
+      }
+      cr.assign({t0, t1});
+      auto cross = [&](const Fn& f, const Fn& h) {  // f - h = da + db t + dq rho(t) = 0
+        const double da = f.a - h.a, db = f.b - h.b, dq = f.q - h.q;
+        if (dq == 0) {
+          if (db != 0 && -da / db > t0 && -da / db < t1) cr.push_back(-da / db);
+          return;
+        }
+        // dq^2 (dd^2 + l^2 (t - tf)^2) = (da + db t)^2 (roots of the square; extra ones only add cuts)
+        const double A = dq * dq * l * l - db * db, B = -2 * dq * dq * l * l * tf - 2 * da * db,
+                     Cq = dq * dq * (dd * dd + l * l * tf * tf) - da * da;
+        if (A == 0) {
+          if (B != 0 && -Cq / B > t0 && -Cq / B < t1) cr.push_back(-Cq / B);
+          return;
+        }
+        const double disc = B * B - 4 * A * Cq;
+        if (disc < 0) return;
+        for (double x : {(-B - std::sqrt(disc)) / (2 * A), (-B + std::sqrt(disc)) / (2 * A)})
+          if (x > t0 && x < t1) cr.push_back(x);
+      };
+      std::vector<const Fn*> all{&cur};
+      for (const Fn& f : ups) all.push_back(&f);
+      for (const Fn& f : downs) all.push_back(&f);
+      if (taper) all.push_back(&tp);
+      for (std::size_t i = 0; i < all.size(); ++i)
+        for (std::size_t j = i + 1; j < all.size(); ++j) cross(*all[i], *all[j]);
+      std::sort(cr.begin(), cr.end());
+      for (std::size_t q = 0; q + 1 < cr.size(); ++q) {
+        const double b0 = cr[q], b1 = cr[q + 1];
+        if (!(b1 > b0)) continue;
+        const double m = 0.5 * (b0 + b1), rm = rho(m);
+        Fn z = cur;
+        for (const Fn& f : ups)
+          if (f.at(m, rm) > z.at(m, rm)) z = f;
+        for (const Fn& f : downs)
+          if (f.at(m, rm) < z.at(m, rm)) z = f;
+        if (taper && tp.at(m, rm) > z.at(m, rm)) z = tp;
+        auto point = [&](double u, double w) {
+          const double x = r.a.x + u * lx, y = r.a.y + u * ly;
+          acc(x, y, z.at(u, rho(u)) + g.profile_offset(x, y), w * l);
+        };
+        if (z.q == 0) {  // a plane: exact with 4 points
+          for (int gq = 0; gq < 4; ++gq) point(b0 + kGLx[gq] * (b1 - b0), kGLw[gq] * (b1 - b0));
+          continue;
+        }
+        // in the distance: 12 points per piece, graded towards the branch points tf +- i dd / l of rho
+        auto gauss = [&](auto& self, double u0, double u1, int depth) -> void {
+          const double re = tf <= u0 ? u0 - tf : tf >= u1 ? tf - u1 : 0.0;
+          const double best = std::hypot(re, dd / l);
+          if (depth < 60 && u1 - u0 > 2 * best && best > 1e-9 * (u1 - u0)) {
+            const double mm = tf <= u0 ? u0 + 2 * best : u1 - 2 * best;
+            self(self, u0, mm, depth + 1);
+            self(self, mm, u1, depth + 1);
+            return;
+          }
+          for (int gq = 0; gq < 12; ++gq) point(u0 + R.x[gq] * (u1 - u0), R.w[gq] * (u1 - u0));
+        };
+        gauss(gauss, b0, b1, 0);
+      }
     }
   }
   // A polygon or segment of trap t with the walls that can reach it (the disc of radius rad about (cx, cy)), or all
@@ -621,9 +1152,11 @@ struct SurfaceModel::Impl {
     PlaneStack st;
     Acc local = acc;  // so that a region given up on midway leaves acc as it was
     try {
-      if (nw.n >= 0) integrate_walls(r, t, nw.edge, nw.n, 0, st, 0, 0, local);
-      else integrate_walls(r, t, wall_refs.data() + t.wbeg, all, 0, st, 0, 0, local);
+      if (nw.n >= 0) integrate_walls(r, t, nw.edge, nw.n, 0, st, Counts{}, local);
+      else integrate_walls(r, t, wall_refs.data() + t.wbeg, all, 0, st, Counts{}, local);
     } catch (const PolyOverflow&) {
+      return false;
+    } catch (const RadialOverlap&) {
       return false;
     }
     acc = local;
@@ -855,7 +1388,33 @@ void SurfaceModel::Impl::build() {
       }
       e.xmin = std::min(e.a.x, e.b.x), e.xmax = std::max(e.a.x, e.b.x);
       e.ymin = std::min(e.a.y, e.b.y), e.ymax = std::max(e.a.y, e.b.y);
+      // s = ux y - uy x - nc is positive on the left of the edge: outside for a clockwise polygon
+      e.out_sign = signed_area(rail.vertices) > 0 ? -1.0 : 1.0;
+      e.step = rail.kind == RailKind::Step;
       edges.push_back(e);
+    }
+    // The reference's zone: where the edge's offset line (at its own reach) crosses the offset line of each
+    // neighbour (at the neighbour's reach, 0 without a wall), as u along the edge; parallel neighbours (no
+    // crossing) end the zone on the perpendicular at the shared vertex.
+    const std::size_t first = edges.size() - n;
+    for (std::size_t i = 0; i < n; ++i) {
+      Edge& e = edges[first + i];
+      const Edge& pv = edges[first + (i + n - 1) % n];
+      const Edge& nx = edges[first + (i + 1) % n];
+      if (!(e.len > 0)) continue;
+      // outward unit normals: s_out grows along (-uy, ux) out_sign
+      auto normal = [](const Edge& f) { return Point2{-f.uy * f.out_sign, f.ux * f.out_sign}; };
+      const Point2 ne = normal(e), np = normal(pv), nn = normal(nx);
+      auto crossing = [&](Point2 nf, double sigma, double re, double rf) {
+        // the point A + u d_e + sigma re n_e on the neighbour's offset line n_f . (X - V) = sigma rf
+        const double nd = nf.x * e.ux + nf.y * e.uy, nne = nf.x * ne.x + nf.y * ne.y;
+        if (std::abs(nd) <= 1e-12 || !(re > 0)) return 0.0;
+        return sigma * (rf - re * nne) / nd;
+      };
+      e.a_out = crossing(np, 1.0, e.reach_out, pv.reach_out);
+      e.b_out = e.len + crossing(nn, 1.0, e.reach_out, nx.reach_out);
+      e.a_in = crossing(np, -1.0, e.reach_in, pv.reach_in);
+      e.b_in = e.len + crossing(nn, -1.0, e.reach_in, nx.reach_in);
     }
   }
   // Slab breaks: vertices, proper intersections between edges of different rails, taper start.
@@ -927,9 +1486,17 @@ void SurfaceModel::Impl::build() {
         for (std::uint32_t ei : slab_walls[s]) {
           const Edge& e = edges[ei];
           double reach;
-          if (e.rail == owner) reach = e.reach_in;
-          else if (e.rail > owner) reach = e.reach_out;
-          else continue;
+          if (p.wall_visibility == WallVisibility::Reference) {
+            // every step rail's walls stand on the finished surface outside that rail's polygon
+            if (!e.step) continue;
+            if (e.rail == owner) reach = e.reach_in;
+            else if (!(inside[static_cast<std::size_t>(e.rail)] & 1)) reach = e.reach_out;
+            else continue;
+          } else {
+            if (e.rail == owner) reach = e.reach_in;
+            else if (e.rail > owner) reach = e.reach_out;
+            else continue;
+          }
           if (!(reach > 0)) continue;
           if (e.xmax + reach < xa || e.xmin - reach > xb || e.ymax + reach < tymin || e.ymin - reach > tymax) continue;
           wall_refs.push_back(ei);

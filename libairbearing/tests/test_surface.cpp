@@ -245,17 +245,18 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
   SurfaceParams tight;  // reference accuracy: the closed form is checked to 1e-7
   tight.wall_tolerance = 1e-9;
   tight.wall_max_depth = 8;
+  tight.wall_corners = WallCorners::Strip;  // the strip rule's closed forms (test_wall_rules.cpp has the others')
   SECTION("a wall outside the edge: linear from the rail top to the base over w") {
     g.wall_profiles.push_back({{0.0, w}, {0.0, R}});
     g.rails.push_back(rect_rail(0.3 * mm, 0.3 * mm, 0.7 * mm, 0.7 * mm, 0.0, 1));
     SurfaceModel s(g, tight);
     INFO(std::setprecision(17) << s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width);
     // deficit R w / 2 per unit edge length; convex corners are left unfilled (the strip rule), or rounded with a
-    // deficit pi R w^2 / 12 each when round_wall_corners is set
+    // deficit pi R w^2 / 12 each with WallCorners::Round
     const double strip = R * (1 * mm * 1 * mm - side * side) - 4 * side * R * w / 2;
     const double expected = strip - 4 * std::numbers::pi * R * w * w / 12;
     SurfaceParams rounded = tight;
-    rounded.round_wall_corners = true;
+    rounded.wall_corners = WallCorners::Round;
     SurfaceModel sr(g, rounded);
     CHECK(sr.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width == Approx(expected).epsilon(1e-7));
     // the strip rule is integrated exactly (corners included): to rounding
@@ -273,7 +274,7 @@ TEST_CASE("straight and cornered wall profiles integrate to their closed form", 
     const double strip = R * (1 * mm * 1 * mm - side * side) - 4 * R * w * w / 24;
     CHECK(grid_integral(s, uniform(g, 29, 31)) == Approx(strip).epsilon(1e-12));  // exact, own-rail walls too
     SurfaceParams rounded = tight;
-    rounded.round_wall_corners = true;
+    rounded.wall_corners = WallCorners::Round;
     CHECK(grid_integral(SurfaceModel(g, rounded), uniform(g, 29, 31)) ==
           Approx(strip - 4 * std::numbers::pi * R * w * w / 96).epsilon(1e-7));
     CHECK(s.recess(0.7 * mm - w / 4, 0.5 * mm) == Approx(R / 4).epsilon(1e-12));
@@ -286,7 +287,7 @@ TEST_CASE("wall quadrature converges as its tolerance tightens", "[airbearing][s
   std::vector<double> values;
   for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
     SurfaceParams p;
-    p.exact_strips = false;  // the adaptive rule (the exact one does not depend on the tolerance)
+    p.exact_walls = false;  // the adaptive rule (the exact one does not depend on the tolerance)
     p.wall_tolerance = tol;
     p.wall_max_depth = 10;
     values.push_back(SurfaceModel(g, p).cell_moments(cell).mean_g(1));
@@ -328,7 +329,7 @@ TEST_CASE("beside a single wall the exact strip rule gives the closed form at th
   CHECK(exact.face_moments_x(xe + w, 0.45 * mm, 0.46 * mm).mean_g(1) == Approx(R).epsilon(1e-13));
   // the adaptive rule at its default tolerance is only close
   SurfaceParams adaptive;
-  adaptive.exact_strips = false;
+  adaptive.exact_walls = false;
   const double approx = SurfaceModel(g, adaptive).cell_moments(cell).mean_g(1);
   CHECK(approx == Approx(mean).epsilon(1e-3));
 }
@@ -367,8 +368,10 @@ TEST_CASE("tfc3 with its walls integrates exactly: the same total on every grid,
                         {0.832 * mm, 0.842 * mm, 0.045 * mm, 0.056 * mm},
                         {0.836 * mm, 0.8405 * mm, 0.30 * mm, 0.33 * mm},
                         {0.10 * mm, 0.12 * mm, 0.15 * mm, 0.17 * mm}};
-  // a fifth of the range over n: the adaptive rule of before misses it by 10 times
-  for (const auto& c : cells) check_against_sampling(s, c, 600, 0.2);
+  // 0.35 of the range over n: with the reference's wall rules the trailing pad's cell (x 0.836 mm) differs from
+  // 600^2, 1200^2 and 3000^2 samples by 0.20 of it each time (11.463, 11.383, 11.399 nm against 11.410 nm: jumps
+  // along the rows); the adaptive rule of before missed the polyline corners by 10 times a fifth
+  for (const auto& c : cells) check_against_sampling(s, c, 600, 0.35);
 }
 
 TEST_CASE("the CML Air manual's sample slider (walls into the rail, taper, crown) integrates exactly too",
@@ -429,13 +432,20 @@ TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist inte
       g.rails.push_back(rail);
     }
     INFO("seed " << seed);
+    // the strip rule (planes only) to 1e-11; the reference's rule, where a rounded corner meets a ramp, the taper or
+    // a sloped wall piece (a conic the angular Gauss rule is not split at), to 1e-10: measured 3e-11 on seed 5
+    SurfaceParams strip;
+    strip.wall_corners = WallCorners::Strip;
+    const SurfaceModel ss(g, strip);
+    const double whole_strip = ss.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
+    CHECK(grid_integral(ss, uniform(g, 90, 71)) == Approx(whole_strip).epsilon(1e-11));
     const SurfaceModel s(g);
     const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
-    CHECK(grid_integral(s, uniform(g, 37, 29)) == Approx(whole).epsilon(1e-11));
-    CHECK(grid_integral(s, uniform(g, 90, 71)) == Approx(whole).epsilon(1e-11));
+    CHECK(grid_integral(s, uniform(g, 37, 29)) == Approx(whole).epsilon(1e-10));
+    CHECK(grid_integral(s, uniform(g, 90, 71)) == Approx(whole).epsilon(1e-10));
     const hdi::core::Grid2D stretched{hdi::core::make_geometric_series_grid(0, g.length, {53, {}, {}, {1.04}}),
                                       hdi::core::make_geometric_series_grid(0, g.width, {47, {}, {}, {0.97}})};
-    CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-11));
+    CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-10));
     for (int r = 0; r < rails; ++r) {
       const Point2 v = g.rails[static_cast<std::size_t>(r)].vertices[0];
       const double hx = uni(8, 25) * 1e-6, hy = uni(8, 25) * 1e-6;
@@ -538,5 +548,10 @@ TEST_CASE("with crown camber and twist no grid point lies below the exact minimu
     for (int j = 0; j <= 400; ++j) grid_min = std::min(grid_min, s.spacing(att, g.length * i / 400, g.width * j / 400));
   CHECK(m.h <= grid_min + 1e-18);
   CHECK(m.h > grid_min - 0.2e-9);  // the exact minimum lies within a grid cell's slope of the sampled one
-  CHECK(s.spacing(att, m.x, m.y) == Approx(m.h).epsilon(0).margin(1e-15));
+  // the minimum lies on the trailing pad's edge x = 0.84 mm, where the surface steps (the wall beside it ends on that
+  // line): the spacing there or just beside it (1 nm, a change of pitch x 1 nm ~ 1.2e-13 m) is the minimum
+  double beside = s.spacing(att, m.x, m.y);
+  for (double dx : {-1e-9, 1e-9})
+    for (double dy : {-1e-9, 1e-9}) beside = std::min(beside, s.spacing(att, m.x + dx, m.y + dy));
+  CHECK(beside == Approx(m.h).epsilon(0).margin(2e-13));
 }

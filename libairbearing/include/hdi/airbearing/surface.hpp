@@ -13,7 +13,8 @@
 /// intersection and the taper start) gives pieces on which the top surface is one plane. A cell is clipped
 /// against the pieces and each convex clip is integrated by a Gauss rule exact for polynomials of degree 6
 /// (so every moment below is exact for step and ramp rails, taper, crown, camber and twist). Pieces that a
-/// wall profile can reach are integrated by adaptive quadrature of the point evaluator instead.
+/// wall profile can reach are cut until each part has one plane (or one profile in the distance to a vertex,
+/// integrated in polar coordinates about it): SurfaceParams::exact_walls.
 #include <array>
 #include <functional>
 #include <memory>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "hdi/airbearing/geometry.hpp"
+#include "hdi/airbearing/models.hpp"
 
 namespace hdi::airbearing {
 
@@ -67,9 +69,22 @@ struct FaceMoments {
   double mean_h(int n, const Attitude& att, double length, double width) const;
 };
 
-/// Numerical parameters of the surface evaluator.
+/// Numerical parameters of the surface evaluator, and what rail.dat's walls mean (docs/geometry.md, "Walls").
 struct SurfaceParams {
-  /// Accuracy of the adaptive quadrature near walls (used with round_wall_corners or exact_strips = false only),
+  /// The zone a wall covers next to its edge's vertices. Reference (default: the reference's rule, which defines
+  /// what a wall in rail.dat means): each walled edge's zone is the quadrilateral bounded by the edge and the
+  /// crossings of its neighbours' offset lines (each edge offset by its own wall's reach, 0 without a wall); the
+  /// profile at the normal distance beside the edge, at the distance to the nearer vertex beyond its ends (rounded
+  /// convex corners; a wall beside an unwalled edge ends on that edge's line; concave corners split along the line
+  /// to the crossing). Strip: the edge's perpendicular strip only (convex wedges unfilled). Round: the distance to
+  /// the edge segment (round caps also beside unwalled edges).
+  WallCorners wall_corners = WallCorners::Reference;
+  /// Which walls show where rails touch or overlap. Reference (default): the tops are painted first (the last rail
+  /// containing a point gives its top), then every step rail's walls stand on the finished surface outside that
+  /// rail's polygon (the shallower of the two; a ramp's walls are not applied). RailOrder: a later rail's polygon
+  /// removes the walls of earlier rails inside it (and ramps' walls apply like step rails').
+  WallVisibility wall_visibility = WallVisibility::Reference;
+  /// Accuracy of the adaptive quadrature near walls (used with exact_walls = false only, or as the fallback below),
   /// relative to the largest recess, per unit area. Kinks in wall
   /// profiles converge slowly; tighten it (and raise wall_max_depth) for reference computations. On tfc3 3e-4
   /// leaves the grid-summed mean offset as close to the tight value as 1e-4 did (within 0.0023 nm of 723.677 nm at
@@ -80,17 +95,14 @@ struct SurfaceParams {
   /// 0.0025 nm at 193^2 and 385^2. The flying attitudes at 193^2, 385^2 and 769^2 adaptive agree to 2e-5, and
   /// depth 2 builds the geometry about 40 % faster at 193^2 (docs/geometry.md).
   int wall_max_depth = 2;
-  /// false (default): an edge's wall covers the strip beside the edge only (the distance is the normal distance to
-  /// the edge's line, CML Air manual 3.1.3.3, and convex corners are left unfilled), which is what reproduces the
-  /// reference's tfc3 forces; true: distance to the edge segment, so walls round convex corners.
-  bool round_wall_corners = false;
-  /// true (default, with the strip rule): a piece that walls reach is cut along their strips' ends, their edges'
-  /// lines, their profiles' points and the crossings of the planes that meet there, and integrated exactly, without
-  /// adaptive subdivision (docs/geometry.md). The adaptive rule (wall_tolerance, wall_max_depth) is left for
-  /// round_wall_corners, for exact_strips = false (for checking one rule against the other), and as a fallback for a
-  /// piece with more walls near it than the exact rule's stack holds (64) or whose cuts would exceed 32 vertices
-  /// (neither happens on tfc3).
-  bool exact_strips = true;
+  /// true (default): a piece that walls reach is cut along their zones' boundaries, their edges' lines, their
+  /// profiles' points and the crossings of the planes that meet there, and integrated exactly; where a wall's
+  /// profile runs in the distance to a vertex (rounded corners), the part is integrated in polar coordinates about
+  /// that vertex, exactly in the radius and by Gauss rules split at every breakpoint in the angle (docs/geometry.md).
+  /// false: the adaptive rule (wall_tolerance, wall_max_depth), for checking one rule against the other; it is also
+  /// the fallback for a piece with more walls near it than the exact rule's stack holds (64), whose cuts would
+  /// exceed 32 vertices, or where rounded corners of two different vertices overlap (none happens on tfc3).
+  bool exact_walls = true;
   std::vector<std::string> validate() const;
 };
 
