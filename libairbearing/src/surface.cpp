@@ -311,43 +311,69 @@ double min_distance(const Seg& r, Point2 c) {
   return std::hypot(r.a.x + t * dx - c.x, r.a.y + t * dy - c.y);
 }
 
+// The outward normals of the octagon circumscribing a circle (its sides at the radius from the centre; the factor
+// keeps them a rounding error outside).
+constexpr double kOctagon[8][2] = {{1, 0},
+                                   {0.70710678118654752, 0.70710678118654752},
+                                   {0, 1},
+                                   {-0.70710678118654752, 0.70710678118654752},
+                                   {-1, 0},
+                                   {-0.70710678118654752, -0.70710678118654752},
+                                   {0, -1},
+                                   {0.70710678118654752, -0.70710678118654752}};
+constexpr double kOctagonApothem = 1.0 + 1e-9;
+
 // Thrown when rounded corners of two different vertices meet on one part (the exact rule then gives the region to
 // the adaptive one: along a ray from one vertex the distance to another is not linear).
 struct RadialOverlap {};
 
-// Gauss-Legendre on [0, 1] with 12 points (degree 23), for the angle and along segments in the polar rule.
-struct GL12 {
-  double x[12], w[12];
-  GL12() {
-    constexpr int n = 12;
+// Gauss-Legendre rules on [0, 1] with n = 6, 8 or 12 points (degree 2n - 1), for the angle and along segments in
+// the polar rule.
+struct GaussRule {
+  int n = 0;
+  double x[12]{}, w[12]{};
+  explicit GaussRule(int points) : n(points) {
     for (int i = 0; i < n / 2; ++i) {
-      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
+      auto legendre = [&](double& pn, double& dp) {  // P_n(z) and P_n'(z)
         double p0 = 1, p1 = z;
         for (int k = 2; k <= n; ++k) {
           const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
           p0 = p1, p1 = p2;
         }
-        dp = n * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
+        pn = p1, dp = n * (z * p1 - p0) / (z * z - 1);
+      };
+      double pn = 0, dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        legendre(pn, dp);
+        const double dz = pn / dp;
         z -= dz;
         if (std::abs(dz) < 1e-17) break;
       }
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1, p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
+      legendre(pn, dp);
       const double wt = 1.0 / ((1 - z * z) * dp * dp);  // weight on [-1, 1] is 2 / ((1 - z^2) P'^2), halved for [0, 1]
       x[i] = 0.5 * (1 - z), x[n - 1 - i] = 0.5 * (1 + z);
       w[i] = w[n - 1 - i] = wt;
     }
   }
 };
-const GL12& gl12() {
-  static const GL12 r;
-  return r;
+const GaussRule& gauss_rule(int n) {
+  static const GaussRule r6(6), r8(8), r12(12);
+  return n <= 6 ? r6 : n <= 8 ? r8 : r12;
+}
+// The fewest points (6, 8 or 12) for an angular interval of length len whose integrand is, but for the lines that
+// bound the rays (poles at distance `pole` from the interval), a trigonometric polynomial of degree <= 8 (x^i y^j
+// g^k, i + j + k <= 3, with crown, camber and twist quadratic): Gauss-Legendre's error for an entire function,
+// (8 len / 2)^(2n) / (2n)!, and for a pole at relative distance a = 1 + 2 pole / len, (a + sqrt(a^2 - 1))^(-2n),
+// both below 1e-16.
+int angular_points(double len, double pole) {
+  const double a = 1 + 2 * pole / len, rho = a + std::sqrt(std::max(0.0, a * a - 1));
+  for (int n : {6, 8}) {
+    double fact = 1;
+    for (int k = 2; k <= 2 * n; ++k) fact *= k;
+    if (std::pow(4 * len, 2 * n) / fact < 1e-16 && std::pow(rho, -2 * n) < 1e-16) return n;
+  }
+  return 12;
 }
 
 // Accumulators receive quadrature points (x, y, g, weight).
@@ -716,12 +742,29 @@ struct SurfaceModel::Impl {
     if (!has_measure(r)) return;
     const Edge& e = edges[list[k]];
     const bool own = e.rail == t.owner;
-    if (min_distance(r, v) > (own ? e.reach_in : e.reach_out)) return integrate_walls(r, t, list, n, k + 1, st, c, acc);
+    const double reach = own ? e.reach_in : e.reach_out;
+    auto next = [&](const Region& part) { integrate_walls(part, t, list, n, k + 1, st, c, acc); };
+    if (min_distance(r, v) > reach) return next(r);
+    // the profile applies within its reach of v only: the parts outside the octagon about that disc take the
+    // plane rules (the polar rule's cost grows with the area it covers)
+    Region in = r;
+    for (int q = 0; q < 8; ++q) {
+      const double nx = kOctagon[q][0], ny = kOctagon[q][1];
+      const double h0 = reach * kOctagonApothem + nx * v.x + ny * v.y;  // h0 - n . X >= 0 inside
+      double lo, hi;
+      value_range(in, h0, -nx, -ny, lo, hi);
+      if (hi < 0) return next(in);
+      if (lo < 0) {
+        next(clip(in, -h0, nx, ny));
+        in = clip(in, h0, -nx, -ny);
+        if (!has_measure(in)) return;
+      }
+    }
     if (c.nr >= PlaneStack::kRadial || (c.nr > 0 && !(st.rad[0].c == v))) throw RadialOverlap{};
     st.rad[c.nr] = {v, e.profile, own};
     Counts c2 = c;
     ++c2.nr;
-    integrate_walls(r, t, list, n, k + 1, st, c2, acc);
+    integrate_walls(in, t, list, n, k + 1, st, c2, acc);
   }
   // The region inside the strip of wall list[k], on the side sigma of its edge's line (+1: s >= 0): d = kd s.
   template <class Region, class Acc>
@@ -778,7 +821,7 @@ struct SurfaceModel::Impl {
   // the parameter and every radial wall is linear in the distance on each piece of its profile, so the surface is a
   // max / min of such functions, split exactly where two of them cross. The radial direction (and a segment's
   // pieces where the surface is a plane) is integrated by 4-point Gauss-Legendre, exact for the moments there; the
-  // angle by 12-point Gauss-Legendre on sub-intervals split at the polygon's vertices, where its edges and the
+  // angle by 6- to 12-point Gauss-Legendre (angular_points) on sub-intervals split at the polygon's vertices, where its edges and the
   // crossing lines of two planes meet the profiles' circles and the circles where a radial wall meets a level
   // surface, and graded towards the poles of the lines that bound a ray (docs/geometry.md has the accuracy).
   struct Fn {  // a + b t + q rho(t): a function along a ray (t = rho, q = 0) or a segment
@@ -799,8 +842,26 @@ struct SurfaceModel::Impl {
     a = R[i] - sl * D[i], b = q.own ? -sl : sl;
     return true;
   }
+  // The pieces of radial wall q in the distance rho >= 0 where it applies: [r0, r1] with value a + b rho.
+  struct RadialPiece {
+    double r0, r1, a, b;
+  };
+  void radial_pieces(const Radial& q, std::vector<RadialPiece>& out) const {
+    out.clear();
+    const WallProfile& w = g.wall_profiles[static_cast<std::size_t>(q.profile)];
+    std::vector<double> cuts{0.0};
+    for (double d : w.distance)
+      if ((q.own ? -d : d) > 0) cuts.push_back(q.own ? -d : d);
+    std::sort(cuts.begin(), cuts.end());
+    cuts.push_back(std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const double m = std::isfinite(cuts[k + 1]) ? 0.5 * (cuts[k] + cuts[k + 1]) : cuts[k] + 1.0;
+      double a, b;
+      if (cuts[k + 1] > cuts[k] && radial_piece(q, m, a, b)) out.push_back({cuts[k], cuts[k + 1], a, b});
+    }
+  }
   // The distances where the surface's pieces change along every ray: the profiles' points, and where a radial wall
-  // meets a level surface (the rail or a flat wall piece).
+  // meets a level surface (the rail or a flat wall piece) or another radial wall.
   void polar_radii(const Trap& t, const PlaneStack& st, Counts c, std::vector<double>& radii) const {
     radii.clear();
     std::vector<double> levels;
@@ -824,6 +885,19 @@ struct SurfaceModel::Impl {
             }
           }
       }
+    }
+    if (c.nr > 1) {  // two radial walls about the same vertex cross on a circle
+      std::vector<RadialPiece> pi, pj;
+      for (int i = 0; i < c.nr; ++i)
+        for (int j = i + 1; j < c.nr; ++j) {
+          radial_pieces(st.rad[i], pi), radial_pieces(st.rad[j], pj);
+          for (const auto& u : pi)
+            for (const auto& v : pj)
+              if (u.b != v.b) {
+                const double rho = (v.a - u.a) / (u.b - v.b);
+                if (rho > std::max(u.r0, v.r0) && rho < std::min(u.r1, v.r1)) radii.push_back(rho);
+              }
+        }
     }
   }
   // The planes of the part (the rail, the flat walls, the taper), for the crossings of two of them.
@@ -997,6 +1071,57 @@ struct SurfaceModel::Impl {
           }
         }
       }
+    // where a radial wall meets a sloped plane (the rail, a flat wall piece, the taper): a conic, or a line where the
+    // wall is level; its crossings with the polygon's edges and with the circles at the ends of the wall's piece
+    thread_local std::vector<RadialPiece> pieces;
+    for (int i = 0; i < c.nr; ++i) {
+      radial_pieces(st.rad[i], pieces);
+      for (int j = 0; j < np; ++j) {
+        const PlaneZ& P = pz[j];
+        if (P.cx == 0 && P.cy == 0) continue;  // level: circles (polar_radii)
+        for (const auto& pc : pieces) {
+          if (pc.b == 0) {  // the line P(X) = a
+            line_marks(P.c0 - pc.a, P.cx, P.cy);
+            for (int k = 0; k < r.n; ++k) {
+              const Point2 a = r.v[static_cast<std::size_t>(k)], b = r.v[static_cast<std::size_t>((k + 1) % r.n)];
+              const double va = P.c0 - pc.a + P.cx * a.x + P.cy * a.y, vb = P.c0 - pc.a + P.cx * b.x + P.cy * b.y;
+              if ((va < 0) != (vb < 0)) {
+                const double u = va / (va - vb);
+                th.push_back(angle(a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)));
+              }
+            }
+            continue;
+          }
+          for (int k = 0; k < r.n; ++k) {  // along the edge: b rho(u) = P(u) - a, squared
+            const Point2 a = r.v[static_cast<std::size_t>(k)], b = r.v[static_cast<std::size_t>((k + 1) % r.n)];
+            const double lx = b.x - a.x, ly = b.y - a.y, l2 = lx * lx + ly * ly;
+            if (!(l2 > 0)) continue;
+            const double px = a.x - C.x, py = a.y - C.y;  // rho^2 = l2 u^2 + 2 (p . l) u + |p|^2
+            const double e0 = P.c0 + P.cx * a.x + P.cy * a.y - pc.a, e1 = P.cx * lx + P.cy * ly;
+            const double A = pc.b * pc.b * l2 - e1 * e1, B = 2 * pc.b * pc.b * (px * lx + py * ly) - 2 * e0 * e1,
+                         Cq = pc.b * pc.b * (px * px + py * py) - e0 * e0;
+            double roots[2];
+            int nr = 0;
+            if (A == 0) {
+              if (B != 0) roots[nr++] = -Cq / B;
+            } else if (const double disc = B * B - 4 * A * Cq; disc >= 0) {
+              roots[nr++] = (-B - std::sqrt(disc)) / (2 * A), roots[nr++] = (-B + std::sqrt(disc)) / (2 * A);
+            }
+            for (int q = 0; q < nr; ++q)
+              if (roots[q] > 0 && roots[q] < 1) th.push_back(angle(a.x + roots[q] * lx, a.y + roots[q] * ly));
+          }
+          for (double R : {pc.r0, pc.r1}) {  // the line P(X) = a + b R on the circle rho = R
+            if (!(R > 0) || !std::isfinite(R)) continue;
+            const double f0 = P.c0 - pc.a - pc.b * R, fl = std::hypot(P.cx, P.cy);
+            const double dist = (f0 + P.cx * C.x + P.cy * C.y) / fl, nx = P.cx / fl, ny = P.cy / fl;
+            if (std::abs(dist) >= R) continue;
+            const double h = std::sqrt(R * R - dist * dist);
+            th.push_back(angle(C.x - dist * nx - h * ny, C.y - dist * ny + h * nx));
+            th.push_back(angle(C.x - dist * nx + h * ny, C.y - dist * ny - h * nx));
+          }
+        }
+      }
+    }
     std::sort(th.begin(), th.end());
     // half-planes of the polygon along a ray: h0 + rho h1 >= 0
     auto ray = [&](double theta, double w) {
@@ -1013,7 +1138,6 @@ struct SurfaceModel::Impl {
       }
       if (hi > lo) integrate_ray(C, dir, lo, hi, w, t, st, c, acc);
     };
-    const GL12& R = gl12();
     auto gauss = [&](auto& self, double ta, double tb, int depth) -> void {
       double best = std::numeric_limits<double>::infinity();
       int side = 0;
@@ -1029,7 +1153,8 @@ struct SurfaceModel::Impl {
         self(self, m, tb, depth + 1);
         return;
       }
-      for (int q = 0; q < 12; ++q) ray(ta + R.x[q] * (tb - ta), R.w[q] * (tb - ta));
+      const GaussRule& R = gauss_rule(angular_points(tb - ta, best));
+      for (int q = 0; q < R.n; ++q) ray(ta + R.x[q] * (tb - ta), R.w[q] * (tb - ta));
     };
     double prev = tmin;
     th.push_back(tmax);
@@ -1069,7 +1194,7 @@ struct SurfaceModel::Impl {
     const Fn cur = along({pl[0], pl[1], pl[2]});
     const bool taper = tan_taper > 0 && t.xb <= xt * (1 + 1e-12);
     const Fn tp = along({xt * tan_taper, -tan_taper, 0.0});
-    const GL12& R = gl12();
+    const GaussRule& R = gauss_rule(12);
     for (std::size_t s = 0; s + 1 < bt.size(); ++s) {
       const double t0 = bt[s], t1 = bt[s + 1];
       if (!(t1 > t0)) continue;

@@ -432,8 +432,8 @@ TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist inte
       g.rails.push_back(rail);
     }
     INFO("seed " << seed);
-    // the strip rule (planes only) to 1e-11; the reference's rule, where a rounded corner meets a ramp, the taper or
-    // a sloped wall piece (a conic the angular Gauss rule is not split at), to 1e-10: measured 3e-11 on seed 5
+    // both the strip rule (planes only) and the reference's (rounded corners meeting ramps, the taper and sloped wall
+    // pieces along conics, which the angular rule is split at) to 1e-11: measured 3e-15 to 7e-15 with the reference's
     SurfaceParams strip;
     strip.wall_corners = WallCorners::Strip;
     const SurfaceModel ss(g, strip);
@@ -441,11 +441,11 @@ TEST_CASE("random sliders with walls, ramps, taper, crown, camber and twist inte
     CHECK(grid_integral(ss, uniform(g, 90, 71)) == Approx(whole_strip).epsilon(1e-11));
     const SurfaceModel s(g);
     const double whole = s.cell_moments({0, g.length, 0, g.width}).mean_g(1) * g.length * g.width;
-    CHECK(grid_integral(s, uniform(g, 37, 29)) == Approx(whole).epsilon(1e-10));
-    CHECK(grid_integral(s, uniform(g, 90, 71)) == Approx(whole).epsilon(1e-10));
+    CHECK(grid_integral(s, uniform(g, 37, 29)) == Approx(whole).epsilon(1e-11));
+    CHECK(grid_integral(s, uniform(g, 90, 71)) == Approx(whole).epsilon(1e-11));
     const hdi::core::Grid2D stretched{hdi::core::make_geometric_series_grid(0, g.length, {53, {}, {}, {1.04}}),
                                       hdi::core::make_geometric_series_grid(0, g.width, {47, {}, {}, {0.97}})};
-    CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-10));
+    CHECK(grid_integral(s, stretched) == Approx(whole).epsilon(1e-11));
     for (int r = 0; r < rails; ++r) {
       const Point2 v = g.rails[static_cast<std::size_t>(r)].vertices[0];
       const double hx = uni(8, 25) * 1e-6, hy = uni(8, 25) * 1e-6;
