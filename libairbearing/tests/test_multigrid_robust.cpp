@@ -13,7 +13,15 @@ namespace {
 // tfc3 at the reference attitude of ../shared/cases/tfc3 (27 mm, 5.5 deg, 10000 rpm, FK, standard air).
 struct Tfc3 {
   SliderGeometry g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
-  SurfaceModel surface{g};
+  // The strip wall rule, on which these cases were built (the residual at the deep recess's oblique corner,
+  // docs/reynolds.md). Under the reference's rule (the default since 2026-12-22) the local relaxation gains less at
+  // 385^2: factor 0.0617 against 0.0772 without it, 8 cycles each.
+  static SurfaceParams strip_walls() {
+    SurfaceParams p;
+    p.wall_corners = WallCorners::Strip;
+    return p;
+  }
+  SurfaceModel surface{g, strip_walls()};
   DiskMotion motion{10000 * 2 * std::numbers::pi / 60, 27e-3, 5.5 * std::numbers::pi / 180, g.length / 2,
                     g.width / 2};
   Attitude att{6.8718e-9, 117.281e-6, -2.175e-6};

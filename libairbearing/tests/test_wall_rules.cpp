@@ -90,6 +90,14 @@ TEST_CASE("a square rail walled all round gets rounded convex corners: area and 
   // at 45 degrees from the corner, half the reach out: half the profile
   CHECK(s.recess(0.7 * mm + w / (2 * std::sqrt(2.0)), 0.7 * mm + w / (2 * std::sqrt(2.0))) ==
         Approx(R / 2).epsilon(1e-12));
+  // a face across the corner's cap at w / 2 beyond the right edge: rho = sqrt((w/2)^2 + tau^2), tau = y - 0.7 mm,
+  // R rho / w up to tau* = w sqrt(3) / 2, the base beyond; int_0^tau* sqrt(a^2 + tau^2) = (tau* w + a^2 asinh(sqrt
+  // 3)) / 2 with a = w / 2
+  const double a = w / 2, ts = w * std::sqrt(3.0) / 2;
+  const auto f = s.face_moments_x(0.7 * mm + a, 0.7 * mm, 0.7 * mm + w);
+  CHECK(f.mean_g(1) == Approx((R / w * (ts * w + a * a * std::asinh(std::sqrt(3.0))) / 2 + R * (w - ts)) / w)
+                           .epsilon(1e-12));
+  CHECK(f.mean_g(2) == Approx((R * R / (w * w) * (a * a * ts + ts * ts * ts / 3) + R * R * (w - ts)) / w).epsilon(1e-12));
   // the strip rule leaves the quarter discs empty (the rule of before; this test fails with it)
   CHECK(whole(SurfaceModel(g, rule(WallCorners::Strip))) == Approx(strip).epsilon(1e-13));
   CHECK(std::abs(whole(s) - strip) > 1e-3 * (strip - rounded) + (strip - rounded) * 0.99);
