@@ -156,7 +156,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   }
 
   // Field files of the last run's grid (the reference writes its final grid) and slider.
-  if (!last_surface) last_surface = std::make_unique<SurfaceModel>(fc.slider);
+  if (!last_surface) last_surface = std::make_unique<SurfaceModel>(fc.slider, detail::surface_params_for(fc.models));
   const auto files = reporter.paths();
   reporter.finish(res);
   fields::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);

@@ -53,7 +53,7 @@ void film_warning(const FlyCaseResult& c, std::size_t clamped, std::vector<std::
 }  // namespace
 
 SliderRuns::SliderRuns(const FlyCase& fc, const SensitivityCase& variant)
-    : fc_(fc), slider_(variant.slider), surface_(std::make_unique<SurfaceModel>(variant.slider)),
+    : fc_(fc), slider_(variant.slider), surface_(std::make_unique<SurfaceModel>(variant.slider, surface_params_for(fc.models))),
       load_(load_for(fc, variant)) {
   if (fc_.contact.active()) base_contact_.emplace(*surface_, fc_.initial, fc_.contact);
 }

@@ -84,6 +84,13 @@ double air_temperature(const RunFile& run, double altitude) {
   return 273.15 + (altitude != 0.0 || standard_air_on(run) ? run.temperature : 25.0);
 }
 
+SurfaceParams surface_params_for(const ModelChoices& models) {
+  SurfaceParams p;
+  p.wall_corners = models.wall_corners;
+  p.wall_visibility = models.wall_visibility;
+  return p;
+}
+
 DragSettings drag_for(const RunFile& run) { return {run.models.drag, (2.0 - run.accommodation) / run.accommodation}; }
 
 FlowFactor flow_for(const RunFile& run) {

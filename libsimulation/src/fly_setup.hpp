@@ -11,6 +11,7 @@
 #include "hdi/airbearing/gas.hpp"
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/steady.hpp"
+#include "hdi/airbearing/surface.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid.hpp"
 #include "hdi/simulation/contact_loads.hpp"
@@ -70,6 +71,8 @@ airbearing::GasParams gas_for(const RunFile& run, double altitude);
 double air_temperature(const RunFile& run, double altitude);
 /// The air drag of the case's model choices, with the slip coefficient of run.dat's accommodation.
 airbearing::DragSettings drag_for(const RunFile& run);
+/// The surface evaluation of the case's wall rules (ModelChoices::wall_corners, wall_visibility).
+airbearing::SurfaceParams surface_params_for(const ModelChoices& models);
 /// The flow factor of run.dat's imodel.
 airbearing::FlowFactor flow_for(const RunFile& run);
 /// The convection scheme of run.dat's ischeme (3, 4 are hdisim extensions).
