@@ -32,6 +32,13 @@ GasParams standard_atmosphere(double altitude, double sea_level_mean_free_path =
 /// 25 C it is standard_air_25c(). Throws ConfigError outside [-500, 11000] m or [-60, 200] C.
 GasParams drive_air(double altitude, double temperature_c = 25.0);
 
+/// Bearing number Lambda = 6 mu U L / (pa hm^2) of a surface speed U [m/s] over a length L [m] at film scale hm [m].
+double bearing_number(const GasParams& gas, double speed, double length, double hm);
+/// Squeeze number sigma = 12 mu omega L^2 / (pa hm^2), with the time scale 1/omega (T = omega t; reynolds.hpp).
+double squeeze_number(const GasParams& gas, double omega, double length, double hm);
+/// Inverse Knudsen number at ambient pressure and film hm: D0 = (sqrt(pi)/2) hm / lambda_a.
+double inverse_knudsen_number(const GasParams& gas, double hm);
+
 /// Slip / rarefaction models for Q.
 enum class FlowModel {
   Continuum,         ///< Q = 1
@@ -44,8 +51,9 @@ enum class FlowModel {
 const char* to_string(FlowModel m);
 FlowModel flow_model_from_string(const std::string& name);
 
-/// Fukui-Kaneko Poiseuille flow rate Qp(D) from the closed form with the Abramowitz functions (physics.md), for
-/// D in [kFkExactMin, kFkExactMax], where the form holds in double precision; ConfigError outside.
+/// Fukui-Kaneko Poiseuille flow rate Qp(D) from the closed form with the Abramowitz functions (physics.md), to
+/// about 1e-15 relative for D in [kFkExactMin, kFkExactMax] (its small-D series below D = 1, the closed form with
+/// its polynomial parts combined exactly above); ConfigError outside.
 inline constexpr double kFkExactMin = 1e-5, kFkExactMax = 1e7;
 double fukui_kaneko_qp_exact(double D);
 
@@ -64,8 +72,9 @@ class FlowFactor {
     q_and_derivative_slow(D, q, dq);
   }
 
-  // Layout of the fast Fukui-Kaneko table: cubic pieces on kFastPer intervals per octave of D from 2^kFastELo.
-  static constexpr int kFastELo = -10, kFastOctaves = 24, kFastPer = 64;
+  // Layout of the fast Fukui-Kaneko table: cubic pieces on kFastPer intervals per octave of D from 2^kFastELo
+  // (7.6e-6, below contact's D ~ 1e-3) to 2^(kFastELo + kFastOctaves) (16384); the accurate form outside.
+  static constexpr int kFastELo = -17, kFastOctaves = 31, kFastPer = 64;
 
  private:
   void q_and_derivative_slow(double D, double& q, double& dq) const;
