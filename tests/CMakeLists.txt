@@ -1,5 +1,7 @@
 add_library(hdi_catch_main STATIC catch_main.cpp)
 target_link_libraries(hdi_catch_main PUBLIC Catch2::Catch2)
+# Helpers shared by every library's tests (temp_folder.hpp).
+target_include_directories(hdi_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Unit tests live beside each library: lib<name>/tests/CMakeLists.txt registers them.
 foreach(lib core airbearing disk contact suspension simulation)

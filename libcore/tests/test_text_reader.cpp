@@ -3,6 +3,7 @@
 
 #include "hdi/core/error.hpp"
 #include "hdi/core/text_reader.hpp"
+#include "temp_folder.hpp"
 
 using hdi::InputError;
 using hdi::core::TextReader;
@@ -99,8 +100,7 @@ TEST_CASE("a Fortran repeat count r*c stands for r copies of c; null values and 
 }
 
 TEST_CASE("a folder where a file is expected is an InputError naming it, not a stream failure", "[core][reader]") {
-  const auto dir = std::filesystem::temp_directory_path() / "hdisim_test_folder_as_file";
-  std::filesystem::create_directories(dir);
+  const auto dir = hdi::test::temp_folder("folder_as_file");
   try {
     (void)hdi::core::read_text_file(dir.string(), "rail file");
     FAIL("expected an InputError");

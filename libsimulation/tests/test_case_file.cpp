@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +9,7 @@
 #include "hdi/core/error.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/run_file.hpp"
+#include "temp_folder.hpp"
 
 using namespace hdi::simulation;
 
@@ -417,9 +417,7 @@ TEST_CASE("read_case tells run.dat from TOML by name and content", "[simulation]
   const CaseFile toml = read_case(src("examples/tfc3/case.toml"));
   CHECK(toml.run.nx == 193);
   // A TOML case under another name is recognized by its content.
-  const auto tmp = std::filesystem::temp_directory_path() /
-                   ("hdisim_test_case_" +
-                    std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + ".txt");
+  const auto tmp = hdi::test::temp_path("case.txt");
   {
     std::ofstream out(tmp, std::ios::binary);
     out << "# a case\n" << kMinimal;

@@ -63,7 +63,7 @@ TEST_CASE("a run whose attitude puts the slider into the disk is a failed row an
 
 TEST_CASE("a missing case ends with a clear error", "[simulation][fly][errors]") {
   FlyJobOptions opt;
-  opt.folder = (fs::temp_directory_path() / "hdisim_no_such_case").string();
+  opt.folder = hdi::test::temp_path("no_such_case").string();
   try {
     run_fly_job(opt);
     FAIL("expected an InputError");
@@ -503,9 +503,7 @@ TEST_CASE("shear and mass flow files of a flat film hold the Couette values", "[
   // A flat slider parallel to the disk: P = 1 everywhere, so the Poiseuille shear vanishes, the Couette shear on
   // the slider is mu U / (h + 2 lambda) (first-order slip form) and the mass flow is rho U h / 2.
   namespace ab = hdi::airbearing;
-  const fs::path dir = fs::temp_directory_path() / "hdisim_test_flat_fields";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = hdi::test::temp_folder("flat_fields");
   ab::SliderGeometry g;
   g.length = 1e-3, g.width = 0.8e-3, g.thickness = 0.2e-3, g.base_recess = 0;
   ab::write_rail_file((dir / "rail.dat").string(), g, ab::RailLayout::Cml7);

@@ -8,6 +8,7 @@
 #include "hdi/suspension/fe_suspension.hpp"
 #include "hdi/suspension/generator.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
+#include "temp_folder.hpp"
 
 using namespace hdi::suspension;
 namespace fs = std::filesystem;
@@ -24,12 +25,7 @@ FeSuspensionParams pair(double k1, double k2, double gap, double preload, double
   p.step_reduction = 1;
   return p;
 }
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hdisim_susp_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return hdi::test::temp_folder(name); }
 }  // namespace
 
 TEST_CASE("Preloaded contact element opens when the pull exceeds the preload", "[suspension][contact]") {
