@@ -1,11 +1,10 @@
 #pragma once
-// Test helper: corrupted variants of an input file, and the contract every reader keeps with them: a variant either
-// parses (and the caller checks that what it parsed is usable) or is refused with an hdi::InputError naming the
-// file and a line or a field. Nothing else may escape (no other exception, crash or hang). Deterministic: the
-// variants follow from the seed.
-#include <catch2/catch.hpp>
-
+// Test helper: corrupted variants of an input file, and the contract every reader keeps with them: a variant
+// either parses (and the caller checks that what it parsed is usable) or is refused with an hdi::InputError
+// naming the file and a line or a field. Nothing else may escape (no other exception, crash or hang).
+// Deterministic: the variants follow from the seed.
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -36,8 +35,9 @@ inline std::string mutate(const std::string& text, std::mt19937& rng) {
   auto lines = lines_of(text);
   if (lines.empty() || text.empty()) return text + "1\n";
   auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
-  static const char* garbage[] = {"abc", "1e999", "-1", "0", "99999999", "1.5", "-7", "NaN", "", "1e-300",
-                                  "3", "2147483648", "-0.0", "1,2", "*", "1.0E-3 4", "0.5", "= 1", "[x]", "\"s"};
+  static const char* garbage[] = {"abc", "1e999",    "-1",     "0",   "99999999",   "1.5",  "-7",
+                                  "NaN", "",         "1e-300", "3",   "2147483648", "-0.0", "1,2",
+                                  "*",   "1.0E-3 4", "0.5",    "= 1", "[x]",        "\"s"};
   constexpr std::size_t n_garbage = sizeof garbage / sizeof *garbage;
   switch (pick(7)) {
     case 0:  // delete a line
@@ -80,16 +80,16 @@ struct MutationTally {
   int parsed = 0, refused = 0;
 };
 
-/// Feeds `count` variants of `text` (a third of them mutated twice) to `read(variant)`, which parses it (writing it
-/// to a file first if the reader takes a path) and CHECKs what it parsed; `files` are the names the reader may put
-/// in InputError::file() (the path or name it was given; for a reader of several files, e.g. a coordinate file
-/// whose count no longer matches its matrix files, each of them). Every refusal must name one of them in file()
-/// and in the message and give a line or a field (unless the variant is blank); any other exception fails; a
-/// variant taking over 5 s counts as a hang (each takes well under 10 ms: the bound only catches a reader looping
-/// on a huge count).
+/// Feeds `count` variants of `text` (a third of them mutated twice) to `read(variant)`, which parses it
+/// (writing it to a file first if the reader takes a path) and CHECKs what it parsed; `files` are the names
+/// the reader may put in InputError::file() (the path or name it was given; for a reader of several files,
+/// e.g. a coordinate file whose count no longer matches its matrix files, each of them). Every refusal must
+/// name one of them in file() and in the message and give a line or a field (unless the variant is blank);
+/// any other exception fails; a variant taking over 5 s counts as a hang (each takes well under 10 ms: the
+/// bound only catches a reader looping on a huge count).
 template <class Read>
-MutationTally run_mutants(const std::string& text, int count, std::uint32_t seed, const std::vector<std::string>& files,
-                          Read read) {
+MutationTally run_mutants(const std::string& text, int count, std::uint32_t seed,
+                          const std::vector<std::string>& files, Read read) {
   std::mt19937 rng(seed);
   MutationTally tally;
   for (int k = 0; k < count; ++k) {
@@ -117,7 +117,8 @@ MutationTally run_mutants(const std::string& text, int count, std::uint32_t seed
   return tally;
 }
 template <class Read>
-MutationTally run_mutants(const std::string& text, int count, std::uint32_t seed, const std::string& file, Read read) {
+MutationTally run_mutants(const std::string& text, int count, std::uint32_t seed, const std::string& file,
+                          Read read) {
   return run_mutants(text, count, seed, std::vector<std::string>{file}, read);
 }
 

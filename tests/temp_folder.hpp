@@ -1,8 +1,8 @@
 #pragma once
-// Test helper: scratch folders that belong to one test process. ctest runs every test case as its own process and
-// in parallel, and two suites (two build trees, two users) may run on one machine: a fixed name under /tmp lets
-// them overwrite each other's files. Every folder here lies under hdisim_test_<pid>_<clock> in the system temporary
-// directory, which is removed with everything in it when the process ends.
+// Test helper: scratch folders that belong to one test process. ctest runs every test case as its own process
+// and in parallel, and two suites (two build trees, two users) may run on one machine: a fixed name under
+// /tmp lets them overwrite each other's files. Every folder here lies under hdisim_test_<pid>_<clock> in the
+// system temporary directory, which is removed with everything in it when the process ends.
 #include <unistd.h>
 
 #include <chrono>

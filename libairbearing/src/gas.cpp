@@ -54,7 +54,8 @@ GasParams drive_air(double altitude, double temperature_c) {
 
 namespace {
 void check_scales(const GasParams& gas, double a, const char* what, double length, double hm, const char* number) {
-  if (auto problems = gas.validate(); !problems.empty()) throw ConfigError(fmt::format("{}: {}", number, problems.front()));
+  if (auto problems = gas.validate(); !problems.empty())
+    throw ConfigError(fmt::format("{}: {}", number, problems.front()));
   if (!std::isfinite(a) || !std::isfinite(length) || !(length > 0) || !(hm > 0) || !std::isfinite(hm))
     throw ConfigError(fmt::format("{}: {} {:g}, length {:g} m and hm {:g} m must be finite, length and hm > 0", number,
                                   what, a, length, hm));

@@ -1,10 +1,10 @@
-// The gas: the Fukui-Kaneko flow factor against an independent 40-digit evaluation, and the dimensionless numbers
-// of the Reynolds equation from SI inputs against hand values.
+// The gas: the Fukui-Kaneko flow factor against an independent 40-digit evaluation, and the dimensionless
+// numbers of the Reynolds equation from SI inputs against hand values.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <algorithm>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -22,8 +22,9 @@ namespace {
 struct FkRow {
   double D, qp, dqp;
 };
-// tools/fk_reference.py: the physics.md closed form with the Abramowitz functions by mpmath tanh-sinh quadrature
-// at 40+ digits (not gas.cpp's series or trapezoidal rule), dQp/dD by a high-precision central difference.
+// tools/fk_reference.py: the physics.md closed form with the Abramowitz functions by mpmath tanh-sinh
+// quadrature at 40+ digits (not gas.cpp's series or trapezoidal rule), dQp/dD by a high-precision central
+// difference.
 std::vector<FkRow> fk_reference() {
   std::ifstream in(hdi::test::data("fk_qp_reference.txt"));
   std::vector<FkRow> rows;
@@ -37,7 +38,9 @@ std::vector<FkRow> fk_reference() {
   }
   return rows;
 }
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 }  // namespace
 
 TEST_CASE("the Fukui-Kaneko closed form agrees with a 40-digit evaluation over [1e-5, 1e7]",
@@ -50,7 +53,8 @@ TEST_CASE("the Fukui-Kaneko closed form agrees with a 40-digit evaluation over [
     if (e > worst) worst = e, worst_d = r.D;
   }
   INFO("worst relative error " << worst << " at D = " << worst_d);
-  // double precision: the series is well conditioned (sum |terms| / |sum| <= 26), the closed form cancels little where it is used; 7e-16 seen
+  // double precision: the series is well conditioned (sum |terms| / |sum| <= 26), the closed form cancels
+  // little where it is used; 7e-16 seen
   CHECK(worst < 1e-13);
 }
 
@@ -67,19 +71,25 @@ TEST_CASE("the solver's Fukui-Kaneko flow factor and its slope agree with a 40-d
     worst_dq = std::max(worst_dq, rel(dq, dq_ref));
   }
   INFO("worst relative error of Q " << worst_q << ", of dQ/dD " << worst_dq);
-  // cubic Hermite on 64 pieces per octave: (1/64)^4 / 384 times D^4 Q''''/Q (24 for Q ~ 1/D) is 4e-9 for the value;
-  // the slope's error is one order of w lower, (1/64)^3 D^4 Q''''/(Q 72 sqrt 3) ~ 1e-6 at worst
+  // cubic Hermite on 64 pieces per octave: (1/64)^4 / 384 times D^4 Q''''/Q (24 for Q ~ 1/D) is 4e-9 for the
+  // value; the slope's error is one order of w lower, (1/64)^3 D^4 Q''''/(Q 72 sqrt 3) ~ 1e-6 at worst
   CHECK(worst_q < 5e-9);
   CHECK(worst_dq < 2e-6);
 }
 
-TEST_CASE("the Fukui-Kaneko flow factor falls monotonically with D over [1e-5, 1e7]", "[airbearing][gas][slip]") {
+TEST_CASE("the Fukui-Kaneko flow factor falls monotonically with D over [1e-5, 1e7]",
+          "[airbearing][gas][slip]") {
   const FlowFactor fk(FlowModel::FukuiKaneko);
-  // The solver's form: 4000 points per decade (finer than its 64 pieces per octave), and its slope negative.
+  // The solver's form: 4000 points per decade (finer than its 64 pieces per octave) and steps of 1e-7 across
+  // D = 0.00306-0.00308; its slope negative.
+  std::vector<double> sweep;
+  for (int k = 0; k <= 12 * 4000; ++k) sweep.push_back(std::pow(10.0, -5 + k / 4000.0));
+  for (int k = 0; k <= 200; ++k) sweep.push_back(0.00306 + 1e-7 * k);
+  std::sort(sweep.begin(), sweep.end());
+  sweep.erase(std::unique(sweep.begin(), sweep.end()), sweep.end());
   double q_prev = std::numeric_limits<double>::infinity(), D_bad = 0;
   int rises = 0, positive_slopes = 0;
-  for (int k = 0; k <= 12 * 4000; ++k) {
-    const double D = std::pow(10.0, -5 + k / 4000.0);
+  for (double D : sweep) {
     double q, dq;
     fk.q_and_derivative(D, q, dq);
     if (!(q < q_prev)) ++rises, D_bad = D;
@@ -110,7 +120,8 @@ TEST_CASE("the Fukui-Kaneko flow factor is continuous where its table ends", "[a
   const FlowFactor fk(FlowModel::FukuiKaneko);
   // the table's ends 2^-17 and 2^14, approached from both sides: value and slope continue (the accurate form
   // takes over); 1e-8 relative is the table's own accuracy with margin
-  for (double edge : {std::ldexp(1.0, FlowFactor::kFastELo), std::ldexp(1.0, FlowFactor::kFastELo + FlowFactor::kFastOctaves)}) {
+  for (double edge : {std::ldexp(1.0, FlowFactor::kFastELo),
+                      std::ldexp(1.0, FlowFactor::kFastELo + FlowFactor::kFastOctaves)}) {
     double q0, dq0, q1, dq1;
     fk.q_and_derivative(std::nextafter(edge, 0.0), q0, dq0);
     fk.q_and_derivative(edge, q1, dq1);
@@ -121,8 +132,10 @@ TEST_CASE("the Fukui-Kaneko flow factor is continuous where its table ends", "[a
   }
 }
 
-TEST_CASE("bearing squeeze and inverse Knudsen numbers from SI inputs match hand values", "[airbearing][gas]") {
-  // mu 1.8e-5 Pa s, pa 1e5 Pa, lambda 50 nm; disk at 1000 rad/s and 20 mm radius: U = 20 m/s; L = 1 mm, hm = 10 nm.
+TEST_CASE("bearing squeeze and inverse Knudsen numbers from SI inputs match hand values",
+          "[airbearing][gas]") {
+  // mu 1.8e-5 Pa s, pa 1e5 Pa, lambda 50 nm; disk at 1000 rad/s and 20 mm radius: U = 20 m/s; L = 1 mm, hm =
+  // 10 nm.
   //   Lambda = 6 mu U L / (pa hm^2) = 6 * 1.8e-5 * 20 * 1e-3 / (1e5 * 1e-16) = 2.16e-6 / 1e-11 = 216000
   //   sigma = 12 mu omega L^2 / (pa hm^2) = 12 * 1.8e-5 * 1000 * 1e-6 / 1e-11 = 2.16e-7 / 1e-11 = 21600
   //   D0 = (sqrt(pi)/2) hm / lambda = 0.886226925 * 0.2 = 0.177245385
@@ -134,9 +147,10 @@ TEST_CASE("bearing squeeze and inverse Knudsen numbers from SI inputs match hand
   CHECK(inverse_knudsen_number(gas, hm) == Approx(0.177245385).epsilon(1e-9));  // hand value to 9 digits
   // The Knudsen number of physics.md, Kn = lambda / h = (sqrt(pi)/2) / D0: 5 at h = hm
   CHECK(0.5 * std::sqrt(std::numbers::pi) / inverse_knudsen_number(gas, hm) == Approx(5.0).epsilon(1e-14));
-  // The facade's bearing numbers on a grid: the disk under the reference point (the middle row of east faces, at
-  // y_ref with skew 0) moves at omega radius along x, so Lambda_x there is the hand value and Lambda_y is
-  // -6 mu omega (x - x_ref) L / (pa hm^2): 0 at x_ref, 216000 * (0.25 mm / 20 mm) = 2700 a quarter length away.
+  // The facade's bearing numbers on a grid: the disk under the reference point (the middle row of east faces,
+  // at y_ref with skew 0) moves at omega radius along x, so Lambda_x there is the hand value and Lambda_y is
+  // -6 mu omega (x - x_ref) L / (pa hm^2): 0 at x_ref, 216000 * (0.25 mm / 20 mm) = 2700 a quarter length
+  // away.
   const hdi::core::Grid2D grid{hdi::core::make_uniform_grid(0, L, 5), hdi::core::make_uniform_grid(0, L, 3)};
   ReynoldsProblem p;
   const DiskMotion m{omega, radius, 0.0, L / 2, L / 2};

@@ -10,8 +10,10 @@
 using namespace hdi::airbearing;
 using hdi::test::slurp;
 
-TEST_CASE("hundreds of corrupted rail.dat variants each parse to a usable geometry or are refused naming file and line",
-          "[airbearing][rail][mutation]") {
+TEST_CASE(
+    "hundreds of corrupted rail.dat variants each parse to a usable geometry or are refused naming file and "
+    "line",
+    "[airbearing][rail][mutation]") {
   struct Source {
     std::string name;
     std::string text;

@@ -526,15 +526,15 @@ TEST_CASE("the Fukui-Kaneko flow rate matches the published closed-form values",
     fk.q_and_derivative(D[i], q, dq);
     CHECK(dq == Approx((fk.q(D[i] * 1.0001) - fk.q(D[i] * 0.9999)) / (D[i] * 2e-4)).epsilon(1e-4));
   }
-  // The ends of the closed form's double-precision range, against the same closed form evaluated with 60 digits
-  // (mpmath, a separate implementation, 2026-12-17): Qp(1e-5) = 6.85374155, Qp(1e7) = 1666667.673970. Beyond the
-  // range it is refused, not extrapolated (at 1e-7 it is off by 2.7e-3, at 1e-8 by 2).
+  // The ends of the closed form's tested range, against the same closed form evaluated with 60 digits (mpmath, a
+  // separate implementation, 2026-12-17): Qp(1e-5) = 6.85374155, Qp(1e7) = 1666667.673970 (test_gas.cpp checks the
+  // whole range to 1e-13). Beyond the range it is refused.
   CHECK(fukui_kaneko_qp_exact(1e-5) == Approx(6.85374155).epsilon(0).margin(1e-6));
   CHECK(fukui_kaneko_qp_exact(1e7) == Approx(1666667.673970).epsilon(0).margin(1e-5));
   for (double bad : {0.0, -1.0, 1e-6, 1e8, std::numeric_limits<double>::infinity(), std::nan("")})
     CHECK_THROWS_AS(fukui_kaneko_qp_exact(bad), hdi::ConfigError);
-  // The solver's evaluation continues beyond its table by the asymptotes (physics.md): finite and growing like
-  // -ln(D)/sqrt(pi) for small D, Qp - D/6 tending to the slip constant (1.0162 in physics.md) for large D.
+  // The solver's evaluation continues beyond its table (the small-D series, the large-D closed form): finite and
+  // growing like -ln(D)/sqrt(pi) for small D, Qp - D/6 tending to the slip constant (1.0162 in physics.md) for large D.
   CHECK(std::isfinite(fk.q(1e-9)));
   CHECK(fk.q(1e-9) * 1e-9 / 6 - fk.q(1e-8) * 1e-8 / 6 == Approx(std::log(10.0) / std::sqrt(kPi)).epsilon(0).margin(1e-2));
   CHECK(fk.q(1e9) * 1e9 / 6 - 1e9 / 6 == Approx(1.0162).epsilon(0).margin(2e-2));

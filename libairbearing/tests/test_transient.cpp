@@ -1,5 +1,6 @@
-// Transient Reynolds with rarefied flow (first-order slip, Fukui-Kaneko) and the multigrid solver: conservation of
-// gas mass under BDF2 (closed and open boxes) and the observed order of BDF2 and backward Euler.
+// Transient Reynolds with rarefied flow (first-order slip, Fukui-Kaneko) and the multigrid solver:
+// conservation of gas mass under BDF2 (closed and open boxes) and the observed order of BDF2 and backward
+// Euler.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -11,8 +12,8 @@ using namespace hdi::airbearing;
 using hdi::core::Field2D;
 
 namespace {
-// 65 x 33 nodes on [0, 1] x [0, 0.5] (five multigrid levels), Lambda = (20, 3), sigma = 5; D0 = 1: Kn = 0.89 at
-// P = H = 1, where slip multiplies the Poiseuille flow by Q = 6.3 (first order) and 9.2 (Fukui-Kaneko).
+// 65 x 33 nodes on [0, 1] x [0, 0.5] (five multigrid levels), Lambda = (20, 3), sigma = 5; D0 = 1: Kn = 0.89
+// at P = H = 1, where slip multiplies the Poiseuille flow by Q = 6.3 (first order) and 9.2 (Fukui-Kaneko).
 ReynoldsProblem box(FlowModel model, BoundaryKind sides) {
   ReynoldsProblem p;
   p.grid = {hdi::core::make_uniform_grid(0, 1, 65), hdi::core::make_uniform_grid(0, 0.5, 33)};
@@ -30,7 +31,8 @@ FilmField moving_film(const ReynoldsProblem& p, double T) {
   for (std::size_t j = 0; j < p.grid.ny(); ++j)
     for (std::size_t i = 0; i < p.grid.nx(); ++i) {
       const double X = p.grid.x[i], Y = p.grid.y[j], c = 0.3 + 0.2 * T;
-      h(i, j) = 1.0 + 0.6 * (1 - X) - (0.3 + 0.1 * std::sin(3 * T)) * std::exp(-40 * ((X - c) * (X - c) + (Y - 0.25) * (Y - 0.25)));
+      h(i, j) = 1.0 + 0.6 * (1 - X) -
+                (0.3 + 0.1 * std::sin(3 * T)) * std::exp(-40 * ((X - c) * (X - c) + (Y - 0.25) * (Y - 0.25)));
     }
   return film_from_nodes(p.grid, h);
 }
@@ -50,10 +52,11 @@ double sum_unknown(const ReynoldsOperator& op, const std::vector<double>& x) {
   return s;
 }
 
-// Runs `steps` steps of dt (the first backward Euler, then `scheme`) and checks after each BDF2 step that the rate
-// of change of the film's gas mass balances the outflow through the ambient sides:
+// Runs `steps` steps of dt (the first backward Euler, then `scheme`) and checks after each BDF2 step that the
+// rate of change of the film's gas mass balances the outflow through the ambient sides:
 //   sum_n sigma A_n (3 m_n - 4 m_n' + m_n'') / (2 dt) + outflow = sum_n R_n,
-// the sum of the residuals of the unknown nodes; |sum R_n| <= sqrt(N) ||R||, and ||R|| <= tolerance ||R(P = 1)||.
+// the sum of the residuals of the unknown nodes; |sum R_n| <= sqrt(N) ||R||, and ||R|| <= tolerance ||R(P =
+// 1)||.
 void check_balance(FlowModel model, BoundaryKind sides) {
   auto p = box(model, sides);
   p.dt = 0.02;
@@ -86,7 +89,8 @@ void check_balance(FlowModel model, BoundaryKind sides) {
       rate[k] = p.sigma * op.area(k) * (3 * p.film.cell[k] * P[k] - 4 * m_old[k] + m_older[k]) / (2 * p.dt);
     const double outflow = op.boundary_outflow(P);
     const double balance = sum_unknown(op, rate) + outflow;
-    const double bound = std::sqrt(static_cast<double>(n)) * rep.residual * op.residual_norm(std::vector<double>(n, 1.0));
+    const double bound =
+        std::sqrt(static_cast<double>(n)) * rep.residual * op.residual_norm(std::vector<double>(n, 1.0));
     worst = std::max(worst, std::abs(balance) / bound);
     worst_bound = std::max(worst_bound, bound);
     outflow_scale = std::max(outflow_scale, std::abs(outflow));
@@ -98,7 +102,8 @@ void check_balance(FlowModel model, BoundaryKind sides) {
       CHECK(mass == Approx(mass0).epsilon(1e-10));  // solver tolerance 1e-11 over 12 steps
     }
   }
-  INFO("largest |balance| / its bound " << worst << "; bound " << worst_bound << ", |outflow| up to " << outflow_scale);
+  INFO("largest |balance| / its bound " << worst << "; bound " << worst_bound << ", |outflow| up to "
+                                        << outflow_scale);
   CHECK(worst <= 1.0);
   if (sides == BoundaryKind::Ambient) CHECK(outflow_scale > 1e3 * worst_bound);  // the balance is not 0 = 0
 }
@@ -147,27 +152,32 @@ TEST_CASE("a closed transient box with slip or Fukui-Kaneko flow keeps its gas m
   }
 }
 
-TEST_CASE("an open transient bearing's film mass change balances its outflow under BDF2 with slip or Fukui-Kaneko flow",
-          "[airbearing][reynolds][transient][slip][multigrid]") {
+TEST_CASE(
+    "an open transient bearing's film mass change balances its outflow under BDF2 with slip or Fukui-Kaneko "
+    "flow",
+    "[airbearing][reynolds][transient][slip][multigrid]") {
   for (FlowModel model : {FlowModel::FirstOrderSlip, FlowModel::FukuiKaneko}) {
     INFO(to_string(model));
     check_balance(model, BoundaryKind::Ambient);
   }
 }
 
-TEST_CASE("with slip and Fukui-Kaneko flow on multigrid, BDF2 is second order in the time step and backward Euler first",
-          "[airbearing][reynolds][transient][slip][multigrid]") {
+TEST_CASE(
+    "with slip and Fukui-Kaneko flow on multigrid, BDF2 is second order in the time step and backward Euler "
+    "first",
+    "[airbearing][reynolds][transient][slip][multigrid]") {
   for (FlowModel model : {FlowModel::FirstOrderSlip, FlowModel::FukuiKaneko}) {
     INFO(to_string(model));
-    // reference at dt = 1/640: its error is 1/256 of BDF2's at 0.025 and 1/16 of backward Euler's, which moves the
-    // latter's observed order by +0.05
+    // reference at dt = 1/640: its error is 1/256 of BDF2's at 0.025 and 1/16 of backward Euler's, which
+    // moves the latter's observed order by +0.05
     const auto ref = smooth_run(model, 1.0 / 640, TimeScheme::Bdf2);
     const double b1 = max_diff(smooth_run(model, 0.05, TimeScheme::Bdf2), ref),
                  b2 = max_diff(smooth_run(model, 0.025, TimeScheme::Bdf2), ref);
     const double e1 = max_diff(smooth_run(model, 0.05, TimeScheme::BackwardEuler), ref),
                  e2 = max_diff(smooth_run(model, 0.025, TimeScheme::BackwardEuler), ref);
     INFO("BDF2 errors " << b1 << " " << b2 << "; BE errors " << e1 << " " << e2);
-    // the margins of the continuum test (test_reynolds.cpp): the asymptotic range is reached only roughly at 20 steps
+    // the margins of the continuum test (test_reynolds.cpp): the asymptotic range is reached only roughly at
+    // 20 steps
     CHECK(std::log2(b1 / b2) == Approx(2.0).margin(0.3));
     CHECK(std::log2(e1 / e2) == Approx(1.0).margin(0.2));
     CHECK(b2 < 1e-2 * e2);  // and BDF2 is far more accurate

@@ -1,7 +1,6 @@
-// Corrupted variants of the disk readers' files (a#.dat / w#.dat, wave.def in both layouts, the shock table): each
-// parses to a usable profile or is refused naming file and line or field (tests/mutation.hpp).
+// Corrupted variants of the disk readers' files (a#.dat / w#.dat, wave.def in both layouts, the shock table):
+// each parses to a usable profile or is refused naming file and line or field (tests/mutation.hpp).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -19,7 +18,9 @@ std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 bool increasing(const std::vector<double>& v) {
   for (std::size_t i = 1; i < v.size(); ++i)
     if (!(v[i] > v[i - 1])) return false;
@@ -65,29 +66,30 @@ TEST_CASE("corrupted wave.def variants parse to a usable track profile or name f
   const auto dir = hdi::test::temp_folder("mutants_wave");
   const std::string path = (dir / "wave.def").string();
   SECTION("1-D: position height records") {
-    const auto tally = hdi::test::run_mutants(slurp(hdi::test::disk_data("wave1d.def")), 150, 7, path,
-                                              [&](const std::string& v) {
-                                                write(path, v);
-                                                const TrackProfile t = read_track_profile(path);
-                                                CHECK_FALSE(t.empty());
-                                                CHECK(std::isfinite(t.first_position()));
-                                                CHECK(std::isfinite(t.height(t.first_position() + 1e-4, 0.02)));
-                                              });
+    const auto tally = hdi::test::run_mutants(
+        slurp(hdi::test::disk_data("wave1d.def")), 150, 7, path, [&](const std::string& v) {
+          write(path, v);
+          const TrackProfile t = read_track_profile(path);
+          CHECK_FALSE(t.empty());
+          CHECK(std::isfinite(t.first_position()));
+          CHECK(std::isfinite(t.height(t.first_position() + 1e-4, 0.02)));
+        });
     CHECK(tally.refused > 0);
   }
   SECTION("2-D: nfx x nfy heights and the radii") {
-    const auto tally = hdi::test::run_mutants(slurp(hdi::test::disk_data("wave2d.def")), 150, 8, path,
-                                              [&](const std::string& v) {
-                                                write(path, v);
-                                                const TrackProfile t = read_track_profile_2d(path, 3, 3);
-                                                CHECK(t.is_two_dimensional());
-                                                CHECK(std::isfinite(t.height(t.first_position() + 1e-4, 20.1e-3)));
-                                              });
+    const auto tally = hdi::test::run_mutants(
+        slurp(hdi::test::disk_data("wave2d.def")), 150, 8, path, [&](const std::string& v) {
+          write(path, v);
+          const TrackProfile t = read_track_profile_2d(path, 3, 3);
+          CHECK(t.is_two_dimensional());
+          CHECK(std::isfinite(t.height(t.first_position() + 1e-4, 20.1e-3)));
+        });
     CHECK(tally.refused > 0);
   }
 }
 
-TEST_CASE("corrupted shock tables parse to increasing times or name file and line", "[disk][shock][mutation]") {
+TEST_CASE("corrupted shock tables parse to increasing times or name file and line",
+          "[disk][shock][mutation]") {
   const auto dir = hdi::test::temp_folder("mutants_shock");
   const std::string path = (dir / "shock.dat").string();
   const auto tally = hdi::test::run_mutants(slurp(hdi::test::disk_data("shock_table.dat")), 150, 9, path,

@@ -1,7 +1,6 @@
-// Corrupted variants of the case readers' files (run.dat and the TOML case): each parses to a usable case or is
-// refused naming file and line or key (tests/mutation.hpp).
+// Corrupted variants of the case readers' files (run.dat and the TOML case): each parses to a usable case or
+// is refused naming file and line or key (tests/mutation.hpp).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -34,13 +33,15 @@ void check_run(const RunFile& r) {
 }
 }  // namespace
 
-TEST_CASE("corrupted run.dat variants parse to a usable run or name file and line", "[simulation][run][mutation]") {
+TEST_CASE("corrupted run.dat variants parse to a usable run or name file and line",
+          "[simulation][run][mutation]") {
   const std::string name = "run-variant.dat";
   std::uint32_t seed = 5101;
-  for (const std::string& source : {hdi::test::src("examples/tfc3/run.dat"),
-                                    hdi::test::src("libsimulation/tests/data/cmlair_manual_sample_run.dat")}) {
-    const auto tally = hdi::test::run_mutants(slurp(source), 250, seed++, name,
-                                              [&](const std::string& v) { check_run(parse_run_file(name, v)); });
+  for (const std::string& source :
+       {hdi::test::src("examples/tfc3/run.dat"),
+        hdi::test::src("libsimulation/tests/data/cmlair_manual_sample_run.dat")}) {
+    const auto tally = hdi::test::run_mutants(
+        slurp(source), 250, seed++, name, [&](const std::string& v) { check_run(parse_run_file(name, v)); });
     INFO(source << ": parsed " << tally.parsed << ", refused " << tally.refused);
     CHECK(tally.refused > 0);
   }

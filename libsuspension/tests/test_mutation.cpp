@@ -1,9 +1,8 @@
-// Corrupted variants of the suspension readers' files (the FE model's coordinate and matrix files, the plain mode
-// file, ABAQUS fmesh.inp and fmodes.ext): each parses to a usable model or is refused naming file and line or field
-// (tests/mutation.hpp).
-#include <catch2/catch.hpp>
-
+// Corrupted variants of the suspension readers' files (the FE model's coordinate and matrix files, the plain
+// mode file, ABAQUS fmesh.inp and fmodes.ext): each parses to a usable model or is refused naming file and
+// line or field (tests/mutation.hpp).
 #include <Eigen/Dense>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -21,7 +20,9 @@ std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
-void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 // A 4-DOF model: two nodes with z and pitch, a spring chain (symmetric positive definite matrices).
 FeModelData small_model() {
   FeModelData d;
