@@ -67,14 +67,22 @@ add_test(NAME "packaging: find_package consumer builds and runs"
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package --build-generator ${CMAKE_GENERATOR}
                  --build-options -DCMAKE_PREFIX_PATH=${CMAKE_CURRENT_BINARY_DIR}/pkg_prefix
                  -DCMAKE_BUILD_TYPE=Release
-                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
-set_tests_properties("packaging: find_package consumer builds and runs" PROPERTIES FIXTURES_REQUIRED hdi_installed)
+                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat ${PROJECT_SOURCE_DIR}/examples/tfc3/run.dat)
+set_tests_properties("packaging: find_package consumer builds and runs" PROPERTIES FIXTURES_REQUIRED hdi_installed
+  PASS_REGULAR_EXPRESSION "8 rails, [0-9]+ pieces; run.dat grid 193 x 193; hdi::disk [0-9.]+, hdi::contact [0-9.]+; suspension linked")
+# The embedded build compiles every library from source once more (it took about half of ctest's time). What it
+# proves is that they configure, compile and link as a subproject, not how fast the result runs (the main build
+# does that): so without optimization (-O0 takes 50-80 % of -O2's compile time: fly_job.cpp 4.7 s against 9.2 s
+# CPU, reynolds_solve.cpp 5.7 s against 7.2 s) and with two make jobs.
 add_test(NAME "packaging: add_subdirectory consumer builds and runs"
          COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/packaging/add_subdirectory
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory --build-generator ${CMAKE_GENERATOR}
-                 --build-options -DHDISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release
-                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat)
-set_tests_properties("packaging: add_subdirectory consumer builds and runs" PROPERTIES TIMEOUT 900)
+                 --build-options -DHDISIM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Debug
+                                 -DCMAKE_CXX_FLAGS_DEBUG=-O0
+                 --test-command consumer ${PROJECT_SOURCE_DIR}/examples/tfc3/rail.dat ${PROJECT_SOURCE_DIR}/examples/tfc3/run.dat)
+set_tests_properties("packaging: add_subdirectory consumer builds and runs" PROPERTIES TIMEOUT 900
+  ENVIRONMENT "MAKEFLAGS=-j2"
+  PASS_REGULAR_EXPRESSION "8 rails, [0-9]+ pieces; run.dat grid 193 x 193; hdi::disk [0-9.]+, hdi::contact [0-9.]+; suspension linked")
 
 # Layering: with only hdi::airbearing's include path, its own header compiles and a sibling's does not.
 set(hdi_ab_inc "-I$<JOIN:$<TARGET_PROPERTY:hdi_airbearing,INTERFACE_INCLUDE_DIRECTORIES>,$<SEMICOLON>-I>")
