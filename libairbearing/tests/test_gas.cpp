@@ -116,6 +116,37 @@ TEST_CASE("the Fukui-Kaneko flow factor falls monotonically with D over [1e-5, 1
   CHECK(exact_rises == 0);
 }
 
+TEST_CASE("the Fukui-Kaneko flow rate Qp falls below D = 0.5 and rises above D = 2 in both forms",
+          "[airbearing][gas][slip]") {
+  // Qp = Q D / 6 has one minimum, near D = 1 (physics.md: 1.6018 at 0.5, 1.5384 at 1, 1.5941 at 2). Below it
+  // the earlier evaluation rose (3.6540 at 0.00306 to 3.6629 at 0.00308 where the true values fall 3.6658
+  // -> 3.6623).
+  const FlowFactor fk(FlowModel::FukuiKaneko);
+  std::vector<double> sweep;
+  for (int k = 0; k <= 12 * 2000; ++k) sweep.push_back(std::pow(10.0, -5 + k / 2000.0));
+  for (int k = 0; k <= 200; ++k) sweep.push_back(0.00306 + 1e-7 * k);
+  std::sort(sweep.begin(), sweep.end());
+  sweep.erase(std::unique(sweep.begin(), sweep.end()), sweep.end());
+  int wrong_fast = 0, wrong_slope = 0, wrong_exact = 0;
+  double prev_fast = 0, prev_exact = 0, prev_D = 0;
+  for (double D : sweep) {
+    double q, dq;
+    fk.q_and_derivative(D, q, dq);
+    const double qp = q * D / 6, dqp = (dq * D + q) / 6, qp_exact = fukui_kaneko_qp_exact(D);
+    const int expect = D <= 0.5 ? -1 : D >= 2 ? 1 : 0;  // sign of dQp/dD away from the minimum
+    if (expect != 0 && prev_D > 0 && (prev_D <= 0.5 || prev_D >= 2)) {
+      if ((qp - prev_fast) * expect <= 0) ++wrong_fast, UNSCOPED_INFO("solver's Qp turns at D = " << D);
+      if ((qp_exact - prev_exact) * expect <= 0)
+        ++wrong_exact, UNSCOPED_INFO("closed form turns at D = " << D);
+    }
+    if (expect != 0 && dqp * expect <= 0) ++wrong_slope, UNSCOPED_INFO("solver's dQp/dD sign at D = " << D);
+    prev_fast = qp, prev_exact = qp_exact, prev_D = D;
+  }
+  CHECK(wrong_fast == 0);
+  CHECK(wrong_slope == 0);
+  CHECK(wrong_exact == 0);
+}
+
 TEST_CASE("the Fukui-Kaneko flow factor is continuous where its table ends", "[airbearing][gas][slip]") {
   const FlowFactor fk(FlowModel::FukuiKaneko);
   // the table's ends 2^-17 and 2^14, approached from both sides: value and slope continue (the accurate form
