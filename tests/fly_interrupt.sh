@@ -16,10 +16,10 @@ awk '
   /^ *radii/ { print; skip = 1; repl = ""; for (k = 0; k < 12; k++) repl = repl sprintf(" %.4E", 0.020 + 0.001 * k); next }
   /^ *skews/ { print; skip = 1; repl = ""; for (k = 0; k < 12; k++) repl = repl " 5.5"; next }
   { print }' "$src/run.dat" > "$work/run.dat" || fail "cannot write run.dat"
-# waits (at most 120 s) until hdi (pid $1) has written its first finished row to $2/result.dat
+# waits (at most 120 s) until hdi (pid $1) has written its first finished run's block to $2/result.dat
 first_row() {
   for ((w = 0; w < 1200; w++)); do
-    grep -q "converged" "$2/result.dat" 2> /dev/null && return
+    grep -q "^ RADIUS NO\." "$2/result.dat" 2> /dev/null && return
     kill -0 "$1" 2> /dev/null || fail "hdi ended before its first row in $2"
     sleep 0.1
   done
@@ -44,7 +44,7 @@ msg=$(cat "$work/err.txt")
 [[ $msg =~ interrupted\ \(SIGTERM\)\ during\ run\ ([0-9]+)\ of\ 12 ]] || fail "no 'interrupted during run k of 12' message"
 k=${BASH_REMATCH[1]}
 [ "$k" -ge 2 ] || fail "stopped in run $k, but a row was finished before the signal"
-rows=$(grep -c " converged$" "$work/result.dat")
+rows=$(grep -c " converged$" "$work/result.dat")  # the status table after the blocks
 [ "$rows" -eq $((k - 1)) ] || fail "result.dat has $rows finished rows, expected $((k - 1)) before run $k"
 csvrows=$(($(wc -l < "$work/result.csv") - 1))
 [ "$csvrows" -eq $((k - 1)) ] || fail "result.csv has $csvrows rows, expected $((k - 1))"

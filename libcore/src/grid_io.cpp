@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <cmath>
+
 #include "hdi/core/error.hpp"
+#include "hdi/core/fortran_format.hpp"
 #include "hdi/core/text_reader.hpp"
 
 #include <limits>
@@ -31,7 +34,7 @@ Grid1D read_grid_file(const std::string& path, double length) {
 void write_grid_file(const std::string& path, const Grid1D& grid, double length) {
   try {
     auto out = fmt::output_file(path);
-    for (std::size_t i = 0; i < grid.size(); ++i) out.print(" {:.15E}", grid[i] / length);
+    for (std::size_t i = 0; i < grid.size(); ++i) out.print("{}", fortran_e(grid[i] / length, 23, 15));
     out.print("\n");
   } catch (const std::system_error& e) {
     throw InputError(path, 0, "", fmt::format("cannot write the file: {}", e.what()));
@@ -42,7 +45,12 @@ void write_matrix_file(const std::string& path, const Field2D& field, double sca
   try {
     auto out = fmt::output_file(path);
     for (std::size_t j = 0; j < field.ny(); ++j) {
-      for (std::size_t i = 0; i < field.nx(); ++i) out.print(" {:.10E}", field(i, j) * scale);
+      for (std::size_t i = 0; i < field.nx(); ++i) {
+        // below 1e-99 Ew.d needs a three-digit exponent without its E ("0.1-189"), which few readers take
+        // (ours neither): such values are written as 0
+        const double v = field(i, j) * scale;
+        out.print("{}", fortran_e(std::abs(v) < 1e-99 ? 0.0 : v, 23, 15));
+      }
       out.print("\n");
     }
   } catch (const std::system_error& e) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <new>
 
+#include "field_files.hpp"
 #include "fly_run.hpp"
 #include "fly_setup.hpp"
 #include "hdi/airbearing/svg.hpp"
@@ -26,7 +27,7 @@ void write_geometry_only(const detail::FlyCase& fc, FlyJobResult& res) {
   const auto& g0 = fc.slider;
   const auto& att = fc.attitude;
   const SurfaceModel surface(g0);
-  fields::write_grid_files(out, surface, fc.initial, g0.length, res.written);
+  detail::write_grid_files(out, surface, fc.initial, g0.length, res.written);
   {
     auto svg = fmt::output_file((out / "rails.svg").string());
     svg.print("{}", rails_svg(surface));
@@ -45,30 +46,40 @@ void write_geometry_only(const detail::FlyCase& fc, FlyJobResult& res) {
 
 // The field files of a finished run: the picture and pressures, the contact maps and the flow (isave,
 // output_shear). A converged run stays converged when its flow files cannot be made: said instead.
-void write_run_fields(const detail::FlyCase& fc, const SliderGeometry& g, const FlyCaseResult& c,
+void write_run_fields(const detail::FlyCase& fc, const detail::SliderRuns& runs, const FlyCaseResult& c,
                       const detail::RunOutput& o, FlyJobResult& res) {
   const auto& run = fc.run;
-  fields::RunFields rf;
+  detail::RunFields rf;
   rf.index = c.index;
-  rf.adapted = c.adapted;
   rf.grid = o.grid;
   rf.pressure = &o.pressure;
-  rf.pa = o.gas.pressure;
+  rf.attitude = c.attitude;
+  if (o.shear) rf.flow_unit = o.shear->flow_unit;
   rf.title = fmt::format("run {}{}: radius {:.3f} mm, skew {:.3f} deg, {:.0f} rpm; hm {:.3f} nm, pitch {:.2f} urad, "
                          "roll {:.2f} urad; (p - pa)/pa",
                          c.index, c.variant == "base" ? std::string() : " (" + c.variant + ")", c.radius * 1e3,
                          c.skew_deg, c.rpm, c.attitude.hm * 1e9, c.attitude.pitch * 1e6, c.attitude.roll * 1e6);
-  fields::write_pressure_files(fc.out, g, rf, run.isave != 0, res.written);
+  detail::write_pressure_files(fc.out, runs.surface(), runs.slider(), rf, run.isave != 0, res.written);
   if (run.isave)
-    fields::write_contact_files(fc.out, rf, o.contact ? &*o.contact : nullptr, fc.contact.asperity,
+    detail::write_contact_files(fc.out, rf, o.contact ? &*o.contact : nullptr, fc.contact.asperity,
                                 fc.contact.surface_forces, res.written);
-  if (!o.problem) return;
+  if (!o.shear || !(run.isave || run.output_shear)) return;
   try {
-    fields::write_flow_files(fc.out, g, rf, *o.problem, o.href, o.gas, detail::air_temperature(run, c.altitude),
-                             run.isave != 0, run.output_shear != 0, res.written);
+    detail::write_flow_files(fc.out, runs.slider().length, rf, *o.shear, run.isave != 0, run.output_shear != 0,
+                             res.written);
   } catch (const Error& e) {
     res.warnings.push_back(fmt::format("run {}: mass flow / shear files not written: {}", c.index, one_line(e.what())));
   }
+}
+
+// result.dat's signed identifier of a sensitivity case (its header lists them).
+int sensitivity_id(const SensitivityCase& v) {
+  static const std::pair<const char*, int> ids[] = {{"crown", 1},        {"camber", 2},       {"twist", 3},
+                                                    {"load", 4},         {"pitch_torque", 5}, {"roll_torque", 6},
+                                                    {"taper_length", 7}, {"taper_angle", 8},  {"base_recess", 9}};
+  for (const auto& [name, id] : ids)
+    if (v.parameter == name) return v.sign * id;
+  return 0;
 }
 
 FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
@@ -115,10 +126,13 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
           c.index = ++index;
           c.variant = variant.label();
           c.radius = run.radii[r], c.skew_deg = run.skews_deg[r], c.rpm = run.rpms[q], c.altitude = fc.altitudes[a];
+          c.radius_no = static_cast<int>(r) + 1, c.rpm_no = static_cast<int>(q) + 1;
+          c.altitude_no = static_cast<int>(a) + 1, c.sensitivity = sensitivity_id(variant);
+          c.models = fc.models;
           try {
             detail::RunOutput o;
             if (runs.solve(c, res.warnings, o)) {
-              write_run_fields(fc, g, c, o, res);
+              write_run_fields(fc, runs, c, o, res);
               last_grid = *o.grid;
             }
             res.cases.push_back(c);
@@ -158,7 +172,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   if (!last_surface) last_surface = std::make_unique<SurfaceModel>(fc.slider);
   const auto files = reporter.paths();
   reporter.finish(res);
-  fields::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
+  detail::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   for (const auto& f : files) res.written.push_back(f);
   return res;
 }

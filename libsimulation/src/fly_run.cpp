@@ -100,6 +100,31 @@ void SliderRuns::contact_results(FlyCaseResult& c, const ContactLoads* contact, 
   c.real_contact_area = e.real_area, c.contact_p_max = e.contact_p_max;
 }
 
+// What the writers print beside the loads: the centres of the positive and suction forces, and the film's shear
+// (by the run's drag model) with its moment about z.
+void SliderRuns::film_results(FlyCaseResult& c, const ReynoldsProblem& problem, double href, const GasParams& gas,
+                              const core::Grid2D& grid, RunOutput& output) const {
+  const auto& P = output.pressure;
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  const auto ex = grid.x.dual_edges(), ey = grid.y.dual_edges();
+  double fp = 0, xp = 0, yp = 0, fn = 0, xn = 0, yn = 0;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double f = (P[i + nx * j] - 1.0) * (ex[i + 1] - ex[i]) * (ey[j + 1] - ey[j]);
+      if (f > 0) fp += f, xp += f * grid.x[i], yp += f * grid.y[j];
+      if (f < 0) fn += f, xn += f * grid.x[i], yn += f * grid.y[j];
+    }
+  if (fp > 0) c.xc_pos = xp / fp, c.yc_pos = yp / fp;
+  if (fn < 0) c.xc_neg = xn / fn, c.yc_neg = yn / fn;
+  const auto& run = fc_.run;
+  const double sigma = run.accommodation > 0 ? (2.0 - run.accommodation) / run.accommodation : 1.0;
+  const auto& s = output.shear.emplace(film_shear(problem, P, gas.pressure, href, slider_.length, gas.mean_free_path,
+                                                  sigma, gas.viscosity, air_temperature(run, c.altitude),
+                                                  c.models.drag));
+  c.yaw_torque = yaw_torque(s, grid, load_.x, load_.y);
+  c.shear_force_x = s.force_x, c.shear_force_y = s.force_y;
+}
+
 bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, RunOutput& output) {
   // the previous run's adapted grids and solvers are done with
   output = RunOutput{};
@@ -108,7 +133,6 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
   run_geometries_.clear(), run_contacts_.clear();
   const auto& run = fc_.run;
   const SliderGeometry& g = slider_;
-  const bool flow_files = run.isave || run.output_shear;
   c.models = fc_.models;
   Attitude start = fc_.attitude;
   spacing_min(c, start);
@@ -190,11 +214,10 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     }
     if (!fc_.adaptive) warm_ = output.pressure;
     output.grid = grid;
-    if (flow_files) {  // the solver keeps no problem of its own at the solved attitude: one is made
-      output.href = film_scale(solved, c.min_fh);
-      output.problem =
-          run_problem(solver->grid(), g, solved, motion, gas, flow, scheme, output.href, fc_.allows_contact);
-    }
+    // the solver keeps no problem of its own at the solved attitude: one is made for the film's shear and flow
+    const double href = film_scale(solved, c.min_fh);
+    film_results(c, run_problem(solver->grid(), g, solved, motion, gas, flow, scheme, href, fc_.allows_contact), href,
+                 gas, *grid, output);
     return true;
   }
   // Fixed attitude: solve on the initial grid; with iadpt, adapt to that solution and solve again.
@@ -250,8 +273,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
   if (!fc_.adaptive) warm_ = Pf;
   output.grid = &geo->grid;
   output.pressure = std::move(Pf);
-  output.href = href;
-  if (flow_files) output.problem = std::move(problem);
+  film_results(c, problem, href, gas, geo->grid, output);
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "film_shear.hpp"
 #include "fly_setup.hpp"
 #include "hdi/airbearing/adaptive_steady.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
@@ -22,9 +23,8 @@ namespace hdi::simulation::detail {
 struct RunOutput {
   const core::Grid2D* grid = nullptr;              ///< the grid it was solved on [m]
   std::vector<double> pressure;                    ///< P = p / pa at the nodes
-  std::optional<airbearing::ReynoldsProblem> problem;  ///< the Reynolds problem at the final attitude (flow files)
-  double href = 0;                                 ///< its film scale [m]
   airbearing::GasParams gas;                       ///< the run's air
+  std::optional<FilmShear> shear;                  ///< the film's stress on the slider and its mass flow
   std::optional<ContactEvaluation> contact;        ///< contact and surface-force loads (with maps under isave)
 };
 
@@ -53,6 +53,8 @@ class SliderRuns {
   const airbearing::GridGeometry& geometry_for(const core::Grid2D& grid);
   ContactLoads* contact_for(const core::Grid2D& grid, const airbearing::DiskMotion& motion);
   void spacing_min(FlyCaseResult& c, const airbearing::Attitude& a) const;
+  void film_results(FlyCaseResult& c, const airbearing::ReynoldsProblem& problem, double href,
+                    const airbearing::GasParams& gas, const core::Grid2D& grid, RunOutput& output) const;
   void contact_results(FlyCaseResult& c, const ContactLoads* contact, const airbearing::Attitude& a,
                        RunOutput& output) const;
 

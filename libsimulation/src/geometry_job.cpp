@@ -43,7 +43,8 @@ GeometryJobResult run_geometry_job(const GeometryJobOptions& opt) {
   res.written.push_back(path("x.dat"));
   core::write_grid_file(path("y.dat"), grid.y, g.length);
   res.written.push_back(path("y.dat"));
-  core::write_matrix_file(path("geom.dat"), airbearing::sample_offset(surface, grid));
+  // the reference's geom.dat holds the surface's height: minus the recess offset g (docs/formats.md)
+  core::write_matrix_file(path("geom.dat"), airbearing::sample_offset(surface, grid), -1.0);
   res.written.push_back(path("geom.dat"));
   write_text(path("rails.svg"), airbearing::rails_svg(surface));
   res.written.push_back(path("rails.svg"));

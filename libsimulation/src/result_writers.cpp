@@ -5,13 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 
-#include "hdi/airbearing/geometry_grid.hpp"
-#include "hdi/airbearing/svg.hpp"
 #include "hdi/core/error.hpp"
-#include "hdi/core/grid_io.hpp"
+#include "hdi/core/fortran_format.hpp"
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
@@ -44,6 +43,11 @@ constexpr const char* kCsvColumns =
     "contact_force_N,contact_pitch_torque_Nm,contact_roll_torque_Nm,imf_force_N,imf_pitch_torque_Nm,"
     "imf_roll_torque_Nm,friction_N,real_contact_area_m2,contact_p_max_Pa,total_force_N,drag_x_N,drag_y_N,"
     "shear_pitch_torque_Nm,shear_roll_torque_Nm,case";
+// After the stiffness (columns added later keep the earlier ones in place): the model choices, the estimated
+// discretization error of the attitude (empty when not estimated), the centres of the positive and suction forces,
+// the film's yaw torque about the load point and a fly-height run's final load imbalance.
+constexpr const char* kCsvTail = ",models,err_hm_m,err_pitch_rad,err_roll_rad,xc_pos_m,yc_pos_m,xc_neg_m,yc_neg_m,"
+                                 "yaw_torque_Nm,shear_force_x_N,shear_force_y_N,imbalance";
 constexpr const char* kStiffnessNames[3][3] = {
     {"k_force_hm_N_per_m", "k_force_pitch_N_per_rad", "k_force_roll_N_per_rad"},
     {"k_ptorque_hm_Nm_per_m", "k_ptorque_pitch_Nm_per_rad", "k_ptorque_roll_Nm_per_rad"},
@@ -59,8 +63,12 @@ std::string csv_header(std::size_t points) {
   for (std::size_t k = 0; k < points; ++k) h += fmt::format(",poi{}_fh_m", k + 1);
   for (const auto& row : kStiffnessNames)
     for (const char* n : row) h += fmt::format(",{}", n);
-  return h;
+  return h + kCsvTail;
 }
+// A number, or nothing when it is not known (NaN: no estimate, no suction force).
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string(); }
+// A JSON number, or null.
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); }
 // A CSV text field: quotes doubled.
 std::string csv_text(const std::string& t) {
   std::string s = "\"";
@@ -94,48 +102,90 @@ std::string json_stiffness(const FlyCaseResult& c) {
                      stiffness_si(c, i, 2));
   return s + "]}";
 }
-std::string row_label(const FlyCaseResult& c) {
-  return fmt::format("{:>4} {:>12.5E} {:>10.4f} {:>9.1f} {:>10.1f}", c.index, c.radius, c.skew_deg, c.rpm, c.altitude);
-}
 
-// result.dat: one row per run, flushed; the tables (fly heights at the points of interest, contact loads,
-// stiffness, warnings) after the last row.
+// result.dat in the reference's layout (CML Quick4 4.032, as its files show): a header with the case's radii,
+// skews, rpms, altitudes, slider and load, then one block per finished run (the attitude with its load error, the
+// fly heights at the points of interest, the minimum spacing, the forces, the shear forces and yaw moment, the
+// centres of the positive and suction forces, the stiffness), each written and flushed as the run ends. What the
+// reference's layout has no room for (each run's status, model choices and error estimate, contact details,
+// warnings, where an interrupted job stopped) follows the last block, after a line no block starts with, so that a
+// script written for the reference's file reads ours unchanged.
 class LegacyWriter final : public ResultWriter {
  public:
   explicit LegacyWriter(fs::path folder) : path_(std::move(folder) / "result.dat") {}
   std::string path() const override { return path_.string(); }
   void begin(const JobHeader& h) override {
-    contact_on_ = h.contact_on;
+    using core::fortran_f, core::fortran_g;
+    header_ = h;
     dat_.emplace(fmt::output_file(path()));
     auto& dat = *dat_;
-    dat.print("{} {} solution; grid {} x {}{}; units as labelled\n", h.program,
-              h.fly_height ? "fly-height (isolv = 1)" : "fixed-attitude (isolv = 0)", h.nx, h.ny,
-              h.adaptive ? fmt::format(", adapted to each run ({} pass{})", h.adapt_passes, h.adapt_passes > 1 ? "es" : "")
-                         : std::string());
-    // With contact or intermolecular forces switched on, two columns (their forces in g) come before the status;
-    // without, the layout is unchanged.
-    dat.print("{:>4} {:>12} {:>10} {:>9} {:>10} {:>13} {:>13} {:>13} {:>11} {:>11} {:>11} {:>12} {:>12} {:>13} {:>13} "
-              "{:>11} {:>11}{}  {}\n",
-              "run", "radius(m)", "skew(deg)", "rpm", "alt(m)", "hm(m)", "pitch(rad)", "roll(rad)", "force(g)", "pos(g)",
-              "neg(g)", "xc(m)", "yc(m)", "ptorque(uNm)", "rtorque(uNm)", "minFH(nm)", "pmax(atm)",
-              contact_on_ ? fmt::format(" {:>11} {:>11}", "cforce(g)", "imf(g)") : std::string(), "status");
+    static const RunFile none;
+    const RunFile& run = h.run ? *h.run : none;
+    const auto& g = h.slider;
+    // The reference's first two lines name the program and where to report bugs; ours the program and the model
+    // choices of the job (free text there: no reader takes values from them).
+    dat.print(" HDISIM VERSION 0.1.0   RESULT.DAT (CML QUICK4 4.032 LAYOUT)\n");
+    dat.print(" MODELS: {}\n", h.models.describe());
+    std::string radii, skews, rpms, alts;
+    for (double r : run.radii) radii += fortran_f(r * 1e3, 8, 4);
+    for (double s : run.skews_deg) skews += fortran_f(s, 8, 3);
+    for (double r : run.rpms) rpms += fortran_f(r, 9, 2);
+    const std::vector<double> altitudes = run.altitudes.empty() ? std::vector<double>{0.0} : run.altitudes;
+    for (double a : altitudes) alts += fortran_f(a, 8, 2);
+    dat.print(" NUMBER OF DISK RADII:{:>13}\n    RADII(MM)   :{}\n    SKEWS(DEG)  :{}\n", run.radii.size(), radii, skews);
+    dat.print(" NUMBER OF RPMS:{:>19}\n        RPMS\t   :{}\n", run.rpms.size(), rpms);
+    dat.print(" NUMBER OF ALTITUDES:{:>14}\n    ALTITUDES(M):{}\n\n", altitudes.size(), alts);
+    dat.print("  LENGTH(MM)     : {}\n  WIDTH(MM)      : {}\n  THICKNESS(MM)  : {}\n  TAPER LEN(MM)  : {}\n",
+              fortran_g(g.length * 1e3, 12, 6), fortran_g(g.width * 1e3, 12, 6), fortran_g(g.thickness * 1e3, 12, 6),
+              fortran_g(g.taper_length * 1e3, 12, 6));
+    dat.print(" TAPER ANG(MRAD):{}\n  LOAD(G)        : {}\n\n", fortran_f(g.taper_angle * 1e3, 4, 1),
+              fortran_g(run.f0 * 1e3, 12, 6));
+    dat.print(" SENSITIVITY CASE IDENTIFIERS:\n    CROWN  : -1,+1\tCAMBER: -2,+2\t TWIST: -3,+3\n"
+              "    LOAD   : -4,+4  PTORQUE: -5,+5  RTORQUE: -6,+6\n    TAPER-L: -7,+7  TAPER-A: -8,+8\tRECESS: -9,+9\n"
+              "\n\n\n");
     dat.flush();
   }
   void add_run(const FlyCaseResult& c) override {
+    if (!c.ok) return;  // a failed run has no block; its status is in the table after the last one
+    using core::fortran_e, core::fortran_f, core::fortran_g;
     auto& dat = *dat_;
-    if (c.variant != last_variant_) {  // a sensitivity case starts: a line names it (the rows keep their layout)
-      dat.print("sensitivity case: {}\n", c.variant);
-      last_variant_ = c.variant;
+    const auto& g = header_.slider;
+    dat.print("\n\n\n\n RADIUS NO.{:>2}   RPM    NO.{:>2}   ALTIT. NO.{:>2}   SENSI. NO.{:>2}\n\n", c.radius_no,
+              c.rpm_no, c.altitude_no, c.sensitivity);
+    // ERROR: the final normalized load imbalance of a fly-height run (a fixed-attitude run balances nothing: 0)
+    dat.print("      ERROR       NOMINAL HM(NM)   PITCH(URAD)     ROLL(URAD)   \n{}{}{}{}\n\n",
+              fortran_g(c.solved_attitude ? c.imbalance : 0.0, 16, 8), fortran_g(c.attitude.hm * 1e9, 16, 8),
+              fortran_g(c.attitude.pitch * 1e6, 16, 8), fortran_g(c.attitude.roll * 1e6, 16, 8));
+    std::string names, values;
+    for (std::size_t k = 0; k < g.points_of_interest.size(); ++k) {
+      const auto& p = g.points_of_interest[k];
+      names += fmt::format(" H({},{})", fortran_f(p.x * 1e3, 5, 2), fortran_f(p.y * 1e3, 5, 2));
+      values += fortran_g(k < c.poi_fh.size() ? c.poi_fh[k] * 1e9 : 0.0, 12, 6) + "   ";
     }
-    dat.print("{} {:>13.5E} {:>13.5E} {:>13.5E} {:>11.5f} {:>11.5f} {:>11.5f} {:>12.5E} {:>12.5E} {:>13.5f} {:>13.5f} "
-              "{:>11.4f} {:>11.5f}{}  {}\n",
-              row_label(c), c.attitude.hm, c.attitude.pitch, c.attitude.roll, c.force / units::gram_force,
-              c.force_pos / units::gram_force, c.force_neg / units::gram_force, c.xc, c.yc, c.pitch_torque / units::uNm,
-              c.roll_torque / units::uNm, c.min_fh * 1e9, c.p_max / 101325.0,
-              contact_on_ ? fmt::format(" {:>11.5f} {:>11.5f}", c.contact_force / units::gram_force,
-                                        c.imf_force / units::gram_force)
-                          : std::string(),
-              c.status);
+    dat.print("{}\n{}\n\n", names, values);
+    auto g6 = [](double v) { return " " + fortran_g(v, 12, 6); };  // a value after a label
+    auto mm = [&](double v) { return g6(std::isfinite(v) ? v * 1e3 : 0.0); };
+    dat.print(" MIN. HEIGHT ={} (NM) AT ({},{})\n", g6(c.min_fh * 1e9), fortran_f(c.min_x * 1e3, 6, 3),
+              fortran_f(c.min_y * 1e3, 7, 3));
+    dat.print(" POSITIVE FORCE(G):{}\n NEGATIVE FORCE(G):{}\n CONTACT  FORCE(G):{}\n VAN DER WALLS FORCE(G):{}\n",
+              g6(c.force_pos / units::gram_force), g6(c.force_neg / units::gram_force),
+              g6(c.contact_force / units::gram_force), g6(c.imf_force / units::gram_force));
+    // the film's viscous stress on the slider, integrated, and its moment about z (the reference's quantities)
+    dat.print(" X-SHEAR  FORCE(G):{}\n Y-SHEAR  FORCE(G):{}\n Z-MOMENT (uN-M):{}\n",
+              g6(c.shear_force_x / units::gram_force), g6(c.shear_force_y / units::gram_force),
+              g6(c.yaw_torque / units::uNm));
+    dat.print(" X-CENTER OF POSITIVE FORCE(mm):{}\n X-CENTER OF NEGATIVE FORCE(mm):{}\n"
+              " Y-CENTER OF POSITIVE FORCE(mm):{}\n Y-CENTER OF NEGATIVE FORCE(mm):{}\n",
+              mm(c.xc_pos), mm(c.xc_neg), mm(c.yc_pos), mm(c.yc_neg));
+    if (c.has_stiffness) {
+      static const char* rows[3] = {"        LOAD(G)", " P-TORQUE(uN-M)", " R-TORQUE(uN-M)"};
+      dat.print("\n STIFFNESS MATRIX\n");
+      for (int i = 0; i < 3; ++i) {
+        const auto& r = c.stiffness[static_cast<std::size_t>(i)];
+        dat.print("{}{}{}{}\n", rows[i], fortran_e(r[0], 15, 6), fortran_e(r[1], 15, 6), fortran_e(r[2], 15, 6));
+      }
+      dat.print("                    HEIGHT(NM)    PITCH(uRAD)     ROLL(uRAD)\n");
+    }
     dat.flush();
   }
   void finish(const FlyJobResult& job, const std::string& stopped) override {
@@ -147,17 +197,19 @@ class LegacyWriter final : public ResultWriter {
   }
 
  private:
-  // The tables after the rows: fly heights at the points of interest, contact loads, stiffness, warnings (at the
-  // end of the job, or before the line that says where an interrupted job stopped).
+  // After the last block: each run's status, model choices and error estimate, the contact details, the warnings.
   void write_trailer(const FlyJobResult& res) {
     auto& dat = *dat_;
-    dat.print("fly heights at the points of interest (nm):\n");
-    for (const auto& c : res.cases) {
-      dat.print("{:>4}", c.index);
-      for (double h : c.poi_fh) dat.print(" {:>10.4f}", h * 1e9);
-      dat.print("\n");
-    }
-    if (contact_on_) {
+    auto est = [](double v, double unit) { return std::isfinite(v) ? fmt::format("{:.3g}", v / unit) : std::string("-"); };
+    dat.print("\n\n\n\n HDISIM: EACH RUN'S STATUS, MODELS AND ESTIMATED DISCRETIZATION ERROR (NOT A CML BLOCK; SI "
+              "UNITS IN RESULT.CSV AND RESULT.JSON)\n");
+    dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11}  {}  {}\n", "run", "radius", "rpm", "alt", "sensi",
+              "err_hm(nm)", "err_p(urad)", "err_r(urad)", "models", "status");
+    for (const auto& c : res.cases)
+      dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11}  {}  {}\n", c.index, c.radius_no, c.rpm_no,
+                c.altitude_no, c.sensitivity, est(c.err_hm, 1e-9), est(c.err_pitch, 1e-6), est(c.err_roll, 1e-6),
+                c.models.describe(), c.status);
+    if (header_.contact_on) {
       dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
                 "contact area um^2, peak contact pressure atm):\n");
       dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
@@ -171,12 +223,6 @@ class LegacyWriter final : public ResultWriter {
                   c.imf_roll_torque / units::uNm, c.friction_force / units::gram_force, c.real_contact_area * 1e12,
                   c.contact_p_max / 101325.0, c.total_force() / units::gram_force);
     }
-    for (const auto& c : res.cases)
-      if (c.has_stiffness) {
-        dat.print("stiffness of run {} about the load point (rows: load g, pitch torque uN m, roll torque uN m; columns: "
-                  "per nm toward the disk, per urad pitch, per urad roll):\n", c.index);
-        for (const auto& row : c.stiffness) dat.print("  {:>12.5f} {:>12.5f} {:>12.5f}\n", row[0], row[1], row[2]);
-      }
     if (!res.warnings.empty()) {  // kept with the results, not only printed
       dat.print("warnings:\n");
       for (const auto& w : res.warnings) dat.print("  {}\n", w);
@@ -184,8 +230,7 @@ class LegacyWriter final : public ResultWriter {
   }
   fs::path path_;
   std::optional<fmt::ostream> dat_;
-  bool contact_on_ = false;
-  std::string last_variant_ = "base";
+  JobHeader header_;
 };
 
 // result.csv: one record per run in SI units, flushed.
@@ -215,7 +260,11 @@ class CsvWriter final : public ResultWriter {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
         csv.print("{}", c.has_stiffness ? fmt::format(",{:.9g}", stiffness_si(c, i, j)) : std::string(","));
-    csv.print("\n");
+    csv.print(",{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(c.models.describe()), csv_number(c.err_hm),
+              csv_number(c.err_pitch), csv_number(c.err_roll), csv_number(c.xc_pos), csv_number(c.yc_pos),
+              csv_number(c.xc_neg), csv_number(c.yc_neg), csv_number(c.yaw_torque), csv_number(c.shear_force_x),
+              csv_number(c.shear_force_y),
+              csv_number(c.solved_attitude ? c.imbalance : std::nan("")));
     csv.flush();
   }
   void finish(const FlyJobResult&, const std::string&) override {
@@ -245,9 +294,9 @@ class JsonWriter final : public ResultWriter {
   void finish(const FlyJobResult& res, const std::string& interrupted) override {
     auto f = fmt::output_file(path());
     f.print("{{\n  \"program\": \"{}\",\n  \"mode\": \"{}\",\n  \"grid\": [{}, {}],\n  \"adaptive\": {},\n"
-            "{}  \"runs\": [\n",
+            "  \"models\": {},\n{}  \"runs\": [\n",
             header_.program, header_.fly_height ? "fly height" : "fixed attitude", header_.nx, header_.ny,
-            header_.adaptive ? "true" : "false",
+            header_.adaptive ? "true" : "false", json_text(header_.models.describe()),
             interrupted.empty() ? std::string() : fmt::format("  \"interrupted\": {},\n", json_text(interrupted)));
     for (std::size_t k = 0; k < res.cases.size(); ++k) {
       const auto& c = res.cases[k];
@@ -261,14 +310,20 @@ class JsonWriter final : public ResultWriter {
               "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
               "\"drag_x_N\": {:.9g}, \"drag_y_N\": {:.9g}, \"shear_pitch_torque_Nm\": {:.9g}, "
               "\"shear_roll_torque_Nm\": {:.9g}, "
-              "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"ok\": {}, \"status\": {}}}{}\n",
+              "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"models\": {}, \"err_hm_m\": {}, "
+              "\"err_pitch_rad\": {}, \"err_roll_rad\": {}, \"xc_pos_m\": {}, \"yc_pos_m\": {}, \"xc_neg_m\": {}, "
+              "\"yc_neg_m\": {}, \"yaw_torque_Nm\": {:.9g}, \"shear_force_x_N\": {:.9g}, "
+              "\"shear_force_y_N\": {:.9g}, \"ok\": {}, \"status\": {}}}{}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
               c.contact_force,
               c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
               c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y,
               c.shear_pitch_torque, c.shear_roll_torque, json_poi(c), json_stiffness(c), json_text(c.variant),
-              c.ok ? "true" : "false", json_text(c.status), k + 1 < res.cases.size() ? "," : "");
+              json_text(c.models.describe()), json_number(c.err_hm), json_number(c.err_pitch), json_number(c.err_roll),
+              json_number(c.xc_pos), json_number(c.yc_pos), json_number(c.xc_neg), json_number(c.yc_neg),
+              c.yaw_torque, c.shear_force_x, c.shear_force_y, c.ok ? "true" : "false", json_text(c.status),
+              k + 1 < res.cases.size() ? "," : "");
     }
     f.print("  ],\n  \"warnings\": [");
     for (std::size_t k = 0; k < res.warnings.size(); ++k) f.print("{}{}", k ? ", " : "", json_text(res.warnings[k]));
@@ -380,118 +435,5 @@ void write_failed_job(const fs::path& out, bool create_folder, const std::string
     // the error itself is what the user needs to see; an unwritable folder adds nothing to it
   }
 }
-
-namespace fields {
-
-void write_grid_files(const fs::path& out, const SurfaceModel& surface, const core::Grid2D& grid, double length,
-                      std::vector<std::string>& written) {
-  core::write_grid_file((out / "x.dat").string(), grid.x, length);
-  core::write_grid_file((out / "y.dat").string(), grid.y, length);
-  core::write_matrix_file((out / "geom.dat").string(), sample_offset(surface, grid));
-  for (const char* f : {"x.dat", "y.dat", "geom.dat"}) written.push_back((out / f).string());
-}
-
-void write_pressure_files(const fs::path& out, const SliderGeometry& g, const RunFields& r, bool save,
-                          std::vector<std::string>& written) {
-  const auto& grid = *r.grid;
-  {
-    PressureSvgOptions so;
-    so.title = r.title;
-    const auto name = (out / fmt::format("press{:02d}.svg", r.index)).string();
-    auto f = fmt::output_file(name);
-    f.print("{}", pressure_svg(g, grid, *r.pressure, so));
-    f.close();
-    written.push_back(name);
-  }
-  if (r.adapted) {
-    for (int axis = 0; axis < 2; ++axis) {
-      const auto name = (out / fmt::format("{}{:02d}.dat", axis == 0 ? "x" : "y", r.index)).string();
-      core::write_grid_file(name, axis == 0 ? grid.x : grid.y, g.length);
-      written.push_back(name);
-    }
-  }
-  if (!save) return;
-  core::Field2D field(grid.nx(), grid.ny());
-  field.values() = *r.pressure;
-  const auto name = (out / fmt::format("press{:02d}.dat", r.index)).string();
-  core::write_matrix_file(name, field);
-  written.push_back(name);
-}
-
-void write_contact_files(const fs::path& out, const RunFields& r, const ContactEvaluation* contact, bool asperity,
-                         bool surface_forces, std::vector<std::string>& written) {
-  const std::size_t nx = r.grid->nx(), ny = r.grid->ny();
-  auto write = [&](const char* stem, const core::Field2D& f, double scale) {
-    const auto name = (out / fmt::format("{}{:02d}.dat", stem, r.index)).string();
-    core::write_matrix_file(name, f, scale);
-    written.push_back(name);
-  };
-  // kgf/m^2 (the manual's kg/(m*m)), pressNN.dat's layout; zero when the model is off
-  if (asperity && contact) write("cprss", contact->contact_pressure, 1.0 / units::kg_force);
-  else write("cprss", core::Field2D(nx, ny), 1.0);
-  if (surface_forces && contact) write("imf", contact->imf_pressure, 1.0 / units::kg_force);
-  else write("imf", core::Field2D(nx, ny), 1.0);
-}
-
-void write_flow_files(const fs::path& out, const SliderGeometry& g, const RunFields& r, const ReynoldsProblem& problem,
-                      double href, const GasParams& gas, double temperature, bool save, bool shear,
-                      std::vector<std::string>& written) {
-  const std::size_t nx = problem.grid.nx(), ny = problem.grid.ny();
-  auto write = [&](const std::string& stem, const core::Field2D& f, double scale) {
-    const auto name = (out / fmt::format("{}{:02d}.dat", stem, r.index)).string();
-    core::write_matrix_file(name, f, scale);
-    written.push_back(name);
-  };
-  const ReynoldsOperator op(problem);
-  const FlowFields ff = flow_fields(op, *r.pressure);
-  const auto ex = problem.grid.x.dual_edges(), ey = problem.grid.y.dual_edges();
-  if (save) {
-    // Mass flow per unit width [kg/(m s)], the magnitude of the face fluxes averaged to each cell centre:
-    // m' = pa^2 hm^3 / (12 mu L R T) J per unit normalized face length (reynolds.hpp's normalization).
-    const double scale = gas.pressure * gas.pressure * href * href * href /
-                         (12.0 * gas.viscosity * g.length * 287.05 * temperature);
-    core::Field2D m(nx - 1, ny - 1);
-    for (std::size_t j = 0; j + 1 < ny; ++j)
-      for (std::size_t i = 0; i + 1 < nx; ++i) {
-        const double qx = 0.5 * (ff.east_flow[i + (nx - 1) * j] / (ey[j + 1] - ey[j]) +
-                                 ff.east_flow[i + (nx - 1) * (j + 1)] / (ey[j + 2] - ey[j + 1]));
-        const double qy = 0.5 * (ff.north_flow[i + nx * j] / (ex[i + 1] - ex[i]) +
-                                 ff.north_flow[i + 1 + nx * j] / (ex[i + 2] - ex[i + 1]));
-        m(i, j) = std::hypot(qx, qy) * scale;
-      }
-    write("mflow", m, 1.0);
-    // xm.dat / ym.dat hold the last run's cell centres (as x.dat / y.dat its nodes); a run on its own adapted grid
-    // also gets xmNN.dat / ymNN.dat, like xNN.dat / yNN.dat.
-    for (int axis = 0; axis < 2; ++axis) {
-      // the interior control-volume boundaries are the midpoints between nodes (normalized: times the length)
-      const auto& edges = axis == 0 ? ex : ey;
-      std::vector<double> mid(edges.begin() + 1, edges.end() - 1);
-      for (double& v : mid) v *= g.length;
-      const core::Grid1D centres(mid);
-      std::vector<std::string> names{(out / (axis == 0 ? "xm.dat" : "ym.dat")).string()};
-      if (r.adapted) names.push_back((out / fmt::format("{}m{:02d}.dat", axis == 0 ? "x" : "y", r.index)).string());
-      for (const auto& name : names) {
-        core::write_grid_file(name, centres, g.length);
-        if (std::find(written.begin(), written.end(), name) == written.end()) written.push_back(name);
-      }
-    }
-  }
-  if (shear) {
-    // FlowFields gives the shear of the film at the slider with the opposite sign (reynolds.hpp); stress =
-    // value pa hm / L.
-    const double to_atm = -gas.pressure * href / g.length / 101325.0;
-    auto field = [](std::size_t fx, std::size_t fy, const std::vector<double>& v) {
-      core::Field2D f(fx, fy);
-      f.values() = v;
-      return f;
-    };
-    write("CShearX", field(nx - 1, ny, ff.couette_x), to_atm);
-    write("PShearX", field(nx - 1, ny, ff.poiseuille_x), to_atm);
-    write("CShearY", field(nx, ny - 1, ff.couette_y), to_atm);
-    write("PShearY", field(nx, ny - 1, ff.poiseuille_y), to_atm);
-  }
-}
-
-}  // namespace fields
 
 }  // namespace hdi::simulation

@@ -423,9 +423,10 @@ TEST_CASE("result.json stays UTF-8 when a warning quotes a Latin-1 line of run.d
   CHECK(json.find("(\xB5m)") == std::string::npos);
 }
 
-TEST_CASE("the shear files add up to the air drag the job reports", "[simulation][fly][fields]") {
-  // drag = integral of (Couette - Poiseuille) shear over the slider (reynolds.hpp: the pressure's push on inclines
-  // turns the Poiseuille part's sign), so the files' faces, units and signs must all be right to give it
+TEST_CASE("the shear files add up to the shear force result.dat reports", "[simulation][fly][fields]") {
+  // X-SHEAR FORCE = integral of (Couette + Poiseuille) stress on the slider over each face's staggered control volume
+  // (the reference's own files add up to its X-SHEAR FORCE this way: 0.072931 g against 0.0729307 g printed), so the
+  // files' faces, units and signs must all be right to give it
   auto dir = fixed_tfc3_case("shear_sum", [](RunFile& r) { r.istiff = 0, r.output_shear = 1; });
   FlyJobOptions opt;
   opt.folder = dir.string();
@@ -443,12 +444,14 @@ TEST_CASE("the shear files add up to the air drag the job reports", "[simulation
   const auto py = hdi::core::read_matrix_file((dir / "PShearY01.dat").string(), nx, ny - 1);
   double dx = 0, dy = 0;
   for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i + 1 < nx; ++i) dx += (cx(i, j) - px(i, j)) * x.spacing(i) * (ey[j + 1] - ey[j]);
+    for (std::size_t i = 0; i + 1 < nx; ++i) dx += (cx(i, j) + px(i, j)) * x.spacing(i) * (ey[j + 1] - ey[j]);
   for (std::size_t j = 0; j + 1 < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) dy += (cy(i, j) - py(i, j)) * y.spacing(j) * (ex[i + 1] - ex[i]);
-  CHECK(dx * 101325.0 == Approx(c.drag_x).epsilon(1e-4));  // the files hold 6 significant digits
-  CHECK(dy * 101325.0 == Approx(c.drag_y).epsilon(2e-3));
-  CHECK(c.drag_x > 0);  // the disk drags the slider toward the trailing edge
+    for (std::size_t i = 0; i < nx; ++i) dy += (cy(i, j) + py(i, j)) * y.spacing(j) * (ex[i + 1] - ex[i]);
+  CHECK(dx * 101325.0 == Approx(c.shear_force_x).epsilon(1e-10));  // the files hold 15 significant digits
+  CHECK(dy * 101325.0 == Approx(c.shear_force_y).epsilon(1e-10));
+  CHECK(c.shear_force_x > 0);  // the disk drags the slider toward the trailing edge
+  // the pressure's push on the inclines (in the consistent drag) only adds to the viscous drag along x
+  CHECK(c.drag_x > c.shear_force_x);
 }
 
 TEST_CASE("a fixed-attitude run computes the stiffness when istiff = 1, and it matches the loads' differences",
@@ -478,7 +481,7 @@ TEST_CASE("a fixed-attitude run computes the stiffness when istiff = 1, and it m
   CHECK(c.stiffness[0][0] > 0);
   // result.dat holds the matrix, result.csv and result.json hold it in SI next to the fly heights at the points of
   // interest and where the smallest spacing is
-  CHECK(read_text(dir / "result.dat").find("stiffness of run 1") != std::string::npos);
+  CHECK(read_text(dir / "result.dat").find("\n STIFFNESS MATRIX\n") != std::string::npos);
   const auto csv = lines_of(read_text(dir / "result.csv"));
   REQUIRE(csv.size() == 2);
   const auto head = csv_fields(csv[0]), row = csv_fields(csv[1]);
@@ -529,13 +532,23 @@ TEST_CASE("shear and mass flow files of a flat film hold the Couette values", "[
   for (double v : cx.values()) CHECK(v == Approx(couette_atm).epsilon(1e-4));
   for (double v : px.values()) CHECK(std::abs(v) < 1e-9 * couette_atm);
   for (double v : cy.values()) CHECK(std::abs(v) < 1e-4 * couette_atm);  // the disk's y speed is 1e-5 of U here
-  const double rho = 101325.0 / (287.05 * 298.15);
+  // mflow01.dat: the stream function of the mass flow at the cell corners xm x ym, zero at the first: with the
+  // Couette flow rho U h / 2 per unit width along +x only, psi = rho U h / 2 (y - ym[0]) in the reference's unit
+  // 2 pa^2 h^3 / (mu R T) kg/s (docs/formats.md)
+  const double T = 298.15, R = 287.05, pa = 101325.0, rho = pa / (R * T);
+  const double unit = 2 * pa * pa * h * h * h / (mu * R * T);
   const auto m = hdi::core::read_matrix_file((dir / "mflow01.dat").string(), 16, 12);
-  for (double v : m.values()) CHECK(v == Approx(rho * speed * h / 2).epsilon(1e-4));
-  // xm.dat / ym.dat: the cell centres, normalized by the length
+  // xm.dat / ym.dat: the cell corners (midpoints between nodes), normalized by the length
   const auto xm = hdi::core::read_grid_file((dir / "xm.dat").string(), g.length);
+  const auto ym = hdi::core::read_grid_file((dir / "ym.dat").string(), g.length);
   REQUIRE(xm.nodes().size() == 16);
+  REQUIRE(ym.nodes().size() == 12);
   CHECK(xm.nodes()[0] == Approx(g.length / 32));
+  const double across = rho * speed * h / 2 * g.width / unit;  // psi from one side to the other
+  for (std::size_t b = 0; b < 12; ++b)
+    for (std::size_t a = 0; a < 16; ++a)  // 1e-4: the disk's y speed is 1e-5 of U here (its flux moves psi too)
+      CHECK(m(a, b) ==
+            Approx(rho * speed * h / 2 * (ym.nodes()[b] - ym.nodes()[0]) / unit).epsilon(1e-4).margin(1e-4 * across));
   // no contact model: the contact and intermolecular pressure files are there, all zero
   for (const char* f : {"cprss01.dat", "imf01.dat"}) {
     const auto z = hdi::core::read_matrix_file((dir / f).string(), 17, 13);

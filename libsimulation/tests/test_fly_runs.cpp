@@ -325,8 +325,9 @@ TEST_CASE("an interrupted job keeps its finished runs and says in its files wher
   const auto dat = text_of(dir / "result.dat");
   INFO(dat);
   CHECK(occurrences(dat, "  converged\n") == 1);  // run 1's row; run 2 has none
-  CHECK(dat.find("fly heights at the points of interest") != std::string::npos);  // the tables after the rows
-  CHECK(dat.find("fly heights at the points of interest") < dat.find("the job stopped"));
+  CHECK(occurrences(dat, " RADIUS NO.") == 1);  // run 1's block in the reference's layout
+  CHECK(dat.find(" HDISIM: EACH RUN'S STATUS") != std::string::npos);  // the table after the blocks
+  CHECK(dat.find(" HDISIM: EACH RUN'S STATUS") < dat.find("the job stopped"));
   CHECK(dat.find("the job stopped: interrupted (SIGINT) during run 2 of 3") != std::string::npos);
   CHECK(dat.find("run 1 is complete above; 2 run(s) not solved") != std::string::npos);
   const auto csv = text_of(dir / "result.csv");

@@ -45,7 +45,11 @@ struct FlyJobOptions {
 struct FlyCaseResult {
   int index = 0;
   std::string variant = "base";  ///< the sensitivity case: "base" or e.g. "crown +2e-09" (sensitivity.hpp)
-  bool adapted = false;          ///< solved on a grid adapted to this run (xNN.dat / yNN.dat hold it)
+  /// The run's place in the case, as result.dat's block header numbers it: radius (run.dat's order), rpm and
+  /// altitude from 1, and the sensitivity case's signed identifier (0 base, +-1 crown, +-2 camber, +-3 twist, +-4
+  /// load, +-5 pitch torque, +-6 roll torque, +-7 taper length, +-8 taper angle, +-9 base recess).
+  int radius_no = 1, rpm_no = 1, altitude_no = 1, sensitivity = 0;
+  bool adapted = false;          ///< solved on a grid adapted to this run (xNN.dat / yNN.dat hold every run's grid)
   double radius = 0, skew_deg = 0, rpm = 0, altitude = 0;
   airbearing::Attitude attitude;
   bool ok = false;
@@ -54,6 +58,10 @@ struct FlyCaseResult {
   double residual = 0, seconds = 0;
   double force = 0, force_pos = 0, force_neg = 0;  ///< air bearing force [N]: total, positive, suction
   double xc = 0, yc = 0;         ///< centre of the total force [m]
+  /// Centres of the positive (above ambient) and suction parts of the air bearing force [m] (NaN when that part is
+  /// zero).
+  double xc_pos = std::numeric_limits<double>::quiet_NaN(), yc_pos = std::numeric_limits<double>::quiet_NaN();
+  double xc_neg = std::numeric_limits<double>::quiet_NaN(), yc_neg = std::numeric_limits<double>::quiet_NaN();
   double pitch_torque = 0, roll_torque = 0;  ///< about the load point: integral (p - pa)(x - xl), (y - yl) [N m]
   double p_max = 0;              ///< peak pressure [Pa]
   /// Air drag on the slider [N] (the film's in-plane force: shear plus the pressure's push on inclines; along +x / +y)
@@ -62,6 +70,12 @@ struct FlyCaseResult {
   /// run balances pitch_torque + shear_pitch_torque (+ contact, intermolecular) against the static torque.
   double drag_x = 0, drag_y = 0;
   double shear_pitch_torque = 0, shear_roll_torque = 0;  ///< [N m]
+  /// Moment about +z through the load point of the film's in-plane stress on the slider (Couette part by the run's
+  /// drag model, Poiseuille part; no pressure push), result.dat's Z-MOMENT [N m].
+  double yaw_torque = 0;
+  /// That stress integrated over the slider [N] along +x / +y: result.dat's X-SHEAR / Y-SHEAR FORCE. It equals
+  /// drag_x / drag_y under the reference's drag model; the consistent model's drag adds the pressure's push.
+  double shear_force_x = 0, shear_force_y = 0;
   /// Asperity contact (run.dat icmodel > 0) and intermolecular + electrostatic force (use_imf = 1), with the
   /// signs of the air bearing's: force positive away from the disk, torques about the load point as above.
   bool has_contact = false, has_imf = false;  ///< which of them are switched on

@@ -2,20 +2,15 @@
 /// \file The result files of the simulation jobs and the observer of a job's progress. A job hands every finished
 /// run to a JobReporter, which writes its row to each result writer (result.dat, result.csv, result.json), flushes
 /// them (an interrupted job keeps its finished runs), tells the observer (progress for the caller's eyes) and, when
-/// the job stops early, records where. The field files of a run (pressNN.dat, geom.dat, ...) are written by the
-/// functions below. The fly job uses them; the dynamic, load/unload and shock jobs are meant to as well.
-#include <cmath>
+/// the job stops early, records where. The field files of a run (pressNN.dat, geom.dat, ...) are written by
+/// src/field_files.hpp. The fly job uses them; the dynamic, load/unload and shock jobs are meant to as well.
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "hdi/airbearing/geometry.hpp"
-#include "hdi/airbearing/reynolds.hpp"
-#include "hdi/airbearing/surface.hpp"
-#include "hdi/core/grid.hpp"
 #include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/run_file.hpp"
 
@@ -23,7 +18,6 @@ namespace hdi::simulation {
 
 struct FlyCaseResult;
 struct FlyJobResult;
-struct ContactEvaluation;
 
 /// Progress of a job, for the caller: every hook is optional. A hook that throws does not touch the job.
 class JobObserver {
@@ -108,35 +102,6 @@ class JobReporter {
 /// that says why. `started`: the job had written rows (the row is added to them) or not (the files are replaced).
 /// Writes nothing when the folder does not exist; never throws.
 void write_failed_job(const std::filesystem::path& folder, bool create_folder, const std::string& why, bool started);
-
-/// The field files of the reference's static solver (docs/formats.md gives each quantity, sign and unit).
-namespace fields {
-/// x.dat, y.dat (nodes normalized by `length`) and geom.dat (the recess below the reference plane at the nodes,
-/// as the reference signs it) of a grid; the paths are added to `written`.
-void write_grid_files(const std::filesystem::path& out, const airbearing::SurfaceModel& surface,
-                      const core::Grid2D& grid, double length, std::vector<std::string>& written);
-/// What the field writers need of one finished run.
-struct RunFields {
-  int index = 0;                          ///< the run's number (the NN of the file names)
-  std::string title;                      ///< the picture's title
-  bool adapted = false;                   ///< the run has its own grid (xNN.dat, yNN.dat, ...)
-  const core::Grid2D* grid = nullptr;     ///< the grid of the run [m]
-  const std::vector<double>* pressure = nullptr;  ///< P = p / pa at the nodes (node (i, j) at i + nx j)
-  double pa = 101325;                     ///< the ambient pressure of the run [Pa]
-};
-/// pressNN.svg always; xNN.dat / yNN.dat for an adapted grid; pressNN.dat when `save`.
-void write_pressure_files(const std::filesystem::path& out, const airbearing::SliderGeometry& slider,
-                          const RunFields& run, bool save, std::vector<std::string>& written);
-/// The flow of a run: with `save` mflowNN.dat (and xm.dat / ym.dat, xmNN.dat / ymNN.dat), with `shear`
-/// C/PShearX/YNN.dat. `href` is the problem's film scale, `temperature` the air's [K].
-void write_flow_files(const std::filesystem::path& out, const airbearing::SliderGeometry& slider,
-                      const RunFields& run, const airbearing::ReynoldsProblem& problem, double href,
-                      const airbearing::GasParams& gas, double temperature, bool save, bool shear,
-                      std::vector<std::string>& written);
-/// cprssNN.dat and imfNN.dat: the contact and intermolecular pressures (zero when their model is off).
-void write_contact_files(const std::filesystem::path& out, const RunFields& run, const ContactEvaluation* contact,
-                         bool asperity, bool surface_forces, std::vector<std::string>& written);
-}  // namespace fields
 
 /// A message as one line (line breaks and the indentation after them become one space).
 std::string one_line(const std::string& message);
