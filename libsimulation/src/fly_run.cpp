@@ -54,7 +54,7 @@ void film_warning(const FlyCaseResult& c, std::size_t clamped, std::vector<std::
 
 SliderRuns::SliderRuns(const FlyCase& fc, const SensitivityCase& variant)
     : fc_(fc), slider_(variant.slider), surface_(std::make_unique<SurfaceModel>(variant.slider)),
-      load_(load_for(fc, variant)) {
+      load_(load_for(fc, variant)), base_(variant.sign == 0) {
   if (fc_.contact.active()) base_contact_.emplace(*surface_, fc_.initial, fc_.contact);
 }
 
@@ -204,7 +204,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     contact_results(c, contact, solved, output);
     film_warning(c, b.film_clamped, warnings);
     output.pressure = solver->last_pressure();
-    if (run.istiff) {
+    if (run.istiff && base_) {
       try {
         c.stiffness = solver->stiffness(solved, load_, output.pressure, so);
         c.has_stiffness = true;
@@ -257,7 +257,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
   ContactLoads* fixed_contact = contact_for(geo->grid, motion);
   contact_results(c, fixed_contact, att, output);
   film_warning(c, clamped, warnings);
-  if (run.istiff) {
+  if (run.istiff && base_) {
     // The stiffness at the given attitude, as a fly-height run gives it at the solved one.
     try {
       SteadySolver stiff(*geo, g, motion, gas, flow, scheme);

@@ -37,7 +37,7 @@ class SliderRuns {
   SliderRuns& operator=(const SliderRuns&) = delete;
 
   /// Solves run `c` (index, variant, radius, skew, rpm and altitude set): its attitude, loads, fly heights,
-  /// stiffness and status. Returns false for a failed run, with c.status saying why (c.ok false). Notes (a flat
+  /// stiffness (istiff, base case only: the reference gives none for sensitivity cases) and status. Returns false for a failed run, with c.status saying why (c.ok false). Notes (a flat
   /// restart, a film raised to the contact floor, a stiffness not computed) go to `warnings`. Throws
   /// core::Interrupted when the job is stopped, and hdi::Error for a run that cannot be set up or solved (the
   /// caller marks it failed and calls forget_warm_start).
@@ -62,6 +62,7 @@ class SliderRuns {
   const airbearing::SliderGeometry& slider_;
   std::unique_ptr<airbearing::SurfaceModel> surface_;
   airbearing::SuspensionLoad load_;
+  bool base_;  // the base case: the only one whose stiffness is computed (istiff), as the reference does
   std::optional<airbearing::GridGeometry> base_geometry_;
   std::optional<ContactLoads> base_contact_;
   std::deque<airbearing::GridGeometry> run_geometries_;  // this run's adapted grids, alive while solvers use them

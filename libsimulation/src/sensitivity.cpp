@@ -46,7 +46,7 @@ std::vector<SensitivityCase> sensitivity_cases(const RunFile& run, const SliderG
   auto add = [&](const char* name, double inc, auto apply) {
     if (!std::isfinite(inc)) throw ConfigError(fmt::format("sensitivity increment of {} is {:g}: must be finite", name, inc));
     if (inc == 0.0) return;
-    for (int sign : {+1, -1}) {
+    for (int sign : {-1, +1}) {  // minus first, as the reference runs them (its result.dat)
       SensitivityCase c = base;
       c.parameter = name, c.sign = sign, c.increment = inc;
       apply(c, sign * inc);

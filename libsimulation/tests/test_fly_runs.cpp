@@ -83,7 +83,7 @@ TEST_CASE("runs over radii and rpms come in the reference's order", "[simulation
   CHECK(res.cases[0].attitude.hm != res.cases[2].attitude.hm);
 }
 
-TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its own load", "[simulation][fly][runs]") {
+TEST_CASE("sensitivity runs: base then minus and plus load, each carrying its own load", "[simulation][fly][runs]") {
   auto run = coarse_tfc3();
   run.iadpt = 0;
   run.loadinc = 0.1e-3;  // 0.1 g
@@ -92,7 +92,7 @@ TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its ow
   opt.folder = dir.string();
   auto res = run_fly_job(opt);
   REQUIRE(res.cases.size() == 3);
-  const double want[3] = {0.8, 0.9, 0.7};
+  const double want[3] = {0.8, 0.7, 0.9};  // minus first, as the reference runs them
   for (int k = 0; k < 3; ++k) {
     const auto& c = res.cases[static_cast<std::size_t>(k)];
     INFO(c.variant << ": " << c.status);
@@ -100,11 +100,11 @@ TEST_CASE("sensitivity runs: base then plus and minus load, each carrying its ow
     CHECK(c.force / 9.80665e-3 == Approx(want[k]).epsilon(2e-4));
   }
   CHECK(res.cases[0].variant == "base");
-  CHECK(res.cases[1].variant.rfind("load +", 0) == 0);
-  CHECK(res.cases[2].variant.rfind("load -", 0) == 0);
+  CHECK(res.cases[1].variant.rfind("load -", 0) == 0);
+  CHECK(res.cases[2].variant.rfind("load +", 0) == 0);
   // a heavier load pushes the slider closer to the disk
-  CHECK(res.cases[1].attitude.hm < res.cases[0].attitude.hm);
-  CHECK(res.cases[2].attitude.hm > res.cases[0].attitude.hm);
+  CHECK(res.cases[2].attitude.hm < res.cases[0].attitude.hm);
+  CHECK(res.cases[1].attitude.hm > res.cases[0].attitude.hm);
 }
 
 TEST_CASE("a crown sensitivity run flies as the slider with that crown; twist moves the roll both ways",
@@ -116,14 +116,14 @@ TEST_CASE("a crown sensitivity run flies as the slider with that crown; twist mo
   FlyJobOptions opt;
   opt.folder = dir.string();
   auto res = run_fly_job(opt);
-  REQUIRE(res.cases.size() == 5);  // base, crown +/-, twist +/- (run.dat order)
+  REQUIRE(res.cases.size() == 5);  // base, crown -/+, twist -/+ (run.dat order, minus first)
   for (const auto& c : res.cases) {
     INFO(c.variant << ": " << c.status);
     REQUIRE(c.ok);
     CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(2e-4));
   }
-  CHECK(res.cases[1].variant.rfind("crown +", 0) == 0);
-  CHECK(res.cases[3].variant.rfind("twist +", 0) == 0);
+  CHECK(res.cases[2].variant.rfind("crown +", 0) == 0);
+  CHECK(res.cases[4].variant.rfind("twist +", 0) == 0);
   // The same slider with its crown raised in rail.dat (15 -> 17 nm), flown as a base case: the other way to it.
   auto plain = coarse_tfc3();
   auto crowned = runs_case("sens_crowned", plain);
@@ -140,7 +140,7 @@ TEST_CASE("a crown sensitivity run flies as the slider with that crown; twist mo
   auto cres = run_fly_job(copt);
   REQUIRE(cres.cases.size() == 1);
   REQUIRE(cres.cases[0].ok);
-  const auto& a = res.cases[1].attitude;
+  const auto& a = res.cases[2].attitude;
   const auto& b = cres.cases[0].attitude;
   CHECK(a.hm == Approx(b.hm).epsilon(1e-3));
   CHECK(a.pitch == Approx(b.pitch).epsilon(1e-3));

@@ -31,28 +31,30 @@ TEST_CASE("no increment gives the base case only", "[simulation][sensitivity]") 
   CHECK(cases[0].label() == "base");
 }
 
-TEST_CASE("each increment adds a plus and a minus case in run.dat order", "[simulation][sensitivity]") {
+TEST_CASE("each increment adds a minus and a plus case in run.dat order", "[simulation][sensitivity]") {
   RunFile run;
   run.f0 = 2.5e-3, run.xfs = 0.3, run.yfs = -0.1;
   run.crowninc = 2e-9, run.loadinc = 0.5e-3, run.rtrqinc = 0.05, run.tlnginc = 10e-6;
   auto cases = sensitivity_cases(run, plain_slider());
   REQUIRE(cases.size() == 9);
-  // the manual's example: base crown 10 nm, increment 2 nm -> 10, 12 and 8 nm
+  // the manual's example: base crown 10 nm, increment 2 nm -> 10, 8 and 12 nm (the reference's result.dat runs
+  // SENSI. NO. -1 before +1)
   CHECK(cases[0].slider.crown == Approx(10e-9));
   CHECK(cases[1].parameter == "crown");
-  CHECK(cases[1].slider.crown == Approx(12e-9));
-  CHECK(cases[2].slider.crown == Approx(8e-9));
+  CHECK(cases[1].sign == -1);
+  CHECK(cases[1].slider.crown == Approx(8e-9));
+  CHECK(cases[2].slider.crown == Approx(12e-9));
   CHECK(cases[3].parameter == "taper_length");
-  CHECK(cases[3].slider.taper_length == Approx(0.11e-3));
-  CHECK(cases[4].slider.taper_length == Approx(0.09e-3));
-  CHECK(cases[5].f0 == Approx(3.0e-3));
-  CHECK(cases[6].f0 == Approx(2.0e-3));
+  CHECK(cases[3].slider.taper_length == Approx(0.09e-3));
+  CHECK(cases[4].slider.taper_length == Approx(0.11e-3));
+  CHECK(cases[5].f0 == Approx(2.0e-3));
+  CHECK(cases[6].f0 == Approx(3.0e-3));
   CHECK(cases[7].parameter == "roll_torque");
-  CHECK(cases[7].yfs == Approx(-0.05));
-  CHECK(cases[8].yfs == Approx(-0.15));
+  CHECK(cases[7].yfs == Approx(-0.15));
+  CHECK(cases[8].yfs == Approx(-0.05));
   // the other parameters are untouched in every case
   for (const auto& c : cases) CHECK(c.xfs == Approx(0.3));
-  CHECK(cases[5].slider.crown == Approx(10e-9));
+  CHECK(cases[6].slider.crown == Approx(10e-9));
 }
 
 TEST_CASE("a base recess change moves the walls that end at the base recess", "[simulation][sensitivity]") {
@@ -87,6 +89,6 @@ TEST_CASE("sensitivity cases of the tfc3 slider keep a valid geometry", "[simula
   auto cases = sensitivity_cases(run, slider);
   REQUIRE(cases.size() == 5);
   for (const auto& c : cases) CHECK(c.slider.validate().empty());
-  CHECK(cases[3].slider.base_recess == Approx(slider.base_recess + 0.1e-6));
-  CHECK(cases[1].slider.twist == Approx(slider.twist + 1e-9));
+  CHECK(cases[4].slider.base_recess == Approx(slider.base_recess + 0.1e-6));
+  CHECK(cases[2].slider.twist == Approx(slider.twist + 1e-9));
 }

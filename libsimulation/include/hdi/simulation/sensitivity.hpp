@@ -20,7 +20,8 @@ struct SensitivityCase {
   std::string label() const;        ///< e.g. "crown +2.000e-09"
 };
 
-/// The base case followed by the +/- pairs of every non-zero increment, in run.dat's order. With no increment
+/// The base case followed by the -/+ pairs of every non-zero increment (minus first, the reference's order), in
+/// run.dat's order. With no increment
 /// the list holds the base case only. A base-recess change moves the walls that end at the base recess with it:
 /// iwscale = 0 (fixed width) scales only their depths, iwscale = 1 (proportional) also their distances.
 std::vector<SensitivityCase> sensitivity_cases(const RunFile& run, const airbearing::SliderGeometry& slider);
