@@ -1,3 +1,11 @@
 hdi_add_catch_test(test_simulation PREFIX "simulation: "
   SOURCES test_run_file.cpp test_case_file.cpp test_fly_job.cpp test_sensitivity.cpp test_fly_runs.cpp test_contact_loads.cpp
   LIBS hdi::simulation fmt::fmt)
+
+# Our legacy files against the reference's (gzip-compressed in data/tfc3_reference): zlib reads them.
+find_package(ZLIB)
+if(ZLIB_FOUND)
+  hdi_add_catch_test(test_legacy_outputs PREFIX "simulation: "
+    SOURCES test_legacy_outputs.cpp
+    LIBS hdi::simulation fmt::fmt ZLIB::ZLIB)
+endif()
