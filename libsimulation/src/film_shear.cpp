@@ -4,10 +4,9 @@ namespace hdi::simulation::detail {
 using namespace airbearing;
 
 FilmShear film_shear(const ReynoldsProblem& problem, const std::vector<double>& P, double pa, double href,
-                     double length, double lambda_a, double sigma, double viscosity, double temperature,
-                     DragModel drag) {
+                     double length, double viscosity, double temperature, const DragSettings& drag) {
   const std::size_t nx = problem.grid.nx(), ny = problem.grid.ny();
-  const FlowFields ff = flow_fields(ReynoldsOperator(problem), P);
+  const FlowFields ff = flow_fields(ReynoldsOperator(problem), P, drag);
   FilmShear s;
   // FlowFields: the film's shear at the slider with the opposite sign, in units of pa hm / L (reynolds.hpp)
   const double stress = -pa * href / length;
@@ -18,21 +17,8 @@ FilmShear film_shear(const ReynoldsProblem& problem, const std::vector<double>& 
   };
   s.poiseuille_x = scaled(ff.poiseuille_x, stress);
   s.poiseuille_y = scaled(ff.poiseuille_y, stress);
-  if (drag == DragModel::Reference) {
-    // mu U / (h + 2 sigma lambda_a) = Lambda / (6 (H + 2 sigma lambda_a / hm)) in units of pa hm / L, with
-    // Lambda = 6 mu U L / (pa hm^2) on each face (the problem's lambda_x / lambda_y) and H the face mean film
-    const double slip = 2.0 * sigma * lambda_a / href;
-    const double k = pa * href / length;
-    s.couette_x.resize(problem.lambda_x.size());
-    for (std::size_t e = 0; e < s.couette_x.size(); ++e)
-      s.couette_x[e] = k * problem.lambda_x[e] / (6.0 * (problem.film.east_h[e] + slip));
-    s.couette_y.resize(problem.lambda_y.size());
-    for (std::size_t e = 0; e < s.couette_y.size(); ++e)
-      s.couette_y[e] = k * problem.lambda_y[e] / (6.0 * (problem.film.north_h[e] + slip));
-  } else {
-    s.couette_x = scaled(ff.couette_x, stress);
-    s.couette_y = scaled(ff.couette_y, stress);
-  }
+  s.couette_x = scaled(ff.couette_x, stress);
+  s.couette_y = scaled(ff.couette_y, stress);
   // J (normalized flux integrated over a normalized face length) to kg/s: pa^2 hm^3 / (12 mu R T)
   const double flow = pa * pa * href * href * href / (12.0 * viscosity * 287.05 * temperature);
   s.flow_unit = 24.0 * flow;

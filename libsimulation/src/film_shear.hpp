@@ -1,8 +1,8 @@
 #pragma once
 /// \file The film's in-plane stress on the slider and its mass flow through the control-volume faces of a solved
-/// run, dimensional, with the Couette part of the run's drag model: the reference's mu U / (h + 2 sigma lambda_a)
-/// (ambient mean free path, sigma = (2 - alpha) / alpha) or the consistent first-order slip form of
-/// airbearing::flow_fields (local mean free path). Used by the shear and mass-flow files and result.dat's yaw moment.
+/// run, dimensional, with the Couette part of the run's drag model (airbearing::flow_fields with DragSettings: the
+/// reference's mu U / (h + 2 sigma lambda_a) with the ambient mean free path, or the consistent first-order slip
+/// form with the local one). Used by the shear and mass-flow files and result.dat's shear forces and yaw moment.
 #include <vector>
 
 #include "hdi/airbearing/gas.hpp"
@@ -23,10 +23,10 @@ struct FilmShear {
 };
 
 /// The shear and flow of `problem` (normalized by `href`, the slider `length`) at pressures P; `pa` the ambient
-/// pressure, `lambda_a` its mean free path, `sigma` the slip coefficient (2 - alpha) / alpha, `temperature` [K].
+/// pressure, `viscosity` and `temperature` [K] the air's, `drag` the drag model.
 FilmShear film_shear(const airbearing::ReynoldsProblem& problem, const std::vector<double>& P, double pa,
-                     double href, double length, double lambda_a, double sigma, double viscosity, double temperature,
-                     airbearing::DragModel drag);
+                     double href, double length, double viscosity, double temperature,
+                     const airbearing::DragSettings& drag);
 
 /// Moment about +z through (xl, yl) of the stress on the slider [N m]: sum of (x - xl) F_y - (y - yl) F_x.
 double yaw_torque(const FilmShear& s, const core::Grid2D& grid_m, double xl, double yl);

@@ -116,11 +116,8 @@ void SliderRuns::film_results(FlyCaseResult& c, const ReynoldsProblem& problem, 
     }
   if (fp > 0) c.xc_pos = xp / fp, c.yc_pos = yp / fp;
   if (fn < 0) c.xc_neg = xn / fn, c.yc_neg = yn / fn;
-  const auto& run = fc_.run;
-  const double sigma = run.accommodation > 0 ? (2.0 - run.accommodation) / run.accommodation : 1.0;
-  const auto& s = output.shear.emplace(film_shear(problem, P, gas.pressure, href, slider_.length, gas.mean_free_path,
-                                                  sigma, gas.viscosity, air_temperature(run, c.altitude),
-                                                  c.models.drag));
+  const auto& s = output.shear.emplace(film_shear(problem, P, gas.pressure, href, slider_.length, gas.viscosity,
+                                                  air_temperature(fc_.run, c.altitude), drag_for(fc_.run)));
   c.yaw_torque = yaw_torque(s, grid, load_.x, load_.y);
   c.shear_force_x = s.force_x, c.shear_force_y = s.force_y;
 }
@@ -169,6 +166,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
       ao.grid = fc_.adapt_options;
       adaptive_ = solve_steady_adaptive(*surface_, g, fc_.initial, motion, gas, flow, scheme, start, load_, so, ao,
                                         [&](SteadySolver& s) {
+                                          s.set_drag(drag_for(run));
                                           if (auto* cl = contact_for(s.grid().grid, motion))
                                             s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
                                         });
@@ -178,6 +176,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
       c.adapted = adaptive_.passes.size() > 1;
     } else {
       own_solver_ = std::make_unique<SteadySolver>(base_geometry(), g, motion, gas, flow, scheme);
+      own_solver_->set_drag(drag_for(run));
       if (auto* cl = contact_for(fc_.initial, motion))
         own_solver_->set_extra_loads(cl->model(), cl->settings()), contact = cl;
       sr = own_solver_->solve(start, load_, so);
@@ -252,7 +251,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
   c.ok = true;
   c.status = "converged";
   BearingLoads b;
-  set_air_bearing_loads(ReynoldsOperator(problem), Pf, g, gas, href, load_, b);
+  set_air_bearing_loads(ReynoldsOperator(problem), Pf, g, gas, href, load_, b, drag_for(run));
   take_air_loads(c, b);
   ContactLoads* fixed_contact = contact_for(geo->grid, motion);
   contact_results(c, fixed_contact, att, output);
@@ -261,6 +260,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     // The stiffness at the given attitude, as a fly-height run gives it at the solved one.
     try {
       SteadySolver stiff(*geo, g, motion, gas, flow, scheme);
+      stiff.set_drag(drag_for(run));
       if (fixed_contact) stiff.set_extra_loads(fixed_contact->model(), fixed_contact->settings());
       SteadyOptions so;
       so.reynolds = fc_.solver;

@@ -68,15 +68,23 @@ AdaptiveGridOptions adaptive_options_for(const RunFile& run) {
 }
 }  // namespace
 
+namespace {
+bool standard_air_on(const RunFile& run) { return run.has_use_standard_air && run.use_standard_air; }
+}  // namespace
+
+// With use_standard_air the reference ignores p0, al and vis and takes standard air at the temperature of the
+// Additional Parameters (25 C when absent).
 GasParams gas_for(const RunFile& run, double altitude) {
   if (altitude != 0.0) return drive_air(altitude, run.temperature);
-  if (run.has_use_standard_air && run.use_standard_air) return standard_air_25c();
+  if (standard_air_on(run)) return standard_air(run.temperature);
   return {run.p0, run.mean_free_path, run.viscosity};
 }
 // run.dat's own air parameters carry no temperature; 25 C is the one the CML defaults describe.
 double air_temperature(const RunFile& run, double altitude) {
-  return 273.15 + (altitude != 0.0 ? run.temperature : 25.0);
+  return 273.15 + (altitude != 0.0 || standard_air_on(run) ? run.temperature : 25.0);
 }
+
+DragSettings drag_for(const RunFile& run) { return {run.models.drag, (2.0 - run.accommodation) / run.accommodation}; }
 
 FlowFactor flow_for(const RunFile& run) {
   switch (run.imodel) {
@@ -102,7 +110,7 @@ SuspensionLoad load_for(const FlyCase& fc, const SensitivityCase& variant) {
   const auto& run = fc.run;
   const SliderGeometry& g = variant.slider;
   SuspensionLoad load;
-  load.force = variant.f0 * units::kg_force;
+  load.force = variant.f0 * run.models.gravity;  // kg to N with the case's gravity (the reference's 9.81)
   load.x = g.length / 2 + run.xf0, load.y = g.width / 2 + run.yf0;
   load.pitch_torque = variant.xfs * units::uNm, load.roll_torque = variant.yfs * units::uNm;
   load.use_stiffness = run.usestiff != 0;
@@ -154,6 +162,7 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fc.rail_path = rail_path;
   fc.out = output_folder(opt);
   fc.run = cf.run;
+  fc.models = fc.run.models;  // a run.dat's: the reference's; a TOML case's: its [models]
   const auto& run = fc.run;
   warnings = run.warnings;
   auto rail = read_rail_file(rail_path, {});

@@ -29,7 +29,7 @@ struct FlyCase {
   std::filesystem::path folder;       ///< the case folder (x.dat / y.dat with ioldg are read there)
   std::filesystem::path out;          ///< where outputs go (created)
   airbearing::SliderGeometry slider;  ///< the rail file's slider (the base case)
-  ModelChoices models = ModelChoices::reference();  ///< the modelling choices every run of the case uses
+  ModelChoices models = ModelChoices::reference();  ///< the case's modelling choices (RunFile::models), every run's
   bool solves = true;                 ///< false for a geometry-only case (isolv = 2 and nothing forcing a solve)
   bool fly_height = false;            ///< solve for the attitude (isolv = 1 or --fly-height)
   bool adaptive = false;              ///< adapt the grid to each run (iadpt = 1 and passes > 0)
@@ -62,8 +62,10 @@ InputError case_error(const RunFile& run, const std::string& path, const std::st
 /// The air of a run at an altitude: run.dat's Air Parameters (standard air with use_standard_air) at altitude 0,
 /// the drive air at the drive temperature elsewhere.
 airbearing::GasParams gas_for(const RunFile& run, double altitude);
-/// Its temperature [K]: the drive temperature at altitude, else 25 C.
+/// Its temperature [K]: the drive temperature at altitude or with standard air, else 25 C.
 double air_temperature(const RunFile& run, double altitude);
+/// The air drag of the case's model choices, with the slip coefficient of run.dat's accommodation.
+airbearing::DragSettings drag_for(const RunFile& run);
 /// The flow factor of run.dat's imodel.
 airbearing::FlowFactor flow_for(const RunFile& run);
 /// The convection scheme of run.dat's ischeme (3, 4 are hdisim extensions).

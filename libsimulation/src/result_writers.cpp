@@ -164,15 +164,15 @@ class LegacyWriter final : public ResultWriter {
     }
     dat.print("{}\n{}\n\n", names, values);
     auto g6 = [](double v) { return " " + fortran_g(v, 12, 6); };  // a value after a label
+    const double gram = c.models.gravity * 1e-3;  // N per g: the case's gravity (the reference's 9.81)
     auto mm = [&](double v) { return g6(std::isfinite(v) ? v * 1e3 : 0.0); };
     dat.print(" MIN. HEIGHT ={} (NM) AT ({},{})\n", g6(c.min_fh * 1e9), fortran_f(c.min_x * 1e3, 6, 3),
               fortran_f(c.min_y * 1e3, 7, 3));
     dat.print(" POSITIVE FORCE(G):{}\n NEGATIVE FORCE(G):{}\n CONTACT  FORCE(G):{}\n VAN DER WALLS FORCE(G):{}\n",
-              g6(c.force_pos / units::gram_force), g6(c.force_neg / units::gram_force),
-              g6(c.contact_force / units::gram_force), g6(c.imf_force / units::gram_force));
+              g6(c.force_pos / gram), g6(c.force_neg / gram), g6(c.contact_force / gram), g6(c.imf_force / gram));
     // the film's viscous stress on the slider, integrated, and its moment about z (the reference's quantities)
     dat.print(" X-SHEAR  FORCE(G):{}\n Y-SHEAR  FORCE(G):{}\n Z-MOMENT (uN-M):{}\n",
-              g6(c.shear_force_x / units::gram_force), g6(c.shear_force_y / units::gram_force),
+              g6(c.shear_force_x / gram), g6(c.shear_force_y / gram),
               g6(c.yaw_torque / units::uNm));
     dat.print(" X-CENTER OF POSITIVE FORCE(mm):{}\n X-CENTER OF NEGATIVE FORCE(mm):{}\n"
               " Y-CENTER OF POSITIVE FORCE(mm):{}\n Y-CENTER OF NEGATIVE FORCE(mm):{}\n",
@@ -215,13 +215,15 @@ class LegacyWriter final : public ResultWriter {
       dat.print("{:>4} {:>11} {:>13} {:>13} {:>11} {:>13} {:>13} {:>11} {:>11} {:>11} {:>11}\n", "run", "cforce(g)",
                 "cptorque", "crtorque", "imf(g)", "imfptorque", "imfrtorque", "friction", "area(um2)", "cpmax(atm)",
                 "total(g)");
-      for (const auto& c : res.cases)
+      for (const auto& c : res.cases) {
+        const double gram = c.models.gravity * 1e-3;  // N per g, as in the blocks
         dat.print("{:>4} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>13.5f} {:>13.5f} {:>11.5f} {:>11.4f} {:>11.5f} "
                   "{:>11.5f}\n",
-                  c.index, c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
-                  c.contact_roll_torque / units::uNm, c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
-                  c.imf_roll_torque / units::uNm, c.friction_force / units::gram_force, c.real_contact_area * 1e12,
-                  c.contact_p_max / 101325.0, c.total_force() / units::gram_force);
+                  c.index, c.contact_force / gram, c.contact_pitch_torque / units::uNm,
+                  c.contact_roll_torque / units::uNm, c.imf_force / gram, c.imf_pitch_torque / units::uNm,
+                  c.imf_roll_torque / units::uNm, c.friction_force / gram, c.real_contact_area * 1e12,
+                  c.contact_p_max / 101325.0, c.total_force() / gram);
+      }
     }
     if (!res.warnings.empty()) {  // kept with the results, not only printed
       dat.print("warnings:\n");

@@ -231,7 +231,7 @@ TEST_CASE("a fly-height run balances the load and the pitch torque of run.dat", 
   REQUIRE(c.ok);
   CHECK(c.solved_attitude);
   // run.dat: f0 0.8 g, xfs 0.32 uN m, emax 1e-4 (normalized by F and F L)
-  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(1.5e-4));  // run.dat: f0 in kg at the reference's g = 9.81
   // the pressure's torque plus the air drag's (the load point on the slider's back) balance xfs
   CHECK(c.pitch_torque + c.shear_pitch_torque == Approx(0.32e-6).margin(1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3));
   CHECK(std::abs(c.roll_torque + c.shear_roll_torque) <= 1.5e-4 * 0.8 * 9.80665e-3 * 0.85e-3);
@@ -287,7 +287,7 @@ TEST_CASE("a fly-height search that starts with the slider in the disk is lifted
   INFO(c.status);
   REQUIRE(c.ok);
   CHECK(c.min_fh > 0);
-  CHECK(c.force / 9.80665e-3 == Approx(0.8).epsilon(1.5e-4));
+  CHECK(c.force / 9.81e-3 == Approx(0.8).epsilon(1.5e-4));  // run.dat: f0 in kg at the reference's g = 9.81
   bool warned = false;
   for (const auto& w : res.warnings) warned = warned || w.find("initial attitude touches the disk") != std::string::npos;
   CHECK(warned);
@@ -423,10 +423,12 @@ TEST_CASE("result.json stays UTF-8 when a warning quotes a Latin-1 line of run.d
   CHECK(json.find("(\xB5m)") == std::string::npos);
 }
 
-TEST_CASE("the shear files add up to the shear force result.dat reports", "[simulation][fly][fields]") {
+TEST_CASE("the shear files add up to the shear force result.dat reports and to the reference's drag",
+          "[simulation][fly][fields]") {
   // X-SHEAR FORCE = integral of (Couette + Poiseuille) stress on the slider over each face's staggered control volume
   // (the reference's own files add up to its X-SHEAR FORCE this way: 0.072931 g against 0.0729307 g printed), so the
-  // files' faces, units and signs must all be right to give it
+  // files' faces, units and signs must all be right to give it; a run.dat case takes the reference's drag, which is
+  // that shear alone
   auto dir = fixed_tfc3_case("shear_sum", [](RunFile& r) { r.istiff = 0, r.output_shear = 1; });
   FlyJobOptions opt;
   opt.folder = dir.string();
@@ -449,9 +451,9 @@ TEST_CASE("the shear files add up to the shear force result.dat reports", "[simu
     for (std::size_t i = 0; i < nx; ++i) dy += (cy(i, j) + py(i, j)) * y.spacing(j) * (ex[i + 1] - ex[i]);
   CHECK(dx * 101325.0 == Approx(c.shear_force_x).epsilon(1e-10));  // the files hold 15 significant digits
   CHECK(dy * 101325.0 == Approx(c.shear_force_y).epsilon(1e-10));
+  CHECK(c.shear_force_x == Approx(c.drag_x).epsilon(1e-6));  // the same faces and stresses (slider_drag)
+  CHECK(c.shear_force_y == Approx(c.drag_y).epsilon(1e-6));
   CHECK(c.shear_force_x > 0);  // the disk drags the slider toward the trailing edge
-  // the pressure's push on the inclines (in the consistent drag) only adds to the viscous drag along x
-  CHECK(c.drag_x > c.shear_force_x);
 }
 
 TEST_CASE("a fixed-attitude run computes the stiffness when istiff = 1, and it matches the loads' differences",

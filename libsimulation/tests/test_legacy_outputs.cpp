@@ -296,13 +296,13 @@ TEST_CASE("one parser reads the reference's result.dat and ours for tfc3 as ship
   CHECK(o.min_x == r.min_x);
   CHECK(o.min_y == r.min_y);
   // forces at the same attitude: the two discretizations (and the reference's rounded wall corners) differ by
-  // 2.2 % in the positive and 1.2 % in the suction force (measured); 3 % allows for that
+  // 2.3 % in the positive and 1.1 % in the suction force (measured); 3 % allows for that
   CHECK(o.f_pos == Approx(r.f_pos).epsilon(0.03));
   CHECK(o.f_neg == Approx(r.f_neg).epsilon(0.03));
   CHECK(o.f_contact == 0.0);
   CHECK(o.f_vdw == 0.0);
-  // the film's viscous force and its yaw moment, by the reference's Couette formula: 0.03 % and 0.16 % apart
-  // (measured), the spread of the pressure gradient's part between the discretizations
+  // the film's viscous force and its yaw moment, by the reference's Couette formula: 0.02 % (x), 0.23 % (y) and
+  // 0.16 % apart (measured), the pressure gradient's part differing between the discretizations
   CHECK(o.shear_x == Approx(r.shear_x).epsilon(0.005));
   CHECK(o.shear_y == Approx(r.shear_y).epsilon(0.01));
   CHECK(o.z_moment == Approx(r.z_moment).epsilon(0.01));
@@ -311,8 +311,9 @@ TEST_CASE("one parser reads the reference's result.dat and ours for tfc3 as ship
   CHECK(o.xc_neg == Approx(r.xc_neg).margin(0.0085));
   CHECK(o.yc_pos == Approx(r.yc_pos).margin(0.0085));
   CHECK(o.yc_neg == Approx(r.yc_neg).margin(0.0085));
-  // the stiffness: both by differences of the loads, about a different pivot, on different discretizations and
-  // drag (ours the consistent one here): its entries agree in sign and to 15 % where they are not small
+  // the stiffness: both by differences of the loads, on different discretizations (the load at the same attitude
+  // differs by 12 %, 0.702 g against 0.8 g, the small difference of the positive and suction parts): its entries
+  // agree in sign and to 11.8 % (measured); 15 % allows for that
   REQUIRE(o.has_stiffness);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
