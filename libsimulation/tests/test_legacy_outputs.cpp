@@ -164,8 +164,15 @@ fs::path unique_dir(const std::string& name) {
 // tfc3 as the reference ran it (single/run.dat: output_shear = 1), at its solved attitude on its adapted grid; run
 // once for all the tests here (0.3 s).
 fs::path single_case_at_reference_attitude() {
-  static fs::path done;
-  if (!done.empty()) return done;
+  struct Done {  // removed when the tests end
+    fs::path dir;
+    ~Done() {
+      std::error_code ec;
+      if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+  };
+  static Done done;
+  if (!done.dir.empty()) return done.dir;
   const auto dir = unique_dir("single");
   fs::copy_file(src("examples/tfc3/rail.dat"), dir / "rail.dat");
   for (const char* f : {"x01.dat", "y01.dat"}) {
@@ -183,7 +190,7 @@ fs::path single_case_at_reference_attitude() {
   const auto res = run_fly_job(opt);
   REQUIRE(res.cases.size() == 1);
   REQUIRE(res.cases[0].ok);
-  done = dir;
+  done.dir = dir;
   return dir;
 }
 
