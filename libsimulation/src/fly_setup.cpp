@@ -84,6 +84,13 @@ double air_temperature(const RunFile& run, double altitude) {
   return 273.15 + (altitude != 0.0 || standard_air_on(run) ? run.temperature : 25.0);
 }
 
+SurfaceParams surface_params_for(const ModelChoices& models) {
+  SurfaceParams p;
+  p.wall_corners = models.wall_corners;
+  p.wall_visibility = models.wall_visibility;
+  return p;
+}
+
 DragSettings drag_for(const RunFile& run) { return {run.models.drag, (2.0 - run.accommodation) / run.accommodation}; }
 
 FlowFactor flow_for(const RunFile& run) {
@@ -182,6 +189,8 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fc.fly_height = opt.fly_height || (run.isolv == 1 && !opt.force_fixed_attitude);
   fc.adaptive = run.iadpt != 0 && opt.adapt_passes > 0;
   fc.adapt_passes = opt.adapt_passes;
+  fc.accuracy = opt.accuracy > 0 ? opt.accuracy : run.accuracy;
+  fc.accuracy_max_nodes = opt.accuracy_max_nodes;
   fc.adapt_options = adaptive_options_for(run);
   if (fc.adaptive) {
     auto problems = fc.adapt_options.validate(rail.geometry.length, rail.geometry.width);

@@ -11,6 +11,7 @@
 #include "hdi/airbearing/gas.hpp"
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/steady.hpp"
+#include "hdi/airbearing/surface.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/grid.hpp"
 #include "hdi/simulation/contact_loads.hpp"
@@ -45,6 +46,10 @@ struct FlyCase {
   std::vector<double> altitudes;      ///< run.dat's altitudes (0 when it lists none) [m]
   std::vector<std::size_t> radius_order;  ///< the order of the radius/skew pairs (Sort Runs)
   int total_runs = 0;                 ///< variants x altitudes x rpms x radii
+  /// Fly-height runs: refine the grid until the error estimate's relative size (AttitudeError::relative) is at most
+  /// this (FlyJobOptions::accuracy, TOML [solution] accuracy); 0: solve on the case's grid only.
+  double accuracy = 0;
+  std::size_t accuracy_max_nodes = 2049;  ///< the largest side the refinement goes to
 };
 
 /// Where a job writes, known before any input is read: --out, else the case folder (a case file's folder).
@@ -66,6 +71,8 @@ airbearing::GasParams gas_for(const RunFile& run, double altitude);
 double air_temperature(const RunFile& run, double altitude);
 /// The air drag of the case's model choices, with the slip coefficient of run.dat's accommodation.
 airbearing::DragSettings drag_for(const RunFile& run);
+/// The surface evaluation of the case's wall rules (ModelChoices::wall_corners, wall_visibility).
+airbearing::SurfaceParams surface_params_for(const ModelChoices& models);
 /// The flow factor of run.dat's imodel.
 airbearing::FlowFactor flow_for(const RunFile& run);
 /// The convection scheme of run.dat's ischeme (3, 4 are hdisim extensions).

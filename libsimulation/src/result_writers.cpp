@@ -47,7 +47,7 @@ constexpr const char* kCsvColumns =
 // discretization error of the attitude (empty when not estimated), the centres of the positive and suction forces,
 // the film's yaw torque about the load point and a fly-height run's final load imbalance.
 constexpr const char* kCsvTail = ",models,err_hm_m,err_pitch_rad,err_roll_rad,xc_pos_m,yc_pos_m,xc_neg_m,yc_neg_m,"
-                                 "yaw_torque_Nm,shear_force_x_N,shear_force_y_N,imbalance";
+                                 "yaw_torque_Nm,shear_force_x_N,shear_force_y_N,imbalance,grid_nx,grid_ny,refinements,error_note";
 constexpr const char* kStiffnessNames[3][3] = {
     {"k_force_hm_N_per_m", "k_force_pitch_N_per_rad", "k_force_roll_N_per_rad"},
     {"k_ptorque_hm_Nm_per_m", "k_ptorque_pitch_Nm_per_rad", "k_ptorque_roll_Nm_per_rad"},
@@ -203,12 +203,17 @@ class LegacyWriter final : public ResultWriter {
     auto est = [](double v, double unit) { return std::isfinite(v) ? fmt::format("{:.3g}", v / unit) : std::string("-"); };
     dat.print("\n\n\n\n HDISIM: EACH RUN'S STATUS, MODELS AND ESTIMATED DISCRETIZATION ERROR (NOT A CML BLOCK; SI "
               "UNITS IN RESULT.CSV AND RESULT.JSON)\n");
-    dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11}  {}  {}\n", "run", "radius", "rpm", "alt", "sensi",
-              "err_hm(nm)", "err_p(urad)", "err_r(urad)", "models", "status");
+    dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11} {:>11}  {}  {}\n", "run", "radius", "rpm", "alt",
+              "sensi", "grid", "err_hm(nm)", "err_p(urad)", "err_r(urad)", "models", "status");
     for (const auto& c : res.cases)
-      dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11}  {}  {}\n", c.index, c.radius_no, c.rpm_no,
-                c.altitude_no, c.sensitivity, est(c.err_hm, 1e-9), est(c.err_pitch, 1e-6), est(c.err_roll, 1e-6),
-                c.models.describe(), c.status);
+      dat.print("{:>4} {:>6} {:>4} {:>4} {:>5} {:>11} {:>11} {:>11} {:>11}  {}  {}\n", c.index, c.radius_no, c.rpm_no,
+                c.altitude_no, c.sensitivity, c.grid_nx ? fmt::format("{}x{}", c.grid_nx, c.grid_ny) : "-",
+                est(c.err_hm, 1e-9), est(c.err_pitch, 1e-6), est(c.err_roll, 1e-6), c.models.describe(), c.status);
+    for (const auto& c : res.cases) {
+      if (c.refinements > 0)
+        dat.print("run {}: the grid was refined {} time(s) to meet the accuracy asked for\n", c.index, c.refinements);
+      if (!c.error_note.empty()) dat.print("run {}: no error estimate: {}\n", c.index, one_line(c.error_note));
+    }
     if (header_.contact_on) {
       dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "
                 "contact area um^2, peak contact pressure atm):\n");
@@ -262,11 +267,12 @@ class CsvWriter final : public ResultWriter {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
         csv.print("{}", c.has_stiffness ? fmt::format(",{:.9g}", stiffness_si(c, i, j)) : std::string(","));
-    csv.print(",{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(c.models.describe()), csv_number(c.err_hm),
+    csv.print(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(c.models.describe()), csv_number(c.err_hm),
               csv_number(c.err_pitch), csv_number(c.err_roll), csv_number(c.xc_pos), csv_number(c.yc_pos),
               csv_number(c.xc_neg), csv_number(c.yc_neg), csv_number(c.yaw_torque), csv_number(c.shear_force_x),
               csv_number(c.shear_force_y),
-              csv_number(c.solved_attitude ? c.imbalance : std::nan("")));
+              csv_number(c.solved_attitude ? c.imbalance : std::nan("")), c.grid_nx, c.grid_ny, c.refinements,
+              csv_text(c.error_note));
     csv.flush();
   }
   void finish(const FlyJobResult&, const std::string&) override {
@@ -315,7 +321,8 @@ class JsonWriter final : public ResultWriter {
               "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"models\": {}, \"err_hm_m\": {}, "
               "\"err_pitch_rad\": {}, \"err_roll_rad\": {}, \"xc_pos_m\": {}, \"yc_pos_m\": {}, \"xc_neg_m\": {}, "
               "\"yc_neg_m\": {}, \"yaw_torque_Nm\": {:.9g}, \"shear_force_x_N\": {:.9g}, "
-              "\"shear_force_y_N\": {:.9g}, \"ok\": {}, \"status\": {}}}{}\n",
+              "\"shear_force_y_N\": {:.9g}, \"grid\": [{}, {}], \"refinements\": {}, \"error_note\": {}, \"ok\": {}, "
+              "\"status\": {}}}{}\n",
               c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
               c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
               c.contact_force,
@@ -324,7 +331,8 @@ class JsonWriter final : public ResultWriter {
               c.shear_pitch_torque, c.shear_roll_torque, json_poi(c), json_stiffness(c), json_text(c.variant),
               json_text(c.models.describe()), json_number(c.err_hm), json_number(c.err_pitch), json_number(c.err_roll),
               json_number(c.xc_pos), json_number(c.yc_pos), json_number(c.xc_neg), json_number(c.yc_neg),
-              c.yaw_torque, c.shear_force_x, c.shear_force_y, c.ok ? "true" : "false", json_text(c.status),
+              c.yaw_torque, c.shear_force_x, c.shear_force_y, c.grid_nx, c.grid_ny, c.refinements,
+              json_text(c.error_note), c.ok ? "true" : "false", json_text(c.status),
               k + 1 < res.cases.size() ? "," : "");
     }
     f.print("  ],\n  \"warnings\": [");
