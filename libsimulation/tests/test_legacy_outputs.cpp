@@ -302,25 +302,25 @@ TEST_CASE("one parser reads the reference's result.dat and ours for tfc3 as ship
   CHECK(o.min_fh == Approx(r.min_fh).epsilon(0.01));
   CHECK(o.min_x == r.min_x);
   CHECK(o.min_y == r.min_y);
-  // forces at the same attitude: the two discretizations (and the reference's rounded wall corners) differ by
-  // 2.3 % in the positive and 1.1 % in the suction force (measured); 3 % allows for that
-  CHECK(o.f_pos == Approx(r.f_pos).epsilon(0.03));
-  CHECK(o.f_neg == Approx(r.f_neg).epsilon(0.03));
+  // forces at the same attitude: the two discretizations differ by 0.26 % in the positive and 0.91 % in the
+  // suction force (measured, with the reference's wall rules)
+  CHECK(o.f_pos == Approx(r.f_pos).epsilon(0.01));
+  CHECK(o.f_neg == Approx(r.f_neg).epsilon(0.02));
   CHECK(o.f_contact == 0.0);
   CHECK(o.f_vdw == 0.0);
-  // the film's viscous force and its yaw moment, by the reference's Couette formula: 0.02 % (x), 0.23 % (y) and
-  // 0.16 % apart (measured), the pressure gradient's part differing between the discretizations
+  // the film's viscous force and its yaw moment, by the reference's Couette formula: 0.05 % (x), 0.03 % (y) and
+  // 0.14 % apart (measured), the pressure gradient's part differing between the discretizations
   CHECK(o.shear_x == Approx(r.shear_x).epsilon(0.005));
-  CHECK(o.shear_y == Approx(r.shear_y).epsilon(0.01));
-  CHECK(o.z_moment == Approx(r.z_moment).epsilon(0.01));
-  // force centres within 1 % of the slider length (measured: 0.006 mm at most of 0.85 mm)
-  CHECK(o.xc_pos == Approx(r.xc_pos).margin(0.0085));
-  CHECK(o.xc_neg == Approx(r.xc_neg).margin(0.0085));
-  CHECK(o.yc_pos == Approx(r.yc_pos).margin(0.0085));
-  CHECK(o.yc_neg == Approx(r.yc_neg).margin(0.0085));
-  // the stiffness: both by differences of the loads, on different discretizations (the load at the same attitude
-  // differs by 12 %, 0.702 g against 0.8 g, the small difference of the positive and suction parts): its entries
-  // agree in sign and to 11.8 % (measured); 15 % allows for that
+  CHECK(o.shear_y == Approx(r.shear_y).epsilon(0.005));
+  CHECK(o.z_moment == Approx(r.z_moment).epsilon(0.005));
+  // force centres within 0.3 % of the slider length (measured: 0.0012 mm at most of 0.85 mm)
+  CHECK(o.xc_pos == Approx(r.xc_pos).margin(0.0025));
+  CHECK(o.xc_neg == Approx(r.xc_neg).margin(0.0025));
+  CHECK(o.yc_pos == Approx(r.yc_pos).margin(0.0025));
+  CHECK(o.yc_neg == Approx(r.yc_neg).margin(0.0025));
+  // the stiffness: both by differences of the loads, on different discretizations and steps (the load at the same
+  // attitude differs by 3.7 %, 0.771 g against 0.8 g, the small difference of the positive and suction parts): its
+  // entries agree in sign and to 13.8 % (measured; the roll torque per nm); 15 % allows for that
   REQUIRE(o.has_stiffness);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
@@ -388,19 +388,19 @@ TEST_CASE("every legacy field file matches the reference's in layout and, within
     const auto r = ref("geom.dat"), o = ours("geom.dat");
     check_same_layout(r, o);
     const auto d = scaled_differences(r, o);
-    // 98.2 % of the nodes agree to 1e-12 m (measured); the rest lie at wall corners, where the reference rounds
-    CHECK(quantile(d, 0.97) < 1e-6);
+    // 99.76 % of the nodes agree to 1e-6 of the largest value (2e-12 m; measured), the rest lie beside walls
+    CHECK(quantile(d, 0.99) < 1e-6);
   }
   SECTION("press01.dat: the same (p - pa) / pa within a few percent of the peak on most nodes") {
     const auto r = ref("press01.dat"), o = ours("press01.dat");
     check_same_layout(r, o);
     const auto d = scaled_differences(r, o);
-    // measured: median 1.1e-5, 90 % 1.8e-3, 95 % 5.1e-3, 99 % 2.8e-2, largest 0.11 (at the peak on the trailing pad,
-    // where the pressure gradient is steepest and the discretizations differ most)
-    CHECK(quantile(d, 0.9) < 5e-3);
-    CHECK(quantile(d, 0.95) < 1e-2);
-    CHECK(quantile(d, 0.99) < 5e-2);
-    CHECK(quantile(d, 1.0) < 0.2);
+    // measured: median 9.6e-6, 90 % 2.3e-4, 95 % 6.1e-4, 99 % 2.1e-3, largest 2.5e-2 (at the peak on the trailing
+    // pad, where the pressure gradient is steepest and the discretizations differ most)
+    CHECK(quantile(d, 0.9) < 1e-3);
+    CHECK(quantile(d, 0.95) < 2e-3);
+    CHECK(quantile(d, 0.99) < 5e-3);
+    CHECK(quantile(d, 1.0) < 5e-2);
   }
   SECTION("FHSpacingGrid01.dat: the same nodes and, except beside walls, the same spacing") {
     const auto rl = lines_of(reference_text("single", "FHSpacingGrid01.dat"));
@@ -418,8 +418,8 @@ TEST_CASE("every legacy field file matches the reference's in layout and, within
     }
     CHECK(widths == 0);
     CHECK(nodes == 0);
-    // 1.78 % of the nodes differ by more than 1e-5 nm (measured), all beside walls (geom.dat's nodes)
-    CHECK(static_cast<double>(apart) < 0.03 * static_cast<double>(rl.size()));
+    // 0.24 % of the nodes differ by more than 1e-5 nm (measured), all beside walls (geom.dat's nodes)
+    CHECK(static_cast<double>(apart) < 0.005 * static_cast<double>(rl.size()));
   }
   SECTION("cprss01.dat and imf01.dat: no contact or intermolecular model, zero in both") {
     for (const char* f : {"cprss01.dat", "imf01.dat"}) {
@@ -429,12 +429,12 @@ TEST_CASE("every legacy field file matches the reference's in layout and, within
       CHECK(quantile(scaled_differences(r, o), 1.0) == 0.0);
     }
   }
-  SECTION("mflow01.dat: the same stream function of the mass flow within 4 % of its largest value") {
+  SECTION("mflow01.dat: the same stream function of the mass flow within 2 % of its largest value") {
     const auto r = ref("mflow01.dat"), o = ours("mflow01.dat");
     check_same_layout(r, o);
-    // measured: median 1.0e-2, largest 2.7e-2 of the largest value: psi sums the flow from the corner along the
-    // leading edge and the side, where the pressures differ most (press01.dat), and the local flow ratio is 0.991
-    CHECK(quantile(scaled_differences(r, o), 1.0) < 0.04);
+    // measured: median 4.7e-3, largest 1.1e-2 of the largest value: psi sums the flow from the corner along the
+    // leading edge and the side, and our unit's constant is fitted to 1 % (docs/formats.md)
+    CHECK(quantile(scaled_differences(r, o), 1.0) < 0.02);
   }
   SECTION("the shear files: the same Couette and Poiseuille stress") {
     for (const char* f : {"CShearX01.dat", "CShearY01.dat"}) {
@@ -442,18 +442,19 @@ TEST_CASE("every legacy field file matches the reference's in layout and, within
       const auto r = ref(f), o = ours(f);
       check_same_layout(r, o);
       const auto d = scaled_differences(r, o);
-      // measured: 95 % within 3.7e-4 / 4.8e-4 of the largest value, 99 % within 1.1e-2 (the film beside walls)
+      // measured: 95 % within 2.5e-4 / 3.7e-4 of the largest value, 99 % within 4.6e-4 / 9.5e-4 (beside walls)
       CHECK(quantile(d, 0.95) < 1e-3);
-      CHECK(quantile(d, 0.99) < 3e-2);
+      CHECK(quantile(d, 0.99) < 3e-3);
     }
     for (const char* f : {"PShearX01.dat", "PShearY01.dat"}) {
       INFO(f);
       const auto r = ref(f), o = ours(f);
       check_same_layout(r, o);
       const auto d = scaled_differences(r, o);
-      // the pressure gradient's part follows press01.dat's differences: 90 % within 3.1e-3 / 3.9e-3, 99 % 6.3e-2
-      CHECK(quantile(d, 0.9) < 1e-2);
-      CHECK(quantile(d, 0.99) < 0.1);
+      // the pressure gradient's part follows press01.dat's differences: 90 % within 7.3e-4 / 7.6e-4, 99 % within
+      // 6.9e-3 / 7.7e-3
+      CHECK(quantile(d, 0.9) < 2e-3);
+      CHECK(quantile(d, 0.99) < 2e-2);
     }
   }
 }
