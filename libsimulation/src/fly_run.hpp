@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "film_shear.hpp"
 #include "fly_setup.hpp"
 #include "hdi/airbearing/adaptive_steady.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
@@ -22,9 +23,8 @@ namespace hdi::simulation::detail {
 struct RunOutput {
   const core::Grid2D* grid = nullptr;              ///< the grid it was solved on [m]
   std::vector<double> pressure;                    ///< P = p / pa at the nodes
-  std::optional<airbearing::ReynoldsProblem> problem;  ///< the Reynolds problem at the final attitude (flow files)
-  double href = 0;                                 ///< its film scale [m]
   airbearing::GasParams gas;                       ///< the run's air
+  std::optional<FilmShear> shear;                  ///< the film's stress on the slider and its mass flow
   std::optional<ContactEvaluation> contact;        ///< contact and surface-force loads (with maps under isave)
 };
 
@@ -37,7 +37,7 @@ class SliderRuns {
   SliderRuns& operator=(const SliderRuns&) = delete;
 
   /// Solves run `c` (index, variant, radius, skew, rpm and altitude set): its attitude, loads, fly heights,
-  /// stiffness and status. Returns false for a failed run, with c.status saying why (c.ok false). Notes (a flat
+  /// stiffness (istiff, base case only: the reference gives none for sensitivity cases) and status. Returns false for a failed run, with c.status saying why (c.ok false). Notes (a flat
   /// restart, a film raised to the contact floor, a stiffness not computed) go to `warnings`. Throws
   /// core::Interrupted when the job is stopped, and hdi::Error for a run that cannot be set up or solved (the
   /// caller marks it failed and calls forget_warm_start).
@@ -53,6 +53,8 @@ class SliderRuns {
   const airbearing::GridGeometry& geometry_for(const core::Grid2D& grid);
   ContactLoads* contact_for(const core::Grid2D& grid, const airbearing::DiskMotion& motion);
   void spacing_min(FlyCaseResult& c, const airbearing::Attitude& a) const;
+  void film_results(FlyCaseResult& c, const airbearing::ReynoldsProblem& problem, double href,
+                    const airbearing::GasParams& gas, const core::Grid2D& grid, RunOutput& output) const;
   void contact_results(FlyCaseResult& c, const ContactLoads* contact, const airbearing::Attitude& a,
                        RunOutput& output) const;
 
@@ -60,6 +62,7 @@ class SliderRuns {
   const airbearing::SliderGeometry& slider_;
   std::unique_ptr<airbearing::SurfaceModel> surface_;
   airbearing::SuspensionLoad load_;
+  bool base_;  // the base case: the only one whose stiffness is computed (istiff), as the reference does
   std::optional<airbearing::GridGeometry> base_geometry_;
   std::optional<ContactLoads> base_contact_;
   std::deque<airbearing::GridGeometry> run_geometries_;  // this run's adapted grids, alive while solvers use them

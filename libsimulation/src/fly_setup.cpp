@@ -169,6 +169,7 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fc.rail_path = rail_path;
   fc.out = output_folder(opt);
   fc.run = cf.run;
+  fc.models = fc.run.models;  // a run.dat's: the reference's; a TOML case's: its [models]
   const auto& run = fc.run;
   warnings = run.warnings;
   auto rail = read_rail_file(rail_path, {});

@@ -30,7 +30,7 @@ struct FlyCase {
   std::filesystem::path folder;       ///< the case folder (x.dat / y.dat with ioldg are read there)
   std::filesystem::path out;          ///< where outputs go (created)
   airbearing::SliderGeometry slider;  ///< the rail file's slider (the base case)
-  ModelChoices models = ModelChoices::reference();  ///< the modelling choices every run of the case uses
+  ModelChoices models = ModelChoices::reference();  ///< the case's modelling choices (RunFile::models), every run's
   bool solves = true;                 ///< false for a geometry-only case (isolv = 2 and nothing forcing a solve)
   bool fly_height = false;            ///< solve for the attitude (isolv = 1 or --fly-height)
   bool adaptive = false;              ///< adapt the grid to each run (iadpt = 1 and passes > 0)
