@@ -9,6 +9,7 @@
 
 #include "hdi/core/error.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
+#include "temp_folder.hpp"
 #include "hdi/simulation/dynamics_file.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
 
@@ -420,7 +421,7 @@ TEST_CASE("a TOML dynamic case refuses bad keys and values naming the line and k
 
 TEST_CASE("a TOML dynamic case starts from a steady case plus a time section", "[simulation][dynamics][toml]") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "hdi_dyninput_steady";
+  const fs::path dir = hdi::test::temp_folder("hdi_dyninput_steady");
   fs::create_directories(dir);
   const std::string text = "[steady]\ncase = \"" + src("examples/tfc3/run.dat") +
                            "\"\n[slider]\nmass = \"0.575 mg\"\npitch_inertia = \"3.7e-14 kg*m^2\"\n"
@@ -554,7 +555,7 @@ TEST_CASE("the tfc3-dynamic example holds the same flight in its two forms", "[s
 
 TEST_CASE("the auxiliary files are read from the case's folder and named when bad", "[simulation][dynamics]") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "hdi_dyninput_aux";
+  const fs::path dir = hdi::test::temp_folder("hdi_dyninput_aux");
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(src(k421), dir / "dynamics.def");
@@ -591,7 +592,7 @@ TEST_CASE("a TOML dynamic case names a steady case that is missing", "[simulatio
 TEST_CASE("the modal suspension, old grid, 2-D track profile and shock files are read with the case",
           "[simulation][dynamics]") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "hdi_dyninput_aux2";
+  const fs::path dir = hdi::test::temp_folder("hdi_dyninput_aux2");
   fs::remove_all(dir);
   fs::create_directories(dir);
   DynamicCaseFile f;
