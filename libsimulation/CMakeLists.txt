@@ -1,4 +1,4 @@
 hdi_add_library(simulation
-  SOURCES src/geometry_job.cpp src/run_file.cpp src/case_file.cpp src/fly_job.cpp src/sensitivity.cpp src/contact_loads.cpp src/model_choices.cpp
+  SOURCES src/geometry_job.cpp src/run_file.cpp src/case_file.cpp src/fly_job.cpp src/sensitivity.cpp src/contact_loads.cpp src/model_choices.cpp src/dynamic_solver.cpp
   PUBLIC_DEPS hdi::core hdi::airbearing hdi::disk hdi::contact hdi::suspension
   PRIVATE_DEPS fmt::fmt tomlplusplus::tomlplusplus)
