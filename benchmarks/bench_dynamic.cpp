@@ -4,7 +4,8 @@
 // Defaults: 193^2 adaptive (one adaptation, as hdi fly), FK slip, standard air 25 C, dt 1e-7 s, 20 us simulated,
 // an impulse of vz = 1 mm/s at the load point. Prints ms per step, coupling iterations and V-cycles per step,
 // seconds per simulated ms, peak memory, and the error of the run against a step-converged one (dt / R, R = 8
-// by default, same grid and tolerances): the largest differences of hm, pitch and roll over the common times.
+// by default, same grid, Reynolds residual 1e-10, coupling 1e-14 m): the largest differences of hm, pitch and roll
+// over the common times.
 // The reference (CML 4.21) takes 72 ms per step at this grid and dt on this machine, about 700 s per simulated ms.
 #include <fmt/core.h>
 #include <sys/resource.h>
@@ -29,11 +30,11 @@ using hdi::simulation::DynamicSuspensionParams;
 namespace {
 constexpr const char* usage =
     "usage: bench_dynamic [--grid N] [--uniform] [--dt S] [--time S] [--euler] [--vz M/S] [--ref-factor R]\n"
-    "                     [--tolerance E] [--coupling M] [--no-reference]\n"
+    "                     [--tolerance E] [--coupling M] [--sweeps K] [--stall F] [--no-reference]\n"
     "  N nodes a side (default 193, adapted once as hdi fly does; --uniform: the uniform grid), S seconds (dt\n"
     "  default 1e-7, simulated time default 2e-5), --euler: backward Euler instead of BDF2, vz the impulse (default\n"
-    "  1e-3 m/s), R the reference run's step divisor (default 8), E the Reynolds relative residual (default 1e-9),\n"
-    "  M the coupling tolerance in m (default 1e-14)\n";
+    "  1e-3 m/s), R the reference run's step divisor (default 8), E the Reynolds relative residual and M the\n"
+    "  coupling tolerance in m (defaults: DynamicOptions'), K and F DynamicOptions::fine_sweeps and sweep_stall\n";
 
 struct Sample {
   double t, hm, pitch, roll;
@@ -41,11 +42,18 @@ struct Sample {
 
 struct Run {
   std::vector<Sample> samples;
-  double seconds = 0;
-  long steps = 0, iterations = 0, cycles = 0, jacobian_solves = 0, not_converged = 0;
+  double seconds = 0, cpu = 0;
+  long steps = 0, iterations = 0, cycles = 0, sweeps = 0, jacobian_solves = 0, not_converged = 0;
   bool failed = false;
   std::string message;
 };
+
+// User + system time of the process [s] (the wall time of a loaded machine says little).
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 Run run(const GridGeometry& gg, const SliderGeometry& g, const DiskMotion& motion, const DynamicSuspensionParams& sp,
         DynamicOptions opt, const Attitude& steady, const std::vector<double>& P0, double vz, double t_end) {
@@ -58,13 +66,15 @@ Run run(const GridGeometry& gg, const SliderGeometry& g, const DiskMotion& motio
   };
   rec(solver.state());
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
   auto last = solver.run_until(t_end, [&](const auto& s, const auto&) {
     rec(s);
     return true;
   });
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu = cpu_seconds() - c0;
   const auto& st = solver.statistics();
-  r.steps = st.steps, r.iterations = st.coupling_iterations, r.cycles = st.cycles;
+  r.steps = st.steps, r.iterations = st.coupling_iterations, r.cycles = st.cycles, r.sweeps = st.sweeps;
   r.jacobian_solves = st.jacobian_solves, r.not_converged = st.not_converged;
   r.failed = last.status == hdi::simulation::DynamicStepReport::Status::Failed;
   r.message = last.message;
@@ -74,8 +84,10 @@ Run run(const GridGeometry& gg, const SliderGeometry& g, const DiskMotion& motio
 int bench_main(int argc, char** argv) {
   std::size_t n = 193;
   bool adaptive = true, reference = true;
-  double dt = 1e-7, t_end = 2e-5, vz = 1e-3, tol = 1e-9, coupling = 1e-14;
-  int ref_factor = 8;
+  double dt = 1e-7, t_end = 2e-5, vz = 1e-3, tol = DynamicOptions{}.reynolds.tolerance,
+         coupling = DynamicOptions{}.coupling_tolerance;
+  int ref_factor = 8, sweeps = DynamicOptions{}.fine_sweeps;
+  double stall = DynamicOptions{}.sweep_stall;
   auto scheme = TimeScheme::Bdf2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -89,6 +101,8 @@ int bench_main(int argc, char** argv) {
     else if (a == "--tolerance") tol = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--coupling") coupling = bench::to_number(bench::option_value(argc, argv, i), a);
     else if (a == "--no-reference") reference = false;
+    else if (a == "--sweeps") sweeps = static_cast<int>(bench::to_integer(bench::option_value(argc, argv, i), a));
+    else if (a == "--stall") stall = bench::to_number(bench::option_value(argc, argv, i), a);
     else throw bench::UsageError("unknown argument " + a);
   }
   const auto g = read_rail_file(std::string(HDI_SOURCE_DIR) + "/examples/tfc3/rail.dat").geometry;
@@ -119,6 +133,8 @@ int bench_main(int argc, char** argv) {
   opt.film_scheme = scheme;
   opt.reynolds.tolerance = tol;
   opt.coupling_tolerance = coupling;
+  opt.fine_sweeps = sweeps;
+  opt.sweep_stall = stall;
   fmt::print("tfc3 dynamic, {}^2 {}, FK slip, {} dt {:g} s, {:g} us simulated, impulse vz {:g} m/s; Reynolds residual "
              "{:g}, coupling tolerance {:g} m\nsteady start: hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad\n",
              n, adaptive ? "adaptive" : "uniform", scheme == TimeScheme::Bdf2 ? "BDF2" : "backward Euler", dt,
@@ -128,10 +144,10 @@ int bench_main(int argc, char** argv) {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   const double steps = static_cast<double>(std::max(r.steps, 1L));
-  fmt::print("{} steps in {:.3f} s: {:.3f} ms/step, {:.2f} coupling iterations/step, {:.2f} V-cycles/step, {} Jacobian "
-             "solves, {} steps not converged; {:.1f} s per simulated ms; peak {:.0f} MB{}\n",
-             r.steps, r.seconds, 1e3 * r.seconds / steps, static_cast<double>(r.iterations) / steps,
-             static_cast<double>(r.cycles) / steps, r.jacobian_solves, r.not_converged, r.seconds / (steps * dt) * 1e-3,
+  fmt::print("{} steps in {:.3f} s ({:.3f} s CPU): {:.3f} ms/step, {:.2f} coupling iterations/step, {:.2f} V-cycles/step, "
+             "{:.2f} sweep pairs/step, {} Jacobian solves, {} steps not converged; {:.1f} s per simulated ms; peak {:.0f} MB{}\n",
+             r.steps, r.seconds, r.cpu, 1e3 * r.seconds / steps, static_cast<double>(r.iterations) / steps,
+             static_cast<double>(r.cycles) / steps, static_cast<double>(r.sweeps) / steps, r.jacobian_solves, r.not_converged, r.seconds / (steps * dt) * 1e-3,
              static_cast<double>(u.ru_maxrss) / 1024.0, r.failed ? " FAILED: " + r.message : "");
   const auto& e = r.samples.back();
   double amp = 0;
@@ -140,7 +156,10 @@ int bench_main(int argc, char** argv) {
              e.t * 1e6, e.hm * 1e9, e.pitch * 1e6, e.roll * 1e6, amp * 1e9);
   std::fflush(stdout);
   if (!reference) return r.failed ? 1 : 0;
-  opt.dt = dt / ref_factor;
+  opt.dt = dt / ref_factor;  // and solved tightly: the reference's own solver error must not enter the comparison
+  opt.reynolds.tolerance = std::min(tol, 1e-10);
+  opt.coupling_tolerance = std::min(coupling, 1e-14);
+  opt.fine_sweeps = 0;
   const Run ref = run(*res.geometry, g, motion, sp, opt, att, P0, vz, t_end);
   double eh = 0, ep = 0, er = 0;
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
@@ -150,9 +169,9 @@ int bench_main(int argc, char** argv) {
     ep = std::max(ep, std::abs(r.samples[k].pitch - ref.samples[kr].pitch));
     er = std::max(er, std::abs(r.samples[k].roll - ref.samples[kr].roll));
   }
-  fmt::print("reference dt {:g} s: {} steps in {:.1f} s ({:.2f} iterations/step); error of the run: hm {:.3e} nm, pitch "
+  fmt::print("reference dt {:g} s: {} steps in {:.1f} s ({:.1f} s CPU, {:.2f} iterations/step); error of the run: hm {:.3e} nm, pitch "
              "{:.3e} urad, roll {:.3e} urad (max over {} common times; hm error / largest excursion {:.2e})\n",
-             opt.dt, ref.steps, ref.seconds, static_cast<double>(ref.iterations) / static_cast<double>(std::max(ref.steps, 1L)), eh * 1e9,
+             opt.dt, ref.steps, ref.seconds, ref.cpu, static_cast<double>(ref.iterations) / static_cast<double>(std::max(ref.steps, 1L)), eh * 1e9,
              ep * 1e6, er * 1e6, r.samples.size(), amp > 0 ? eh / amp : 0.0);
   return r.failed || ref.failed ? 1 : 0;
 }

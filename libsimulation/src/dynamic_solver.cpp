@@ -190,11 +190,13 @@ struct DynamicSolver::Impl {
   std::array<Eigen::Vector3d, 3> q_hist;          // displacements of levels n, n-1, n-2
   int hist = 0;                                   // levels available in the histories (1..3)
   Eigen::Matrix3d Kab = Eigen::Matrix3d::Zero();  // -dF/dq of one step
+  std::array<std::vector<double>, 3> dPdq;        // pressure change per unit q of one step (with Kab)
   bool have_K = false;
   long last_refresh = 0;
   DynamicStatistics stats;
   double residual_scale = 0;  // ||R(P = 1)|| of the first transient solve
-  long sweeps = 0;            // fine-grid sweep pairs
+  int sweeps = 0;             // fine-grid sweep pairs of the current step
+  int sweep_skip = 0;         // solves left before the fine sweeps are tried again
 
   Impl(const airbearing::GridGeometry& g, const airbearing::SliderGeometry& s, const airbearing::DiskMotion& m,
        const airbearing::GasParams& ga, airbearing::FlowFactor f, airbearing::ConvectionScheme sc,
@@ -249,7 +251,8 @@ struct DynamicSolver::Impl {
     }
     out.reynolds = SolveReport{};
     bool done = false;
-    if (problem.sigma > 0 && opt.fine_sweeps > 0) {
+    if (sweep_skip > 0) --sweep_skip;
+    if (problem.sigma > 0 && opt.fine_sweeps > 0 && sweep_skip == 0) {
       // Transient solves from a predicted pressure: at small steps the time term makes the equations nearly local
       // and a few alternating line sweeps on the fine grid converge them; otherwise the multigrid solve goes on from
       // where they stopped. The scale of the relative residual is the multigrid solve's, ||R(P = 1)||, taken once
@@ -268,7 +271,10 @@ struct DynamicSolver::Impl {
           done = true;
           break;
         }
-        if (rel > 0.3 * prev) break;  // the sweeps stall: multigrid takes over
+        if (rel > opt.sweep_stall * prev) {  // the sweeps stall: multigrid takes over, alone for the next solves
+          sweep_skip = 32;
+          break;
+        }
         prev = rel;
         op->relax_lines(P, 0, {}, 1, 1);
         op->relax_lines(P, 1, {}, 1, 1);
@@ -389,9 +395,19 @@ struct DynamicSolver::Impl {
         for (int l = 0; l <= order; ++l) p += w[static_cast<std::size_t>(l)] * P_hist[static_cast<std::size_t>(l)][k];
         P[k] = std::max(p, 0.5 * P_hist[0][k]);
       }
+    // ... and the pressure follows the trial's departure from the extrapolated path through the step's sensitivity.
+    auto follow = [&](const Eigen::Vector3d& d) {
+      if (!have_K || !opt.pressure_sensitivity) return;
+      for (std::size_t k = 0; k < P.size(); ++k) {
+        const double p = P[k] + dPdq[0][k] * d[0] + dPdq[1][k] * d[1] + dPdq[2][k] * d[2];
+        P[k] = std::max(p, 0.5 * P[k]);
+      }
+    };
+    follow(x - xp);
+    sweeps = 0;
     BearingLoads b;
     std::vector<double> film_cell;
-    Eigen::Vector3d F;
+    Eigen::Vector3d F, dx_last = Eigen::Vector3d::Zero();
     bool refreshed = false;
     for (int it = 0;; ++it) {
       if (!evaluate(attitude_of(x), t1, P, b)) {
@@ -419,8 +435,14 @@ struct DynamicSolver::Impl {
           ok = evaluate(attitude_of(xk), t1, Pk, bk);
           ++rep.jacobian_solves;
           rep.cycles += bk.reynolds.iterations;
-          if (ok) Kn.col(k) = -(generalized(bk) - F) / steps[k];
-          else rep.message = "step Jacobian: " + bk.message;
+          if (ok) {
+            Kn.col(k) = -(generalized(bk) - F) / steps[k];
+            auto& s = dPdq[static_cast<std::size_t>(k)];
+            s.resize(P.size());
+            for (std::size_t i = 0; i < P.size(); ++i) s[i] = (Pk[i] - P[i]) / steps[k];
+          } else {
+            rep.message = "step Jacobian: " + bk.message;
+          }
         }
         if (!ok) {
           rep.status = DynamicStepReport::Status::Failed;
@@ -431,6 +453,7 @@ struct DynamicSolver::Impl {
       const Eigen::Vector3d dx = -(S + Kab).partialPivLu().solve(residual(x, F));
       rep.attitude_change =
           std::max({std::abs(dx[0]), std::abs(dx[1]) * slider.length, std::abs(dx[2]) * slider.width});
+      dx_last = dx;
       if (rep.attitude_change <= opt.coupling_tolerance) {
         rep.status = DynamicStepReport::Status::Ok;
         break;
@@ -442,10 +465,24 @@ struct DynamicSolver::Impl {
         break;
       }
       x += dx;
+      follow(dx);
     }
     if (rep.status != DynamicStepReport::Status::Failed) {
-      // Accept the last solved attitude with its pressure (film and pressure consistent); the structure's
-      // kinematics follow from it.
+      // Accept the last update as well (accept_update): the attitude x + dx, whose structure equations hold to
+      // second order, with the pressure, film and loads carried along linearly (pressure sensitivity and step
+      // Jacobian; the film from the moments at x + dx), so that state and stored mass stay consistent to O(dx^2).
+      // Otherwise the last solved attitude with its own pressure, which leaves (S + K) dx of imbalance.
+      if (opt.accept_update && have_K && dx_last.allFinite()) {
+        x += dx_last;
+        if (opt.pressure_sensitivity) follow(dx_last);
+        fill_film(grid, slider, attitude_of(x), disk, t1, problem.film);
+        if (extra && extra_settings.allows_contact)
+          airbearing::clamp_film(problem.film, extra_settings.film_floor / kFilmScale);
+        film_cell = problem.film.cell;
+        const Eigen::Vector3d dF = -Kab * dx_last;
+        F += dF;
+        b.force += dF[0], b.moment_x -= dF[1], b.moment_y -= dF[2];
+      }
       Eigen::Vector3d xa, xv;
       kinematics(x, xa, xv);
       q = x, v = xv, a = xa;
@@ -464,6 +501,8 @@ struct DynamicSolver::Impl {
       if (rep.status == DynamicStepReport::Status::NotConverged) ++stats.not_converged;
     }
     rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    rep.sweeps = sweeps;
+    stats.sweeps += sweeps;
     stats.coupling_iterations += rep.coupling_iterations;
     stats.cycles += rep.cycles;
     stats.jacobian_solves += rep.jacobian_solves;

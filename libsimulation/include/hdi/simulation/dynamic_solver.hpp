@@ -67,26 +67,37 @@ struct DynamicOptions {
   airbearing::TimeScheme film_scheme = airbearing::TimeScheme::Bdf2;
   suspension::NewmarkParams newmark;  ///< the structure: average acceleration by default (docs/design.md)
   /// Coupling: a step is done when the attitude update of a coupling iteration moves no point of the slider's
-  /// nominal plane by more than this [m] (max(|dz|, |dpitch| L, |droll| W) over the three).
-  double coupling_tolerance = 1e-13;
+  /// nominal plane by more than this [m] (max(|dz|, |dpitch| L, |droll| W) over the three). 1e-12 m: tfc3 at dt
+  /// 1e-7 then needs 1.00 iterations a step and ends within 7e-4 nm of a run at 1e-14 m (1.99 iterations).
+  double coupling_tolerance = 1e-12;
   int max_coupling_iterations = 8;  ///< per step; a step that needs more reports NotConverged
   /// Steps between finite-difference refreshes of the air bearing's step Jacobian (3 more Reynolds solves); it is
   /// also refreshed after a step that needed more than 3 iterations. 0: only at the first step.
   int jacobian_interval = 0;
-  /// Each Reynolds solve: tolerance, smoothing, threads (the defaults of the steady solve, tighter residual).
+  /// Each Reynolds solve: tolerance, smoothing, threads. Relative residual 1e-8: tfc3 193^2 at dt 1e-7 moves by
+  /// 2e-5 nm from 1e-8 to 1e-7, against a time error of 0.18 nm (docs/validation.md).
   airbearing::SolverOptions reynolds = [] {
     airbearing::SolverOptions o;
-    o.tolerance = 1e-9;
+    o.tolerance = 1e-8;
     o.max_iterations = 40;
     return o;
   }();
   /// Transient solves first try up to this many pairs of alternating line sweeps on the fine grid (x then y lines),
-  /// measuring the relative residual before each; the multigrid solve takes over when a pair gains less than a
-  /// factor 3. 0: multigrid only.
+  /// measuring the relative residual before each; the multigrid solve takes over when a pair leaves more than
+  /// sweep_stall of the residual before it, and then does the next 32 solves alone (tfc3: the sweeps converge at
+  /// 65^2 and dt 1e-7, not at 193^2, where the deep recesses' diffusion needs the coarse grids). 0: multigrid only.
   int fine_sweeps = 6;
+  double sweep_stall = 0.3;
   /// Extrapolation order of the predictor (attitude from the extrapolated loads, pressure from the last levels):
   /// 0 the last value, 1 linear, 2 quadratic (default).
   int predictor_order = 2;
+  /// The predicted pressure also follows the trial attitude's departure from the extrapolated one (and each coupling
+  /// update) through the pressure's sensitivity to q, from the step Jacobian's differences.
+  bool pressure_sensitivity = true;
+  /// The step ends at the converged iteration's updated attitude (the pressure, film and loads carried to it
+  /// linearly), not at the attitude last solved at: the equilibrium is then met to O(dq^2) instead of (S + K) dq
+  /// (docs/design.md).
+  bool accept_update = true;
   std::vector<std::string> validate() const;
 };
 
@@ -113,6 +124,7 @@ struct DynamicStepReport {
   Status status = Status::Failed;
   int coupling_iterations = 0;  ///< Reynolds solves at trial attitudes (Jacobian refreshes not counted)
   int cycles = 0;               ///< V-cycles of all solves of the step (Jacobian refreshes included)
+  int sweeps = 0;               ///< pairs of fine-grid line sweeps (DynamicOptions::fine_sweeps) of the step
   int jacobian_solves = 0;      ///< Reynolds solves spent on the Jacobian this step
   double attitude_change = 0;   ///< last coupling update [m] (the measure of coupling_tolerance)
   double seconds = 0;
@@ -123,7 +135,7 @@ const char* to_string(DynamicStepReport::Status s);
 
 /// Totals over the steps so far.
 struct DynamicStatistics {
-  long steps = 0, coupling_iterations = 0, cycles = 0, jacobian_solves = 0, not_converged = 0;
+  long steps = 0, coupling_iterations = 0, cycles = 0, sweeps = 0, jacobian_solves = 0, not_converged = 0;
   double seconds = 0;
 };
 
