@@ -92,6 +92,9 @@ std::vector<std::string> DynamicOptions::validate() const {
   if (max_coupling_iterations < 1 || max_coupling_iterations > 1000)
     e.push_back(fmt::format("max_coupling_iterations = {}: must be in [1, 1000]", max_coupling_iterations));
   if (jacobian_interval < 0) e.push_back(fmt::format("jacobian_interval = {}: must be >= 0", jacobian_interval));
+  if (fine_sweeps < 0 || fine_sweeps > 1000) e.push_back(fmt::format("fine_sweeps = {}: must be in [0, 1000]", fine_sweeps));
+  if (!(sweep_stall > 0 && sweep_stall <= 1))
+    e.push_back(fmt::format("sweep_stall = {:g}: must be in (0, 1]", sweep_stall));
   if (predictor_order < 0 || predictor_order > 2)
     e.push_back(fmt::format("predictor_order = {}: must be 0, 1 or 2", predictor_order));
   for (const auto& s : reynolds.validate()) e.push_back("reynolds." + s);
@@ -332,6 +335,7 @@ struct DynamicSolver::Impl {
     hist = 1;
     have_K = false;
     level = 0, last_refresh = 0;
+    residual_scale = 0, sweep_skip = 0;
     stats = {};
     started = true;
     publish(t0, b, P);

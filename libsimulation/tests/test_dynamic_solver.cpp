@@ -4,11 +4,13 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "hdi/airbearing/adaptive_steady.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/simulation/dynamic_solver.hpp"
@@ -114,6 +116,42 @@ TEST_CASE("started 10 % off in hm and pitch, tfc3 settles to the steady solver's
   CHECK(std::abs(a.roll - steady.attitude.roll) < 0.2e-6);
   // At rest the slider carries the load: the air bearing force is the preload.
   CHECK(solver.state().loads.total_force() == Approx(f.sp.preload).epsilon(2e-3));
+}
+
+TEST_CASE("started 10 % off in hm and pitch, tfc3 on hdi fly's 193^2 adaptive grid settles to its steady attitude",
+          "[simulation][dynamic][.slow]") {
+  // The slow version of the settling test above, on the grid `hdi fly examples/tfc3` flies on (193^2, adapted once);
+  // 1500 steps of 20-30 ms (its slowest mode settles more slowly than at 65^2: after 150 us hm was 0.21 % off).
+  Tfc3 f(9);
+  f.sp.vertical_damping = 0.5, f.sp.pitch_damping = 5e-9, f.sp.roll_damping = 5e-9;
+  SteadyOptions so;
+  so.load_tolerance = 1e-8;
+  so.reynolds.tolerance = 1e-11;
+  AdaptiveSteadyOptions ao;
+  ao.passes = 1;
+  const hdi::core::Grid2D initial{hdi::core::make_uniform_grid(0, f.g.length, 193),
+                                  hdi::core::make_uniform_grid(0, f.g.width, 193)};
+  auto res = solve_steady_adaptive(*f.surface, f.g, initial, f.motion, standard_air_25c(),
+                                   FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw, {5e-9, 100e-6, 0.0},
+                                   f.sp.steady_load(), so, ao);
+  REQUIRE(res.report.converged());
+  const Attitude steady = res.report.attitude;
+  f.sp.reference_spacing = to_load_point(steady, f.g, f.sp.x, f.sp.y)[0];
+  DynamicOptions opt;
+  opt.dt = 2e-7;
+  DynamicSolver solver(*res.geometry, f.g, f.motion, standard_air_25c(), FlowFactor(FlowModel::FukuiKaneko),
+                       ConvectionScheme::PowerLaw, f.sp, opt);
+  Attitude start = steady;
+  start.hm *= 1.1, start.pitch *= 1.1;
+  solver.start(start);
+  const auto last = solver.run_until(300e-6);
+  INFO(last.message);
+  REQUIRE(last.ok());
+  const auto& a = solver.state().attitude;
+  INFO("steady " << to_string(steady) << ", dynamic " << to_string(a));
+  CHECK(std::abs(a.hm / steady.hm - 1) < 2e-3);  // the issue's bounds
+  CHECK(std::abs(a.pitch / steady.pitch - 1) < 2e-3);
+  CHECK(std::abs(a.roll - steady.roll) < 0.2e-6);
 }
 
 TEST_CASE("small impulses in z, pitch and roll ring at the modes the linearized Reynolds equation predicts",
@@ -233,4 +271,40 @@ TEST_CASE("the film force under a prescribed squeeze converges with order 2 for 
     CHECK(p2 == Approx(order).margin(0.15));
     CHECK(p1 == Approx(order).margin(0.2));
   }
+}
+
+TEST_CASE("a uniform disk height d under the slider gives the loads of the slider lowered by d", "[simulation][dynamic]") {
+  // The film per control volume and face is the exact slider moment less d: mean (h - d)^3 from the first three
+  // moments equals the moment of the lowered slider (to round-off).
+  Tfc3 f(33);
+  DynamicOptions opt;
+  opt.reynolds.threads = 1;
+  const Attitude a{8e-9, 120e-6, -5e-6};
+  const double d = 0.7e-9;
+  auto lowered = f.solver(opt);
+  lowered.start({a.hm - d, a.pitch, a.roll});
+  auto with_disk = f.solver(opt);
+  with_disk.set_disk_height([d](double, double, double) { return d; });
+  with_disk.start(a);
+  const auto& l = lowered.state().loads;
+  const auto& w = with_disk.state().loads;
+  // Both Reynolds solves stop at a relative residual of 1e-8: the forces agree to about that.
+  CHECK(w.force == Approx(l.force).epsilon(1e-6));
+  CHECK(w.moment_x == Approx(l.moment_x).epsilon(1e-6));
+  CHECK(w.moment_y == Approx(l.moment_y).epsilon(1e-6));
+}
+
+TEST_CASE("invalid dynamic settings are refused with the field named", "[simulation][dynamic]") {
+  Tfc3 f(9);
+  DynamicOptions opt;
+  opt.dt = -1e-7;
+  CHECK_THROWS_WITH(f.solver(opt), Catch::Contains("dt = -1e-07"));
+  f.sp.mass = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(f.solver(DynamicOptions{}), Catch::Contains("suspension.mass"));
+  Tfc3 g(9);
+  g.sp.pitch_stiffness = 1e-5;  // roll stiffness 0 with no roll torque: fine; with one, the steady solver cannot
+  g.sp.roll_torque = 1e-7;
+  CHECK_THROWS_AS(g.sp.steady_load(), hdi::ConfigError);
+  auto s = g.solver(DynamicOptions{});
+  CHECK_FALSE(s.step().ok());  // not started: a report, not a crash
 }

@@ -115,7 +115,10 @@ struct DynamicState {
   std::array<double, 3> q{};            ///< z at the load point [m], pitch, roll [rad]
   std::array<double, 3> velocity{};     ///< [m/s], [rad/s]
   std::array<double, 3> acceleration{}; ///< [m/s^2], [rad/s^2]
-  airbearing::BearingLoads loads;       ///< air bearing (and extra) loads at this level
+  /// Air bearing (and extra) loads at this level: those of the last Reynolds solve of the step, carried to the
+  /// accepted attitude by the step Jacobian when DynamicOptions::accept_update (the change booked to the air
+  /// bearing's force and moments).
+  airbearing::BearingLoads loads;
 };
 
 /// Outcome of one step.
