@@ -29,15 +29,21 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-// Generalized forces (Fz, F_pitch, F_roll) of the air bearing and extra loads, the signs of the header's equations.
-Eigen::Vector3d generalized(const BearingLoads& b) { return {b.total_force(), -b.total_moment_x(), -b.total_moment_y()}; }
+// Generalized forces (Fz, F_pitch, F_roll) of the air bearing and extra loads, the signs of the header's
+// equations.
+Eigen::Vector3d generalized(const BearingLoads& b) {
+  return {b.total_force(), -b.total_moment_x(), -b.total_moment_y()};
+}
 }  // namespace
 
 const char* to_string(DynamicStepReport::Status s) {
   switch (s) {
-    case DynamicStepReport::Status::Ok: return "ok";
-    case DynamicStepReport::Status::NotConverged: return "not-converged";
-    case DynamicStepReport::Status::Failed: return "failed";
+    case DynamicStepReport::Status::Ok:
+      return "ok";
+    case DynamicStepReport::Status::NotConverged:
+      return "not-converged";
+    case DynamicStepReport::Status::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -48,17 +54,28 @@ std::vector<std::string> DynamicSuspensionParams::validate() const {
     if (!ok) e.push_back(fmt::format("{} = {:g}: must be {}", field, v, what));
   };
   need(mass > 0 && std::isfinite(mass), "mass", mass, "finite and > 0 [kg]");
-  need(pitch_inertia > 0 && std::isfinite(pitch_inertia), "pitch_inertia", pitch_inertia, "finite and > 0 [kg m^2]");
-  need(roll_inertia > 0 && std::isfinite(roll_inertia), "roll_inertia", roll_inertia, "finite and > 0 [kg m^2]");
+  need(pitch_inertia > 0 && std::isfinite(pitch_inertia), "pitch_inertia", pitch_inertia,
+       "finite and > 0 [kg m^2]");
+  need(roll_inertia > 0 && std::isfinite(roll_inertia), "roll_inertia", roll_inertia,
+       "finite and > 0 [kg m^2]");
   need(preload >= 0 && std::isfinite(preload), "preload", preload, "finite and >= 0 [N]");
-  for (auto [v, name] : {std::pair{vertical_stiffness, "vertical_stiffness"}, {pitch_stiffness, "pitch_stiffness"},
-                         {roll_stiffness, "roll_stiffness"}, {vertical_damping, "vertical_damping"},
-                         {pitch_damping, "pitch_damping"}, {roll_damping, "roll_damping"}})
+  for (auto [v, name] : {std::pair{vertical_stiffness, "vertical_stiffness"},
+                         {pitch_stiffness, "pitch_stiffness"},
+                         {roll_stiffness, "roll_stiffness"},
+                         {vertical_damping, "vertical_damping"},
+                         {pitch_damping, "pitch_damping"},
+                         {roll_damping, "roll_damping"}})
     need(v >= 0 && std::isfinite(v), name, v, "finite and >= 0");
-  for (auto [v, name] : {std::pair{x, "x"}, {y, "y"}, {pitch_torque, "pitch_torque"}, {roll_torque, "roll_torque"},
-                         {static_pitch, "static_pitch"}, {static_roll, "static_roll"}, {pivot_height, "pivot_height"}})
+  for (auto [v, name] : {std::pair{x, "x"},
+                         {y, "y"},
+                         {pitch_torque, "pitch_torque"},
+                         {roll_torque, "roll_torque"},
+                         {static_pitch, "static_pitch"},
+                         {static_roll, "static_roll"},
+                         {pivot_height, "pivot_height"}})
     need(std::isfinite(v), name, v, "finite");
-  need(!std::isinf(reference_spacing), "reference_spacing", reference_spacing, "finite, or NaN for the initial state's");
+  need(!std::isinf(reference_spacing), "reference_spacing", reference_spacing,
+       "finite, or NaN for the initial state's");
   return e;
 }
 
@@ -71,10 +88,11 @@ airbearing::SuspensionLoad DynamicSuspensionParams::steady_load() const {
     return l;
   }
   if (kp != kr && ((!kp && pitch_torque != 0) || (!kr && roll_torque != 0)))
-    throw ConfigError(fmt::format("steady load of the suspension: pitch stiffness {:g} and roll stiffness {:g} N m/rad "
-                                  "with a static torque on the one without stiffness cannot be given to the steady "
-                                  "solver (both stiffnesses 0, or both > 0)",
-                                  pitch_stiffness, roll_stiffness));
+    throw ConfigError(
+        fmt::format("steady load of the suspension: pitch stiffness {:g} and roll stiffness {:g} N m/rad "
+                    "with a static torque on the one without stiffness cannot be given to the steady "
+                    "solver (both stiffnesses 0, or both > 0)",
+                    pitch_stiffness, roll_stiffness));
   // kp (psa' - p) = Tp + kp (psa - p): the static torque shifts the static angle.
   l.use_stiffness = true;
   l.pitch_stiffness = pitch_stiffness, l.roll_stiffness = roll_stiffness;
@@ -91,8 +109,10 @@ std::vector<std::string> DynamicOptions::validate() const {
     e.push_back(fmt::format("coupling_tolerance = {:g} m: must be finite and > 0", coupling_tolerance));
   if (max_coupling_iterations < 1 || max_coupling_iterations > 1000)
     e.push_back(fmt::format("max_coupling_iterations = {}: must be in [1, 1000]", max_coupling_iterations));
-  if (jacobian_interval < 0) e.push_back(fmt::format("jacobian_interval = {}: must be >= 0", jacobian_interval));
-  if (fine_sweeps < 0 || fine_sweeps > 1000) e.push_back(fmt::format("fine_sweeps = {}: must be in [0, 1000]", fine_sweeps));
+  if (jacobian_interval < 0)
+    e.push_back(fmt::format("jacobian_interval = {}: must be >= 0", jacobian_interval));
+  if (fine_sweeps < 0 || fine_sweeps > 1000)
+    e.push_back(fmt::format("fine_sweeps = {}: must be in [0, 1000]", fine_sweeps));
   if (!(sweep_stall > 0 && sweep_stall <= 1))
     e.push_back(fmt::format("sweep_stall = {:g}: must be in (0, 1]", sweep_stall));
   if (predictor_order < 0 || predictor_order > 2)
@@ -101,16 +121,18 @@ std::vector<std::string> DynamicOptions::validate() const {
   return e;
 }
 
-std::array<double, 3> to_load_point(const Attitude& a, const airbearing::SliderGeometry& s, double xl, double yl) {
+std::array<double, 3> to_load_point(const Attitude& a, const airbearing::SliderGeometry& s, double xl,
+                                    double yl) {
   return {a.hm + a.pitch * (s.length - xl) + a.roll * (0.5 * s.width - yl), a.pitch, a.roll};
 }
-Attitude from_load_point(const std::array<double, 3>& q, const airbearing::SliderGeometry& s, double xl, double yl) {
+Attitude from_load_point(const std::array<double, 3>& q, const airbearing::SliderGeometry& s, double xl,
+                         double yl) {
   return {q[0] - q[1] * (s.length - xl) - q[2] * (0.5 * s.width - yl), q[1], q[2]};
 }
 
 namespace {
-// The film of the grid at an attitude, less the disk height at each control-volume and face centre (exact slider
-// moments: mean (h - d)^3 = m3 - 3 d m2 + 3 d^2 m1 - d^3 with d constant over the face).
+// The film of the grid at an attitude, less the disk height at each control-volume and face centre (exact
+// slider moments: mean (h - d)^3 = m3 - 3 d m2 + 3 d^2 m1 - d^3 with d constant over the face).
 void fill_film(const airbearing::GridGeometry& g, const airbearing::SliderGeometry& s, const Attitude& att,
                const DiskHeight& disk, double t, airbearing::FilmField& f) {
   if (!disk) {  // the library's fill, threaded on fine grids
@@ -121,9 +143,11 @@ void fill_film(const airbearing::GridGeometry& g, const airbearing::SliderGeomet
   f.cell.resize(g.cells.size());
   for (std::size_t u = 0; u < g.cells.size(); ++u) {
     const auto& c = g.cells[u];
-    f.cell[u] = (c.mean_h(1, att, L, W) - disk(0.5 * (c.rect.x0 + c.rect.x1), 0.5 * (c.rect.y0 + c.rect.y1), t)) * i1;
+    f.cell[u] =
+        (c.mean_h(1, att, L, W) - disk(0.5 * (c.rect.x0 + c.rect.x1), 0.5 * (c.rect.y0 + c.rect.y1), t)) * i1;
   }
-  auto faces = [&](const core::BigBuffer<airbearing::FaceMoments>& src, std::vector<double>& h, std::vector<double>& h3) {
+  auto faces = [&](const core::BigBuffer<airbearing::FaceMoments>& src, std::vector<double>& h,
+                   std::vector<double>& h3) {
     h.resize(src.size()), h3.resize(src.size());
     for (std::size_t u = 0; u < src.size(); ++u) {
       const auto& fm = src[u];
@@ -175,7 +199,8 @@ struct DynamicSolver::Impl {
   airbearing::ConvectionScheme scheme;
   DynamicSuspensionParams susp;
   DynamicOptions opt;
-  airbearing::SuspensionLoad load;  // load point and pivot height for set_air_bearing_loads (force, torques unused)
+  airbearing::SuspensionLoad
+      load;  // load point and pivot height for set_air_bearing_loads (force, torques unused)
   airbearing::ExtraLoadModel extra;
   airbearing::ExtraLoadSettings extra_settings;
   DiskHeight disk;
@@ -188,7 +213,7 @@ struct DynamicSolver::Impl {
   Eigen::Matrix3d M, C, K;  // structure: diagonal mass, damping, stiffness
   Eigen::Vector3d q, v, a;
   std::vector<double> mass_n, mass_nm1;           // P H of levels n and n-1
-  std::array<std::vector<double>, 3> P_hist;     // pressure of levels n, n-1, n-2
+  std::array<std::vector<double>, 3> P_hist;      // pressure of levels n, n-1, n-2
   std::array<Eigen::Vector3d, 3> F_hist;          // generalized bearing forces of levels n, n-1, n-2
   std::array<Eigen::Vector3d, 3> q_hist;          // displacements of levels n, n-1, n-2
   int hist = 0;                                   // levels available in the histories (1..3)
@@ -201,9 +226,9 @@ struct DynamicSolver::Impl {
   int sweeps = 0;             // fine-grid sweep pairs of the current step
   int sweep_skip = 0;         // solves left before the fine sweeps are tried again
 
-  Impl(const airbearing::GridGeometry& g, const airbearing::SliderGeometry& s, const airbearing::DiskMotion& m,
-       const airbearing::GasParams& ga, airbearing::FlowFactor f, airbearing::ConvectionScheme sc,
-       DynamicSuspensionParams sp, DynamicOptions o)
+  Impl(const airbearing::GridGeometry& g, const airbearing::SliderGeometry& s,
+       const airbearing::DiskMotion& m, const airbearing::GasParams& ga, airbearing::FlowFactor f,
+       airbearing::ConvectionScheme sc, DynamicSuspensionParams sp, DynamicOptions o)
       : grid(g), slider(s), motion(m), gas(ga), flow(std::move(f)), scheme(sc), susp(sp), opt(std::move(o)) {
     std::vector<std::string> problems;
     for (const auto& e : susp.validate()) problems.push_back("suspension." + e);
@@ -223,9 +248,10 @@ struct DynamicSolver::Impl {
   }
   // Suspension's generalized forces at (x, xv): preload, springs, static torques, dampers.
   Eigen::Vector3d suspension_force(const Eigen::Vector3d& x, const Eigen::Vector3d& xv) const {
-    return {-susp.preload - susp.vertical_stiffness * (x[0] - z_ref) - susp.vertical_damping * xv[0],
-            susp.pitch_torque + susp.pitch_stiffness * (susp.static_pitch - x[1]) - susp.pitch_damping * xv[1],
-            susp.roll_torque + susp.roll_stiffness * (susp.static_roll - x[2]) - susp.roll_damping * xv[2]};
+    return {
+        -susp.preload - susp.vertical_stiffness * (x[0] - z_ref) - susp.vertical_damping * xv[0],
+        susp.pitch_torque + susp.pitch_stiffness * (susp.static_pitch - x[1]) - susp.pitch_damping * xv[1],
+        susp.roll_torque + susp.roll_stiffness * (susp.static_roll - x[2]) - susp.roll_damping * xv[2]};
   }
 
   // The Reynolds solve at an attitude and time with the problem's current time terms; loads into `out`.
@@ -241,7 +267,8 @@ struct DynamicSolver::Impl {
     } else {
       for (double h : problem.film.cell)
         if (!(h > 0)) {
-          out.message = fmt::format("the slider touches the disk at t = {:.9g} s ({})", t, airbearing::to_string(att));
+          out.message =
+              fmt::format("the slider touches the disk at t = {:.9g} s ({})", t, airbearing::to_string(att));
           return false;
         }
     }
@@ -256,10 +283,10 @@ struct DynamicSolver::Impl {
     bool done = false;
     if (sweep_skip > 0) --sweep_skip;
     if (problem.sigma > 0 && opt.fine_sweeps > 0 && sweep_skip == 0) {
-      // Transient solves from a predicted pressure: at small steps the time term makes the equations nearly local
-      // and a few alternating line sweeps on the fine grid converge them; otherwise the multigrid solve goes on from
-      // where they stopped. The scale of the relative residual is the multigrid solve's, ||R(P = 1)||, taken once
-      // per run (it changes little from step to step).
+      // Transient solves from a predicted pressure: at small steps the time term makes the equations nearly
+      // local and a few alternating line sweeps on the fine grid converge them; otherwise the multigrid solve
+      // goes on from where they stopped. The scale of the relative residual is the multigrid solve's, ||R(P =
+      // 1)||, taken once per run (it changes little from step to step).
       if (!(residual_scale > 0)) {
         const std::vector<double> ones(P.size(), 1.0);
         residual_scale = std::max(op->residual_norm(ones, {}, 1), 1e-300);
@@ -274,7 +301,8 @@ struct DynamicSolver::Impl {
           done = true;
           break;
         }
-        if (rel > opt.sweep_stall * prev) {  // the sweeps stall: multigrid takes over, alone for the next solves
+        if (rel >
+            opt.sweep_stall * prev) {  // the sweeps stall: multigrid takes over, alone for the next solves
           sweep_skip = 32;
           break;
         }
@@ -283,12 +311,14 @@ struct DynamicSolver::Impl {
         op->relax_lines(P, 1, {}, 1, 1);
         ++sweeps;
       }
-      if (done) out.reynolds.status = SolveReport::Status::Converged, out.reynolds.residual = out.reynolds.history.back();
+      if (done)
+        out.reynolds.status = SolveReport::Status::Converged,
+        out.reynolds.residual = out.reynolds.history.back();
     }
     if (!done) out.reynolds = airbearing::solve_reynolds(*op, P, opt.reynolds);
     if (!out.reynolds.converged()) {
-      out.message = fmt::format("Reynolds solve {} at t = {:.9g} s: {}", airbearing::to_string(out.reynolds.status), t,
-                                out.reynolds.message);
+      out.message = fmt::format("Reynolds solve {} at t = {:.9g} s: {}",
+                                airbearing::to_string(out.reynolds.status), t, out.reynolds.message);
       return false;
     }
     airbearing::set_air_bearing_loads(*op, P, slider, gas, kFilmScale, load, out);
@@ -306,8 +336,10 @@ struct DynamicSolver::Impl {
     problem.dt = opt.dt;
     problem.time_scheme = bdf2 ? airbearing::TimeScheme::Bdf2 : airbearing::TimeScheme::BackwardEuler;
     problem.mass_old = mass_n;
-    if (bdf2) problem.mass_older = mass_nm1;
-    else problem.mass_older.clear();
+    if (bdf2)
+      problem.mass_older = mass_nm1;
+    else
+      problem.mass_older.clear();
   }
 
   void start(const Attitude& att, std::array<double, 3> rates, double t0, std::vector<double> P) {
@@ -379,27 +411,31 @@ struct DynamicSolver::Impl {
     const double t1 = st.time + opt.dt;
     const bool bdf2 = opt.film_scheme == airbearing::TimeScheme::Bdf2 && level >= 1;
     set_transient(bdf2);
-    // Predictor: the structure stepped with the bearing forces extrapolated from the last levels; the pressure
-    // extrapolated likewise (kept > 0).
+    // Predictor: the structure stepped with the bearing forces extrapolated from the last levels; the
+    // pressure extrapolated likewise (kept > 0).
     const int order = std::min(opt.predictor_order, hist - 1);
     const auto w = extrapolation(order);
     Eigen::Vector3d Fp = Eigen::Vector3d::Zero();
-    for (int k = 0; k <= order; ++k) Fp += w[static_cast<std::size_t>(k)] * F_hist[static_cast<std::size_t>(k)];
+    for (int k = 0; k <= order; ++k)
+      Fp += w[static_cast<std::size_t>(k)] * F_hist[static_cast<std::size_t>(k)];
     const Eigen::Matrix3d S = structure_matrix();
     // With the step Jacobian known, the forces also follow the trial's departure from the extrapolated path:
     // F(x) = Fp - Kab (x - x_p), x_p the extrapolated displacement (the residual stays linear in x).
     Eigen::Vector3d xp = Eigen::Vector3d::Zero();
-    for (int k = 0; k <= order; ++k) xp += w[static_cast<std::size_t>(k)] * q_hist[static_cast<std::size_t>(k)];
+    for (int k = 0; k <= order; ++k)
+      xp += w[static_cast<std::size_t>(k)] * q_hist[static_cast<std::size_t>(k)];
     const Eigen::Matrix3d Kp = have_K ? Kab : Eigen::Matrix3d::Zero();
     Eigen::Vector3d x = q - (S + Kp).partialPivLu().solve(residual(q, Fp - Kp * (q - xp)));
     std::vector<double> P = P_hist[0];
     if (order > 0)
       for (std::size_t k = 0; k < P.size(); ++k) {
         double p = 0;
-        for (int l = 0; l <= order; ++l) p += w[static_cast<std::size_t>(l)] * P_hist[static_cast<std::size_t>(l)][k];
+        for (int l = 0; l <= order; ++l)
+          p += w[static_cast<std::size_t>(l)] * P_hist[static_cast<std::size_t>(l)][k];
         P[k] = std::max(p, 0.5 * P_hist[0][k]);
       }
-    // ... and the pressure follows the trial's departure from the extrapolated path through the step's sensitivity.
+    // ... and the pressure follows the trial's departure from the extrapolated path through the step's
+    // sensitivity.
     auto follow = [&](const Eigen::Vector3d& d) {
       if (!have_K || !opt.pressure_sensitivity) return;
       for (std::size_t k = 0; k < P.size(); ++k) {
@@ -424,7 +460,8 @@ struct DynamicSolver::Impl {
       rep.cycles += b.reynolds.iterations;
       F = generalized(b);
       film_cell = problem.film.cell;
-      const bool refresh = !have_K || (opt.jacobian_interval > 0 && level - last_refresh >= opt.jacobian_interval) ||
+      const bool refresh = !have_K ||
+                           (opt.jacobian_interval > 0 && level - last_refresh >= opt.jacobian_interval) ||
                            (it >= 3 && !refreshed);
       if (refresh) {  // forward differences at x, each solve warm from P, the history held
         const double hz = 1e-3 * kFilmScale;
@@ -464,18 +501,20 @@ struct DynamicSolver::Impl {
       }
       if (it + 1 >= opt.max_coupling_iterations) {
         rep.status = DynamicStepReport::Status::NotConverged;
-        rep.message = fmt::format("coupling: the attitude still moved {:.3e} m after {} iterations (tolerance {:.1e})",
-                                  rep.attitude_change, it + 1, opt.coupling_tolerance);
+        rep.message =
+            fmt::format("coupling: the attitude still moved {:.3e} m after {} iterations (tolerance {:.1e})",
+                        rep.attitude_change, it + 1, opt.coupling_tolerance);
         break;
       }
       x += dx;
       follow(dx);
     }
     if (rep.status != DynamicStepReport::Status::Failed) {
-      // Accept the last update as well (accept_update): the attitude x + dx, whose structure equations hold to
-      // second order, with the pressure, film and loads carried along linearly (pressure sensitivity and step
-      // Jacobian; the film from the moments at x + dx), so that state and stored mass stay consistent to O(dx^2).
-      // Otherwise the last solved attitude with its own pressure, which leaves (S + K) dx of imbalance.
+      // Accept the last update as well (accept_update): the attitude x + dx, whose structure equations hold
+      // to second order, with the pressure, film and loads carried along linearly (pressure sensitivity and
+      // step Jacobian; the film from the moments at x + dx), so that state and stored mass stay consistent to
+      // O(dx^2). Otherwise the last solved attitude with its own pressure, which leaves (S + K) dx of
+      // imbalance.
       if (opt.accept_update && have_K && dx_last.allFinite()) {
         x += dx_last;
         if (opt.pressure_sensitivity) follow(dx_last);
@@ -519,28 +558,36 @@ DynamicSolver::DynamicSolver(const airbearing::GridGeometry& grid, const airbear
                              const airbearing::DiskMotion& motion, const airbearing::GasParams& gas,
                              airbearing::FlowFactor flow, airbearing::ConvectionScheme scheme,
                              DynamicSuspensionParams suspension, DynamicOptions options)
-    : impl_(std::make_unique<Impl>(grid, slider, motion, gas, std::move(flow), scheme, suspension, std::move(options))) {}
+    : impl_(std::make_unique<Impl>(grid, slider, motion, gas, std::move(flow), scheme, suspension,
+                                   std::move(options))) {}
 DynamicSolver::~DynamicSolver() = default;
 DynamicSolver::DynamicSolver(DynamicSolver&&) noexcept = default;
 DynamicSolver& DynamicSolver::operator=(DynamicSolver&&) noexcept = default;
 
-void DynamicSolver::set_extra_loads(airbearing::ExtraLoadModel model, airbearing::ExtraLoadSettings settings) {
+void DynamicSolver::set_extra_loads(airbearing::ExtraLoadModel model,
+                                    airbearing::ExtraLoadSettings settings) {
   if (!(settings.film_floor > 0) || !std::isfinite(settings.film_floor))
-    throw ConfigError(fmt::format("ExtraLoadSettings.film_floor = {:g} m: must be finite and > 0", settings.film_floor));
+    throw ConfigError(
+        fmt::format("ExtraLoadSettings.film_floor = {:g} m: must be finite and > 0", settings.film_floor));
   impl_->extra = std::move(model);
   impl_->extra_settings = settings;
 }
-void DynamicSolver::set_disk_height(DiskHeight height) { impl_->disk = std::move(height); }
+void DynamicSolver::set_disk_height(DiskHeight height) {
+  impl_->disk = std::move(height);
+}
 
-void DynamicSolver::start(const Attitude& attitude, std::array<double, 3> rates, double t0, std::vector<double> P) {
+void DynamicSolver::start(const Attitude& attitude, std::array<double, 3> rates, double t0,
+                          std::vector<double> P) {
   impl_->start(attitude, rates, t0, std::move(P));
 }
 
 airbearing::SteadyReport DynamicSolver::start_from_steady(const Attitude& guess, std::array<double, 3> rates,
-                                                          const airbearing::SteadyOptions& steady, double t0) {
+                                                          const airbearing::SteadyOptions& steady,
+                                                          double t0) {
   auto& m = *impl_;
   if (m.disk)  // the steady solver knows no disk height: the start would not be an equilibrium
-    throw ConfigError("start_from_steady: the steady solver has no disk height; start() from an attitude instead");
+    throw ConfigError(
+        "start_from_steady: the steady solver has no disk height; start() from an attitude instead");
   airbearing::SteadySolver solver(m.grid, m.slider, m.motion, m.gas, m.flow, m.scheme);
   if (m.extra) solver.set_extra_loads(m.extra, m.extra_settings);
   auto rep = solver.solve(guess, m.susp.steady_load(), steady);
@@ -549,13 +596,16 @@ airbearing::SteadyReport DynamicSolver::start_from_steady(const Attitude& guess,
   return rep;
 }
 
-DynamicStepReport DynamicSolver::step() { return impl_->step(); }
+DynamicStepReport DynamicSolver::step() {
+  return impl_->step();
+}
 
 DynamicStepReport DynamicSolver::run_until(
     double t_end, const std::function<bool(const DynamicState&, const DynamicStepReport&)>& observer) {
   DynamicStepReport rep;
   rep.status = DynamicStepReport::Status::Ok;
-  // Steps whose end lies within a thousandth of a step beyond t_end count as reaching it (round-off of the sum).
+  // Steps whose end lies within a thousandth of a step beyond t_end count as reaching it (round-off of the
+  // sum).
   while (impl_->st.time + 0.999 * impl_->opt.dt <= t_end) {
     rep = step();
     if (rep.status == DynamicStepReport::Status::Failed) break;
@@ -564,11 +614,21 @@ DynamicStepReport DynamicSolver::run_until(
   return rep;
 }
 
-const DynamicState& DynamicSolver::state() const { return impl_->st; }
-const std::vector<double>& DynamicSolver::pressure() const { return impl_->P_hist[0]; }
-const DynamicStatistics& DynamicSolver::statistics() const { return impl_->stats; }
-const DynamicSuspensionParams& DynamicSolver::suspension() const { return impl_->susp; }
-const DynamicOptions& DynamicSolver::options() const { return impl_->opt; }
+const DynamicState& DynamicSolver::state() const {
+  return impl_->st;
+}
+const std::vector<double>& DynamicSolver::pressure() const {
+  return impl_->P_hist[0];
+}
+const DynamicStatistics& DynamicSolver::statistics() const {
+  return impl_->stats;
+}
+const DynamicSuspensionParams& DynamicSolver::suspension() const {
+  return impl_->susp;
+}
+const DynamicOptions& DynamicSolver::options() const {
+  return impl_->opt;
+}
 std::array<double, 9> DynamicSolver::step_jacobian() const {
   std::array<double, 9> out{};
   for (int i = 0; i < 3; ++i)
@@ -592,7 +652,7 @@ struct BearingLinearization::Impl {
   std::unique_ptr<ReynoldsOperator> op0;
   Eigen::SparseMatrix<double> JP;
   std::array<std::vector<double>, 3> dRdq, dHdq;  // per generalized coordinate
-  std::array<Eigen::Vector2d, 3> ddrag_dq;         // drag (normalized) change per unit q at fixed P
+  std::array<Eigen::Vector2d, 3> ddrag_dq;        // drag (normalized) change per unit q at fixed P
   Impl(const airbearing::SliderGeometry& s, const airbearing::GasParams& g, const DynamicSuspensionParams& sp)
       : slider(s), gas(g), susp(sp) {}
 
@@ -627,11 +687,13 @@ struct BearingLinearization::Impl {
   }
 };
 
-BearingLinearization::BearingLinearization(const airbearing::GridGeometry& grid, const airbearing::SliderGeometry& slider,
-                                           const airbearing::DiskMotion& motion, const airbearing::GasParams& gas,
-                                           airbearing::FlowFactor flow, airbearing::ConvectionScheme scheme,
-                                           const DynamicSuspensionParams& suspension, const Attitude& attitude,
-                                           std::vector<double> P0)
+BearingLinearization::BearingLinearization(const airbearing::GridGeometry& grid,
+                                           const airbearing::SliderGeometry& slider,
+                                           const airbearing::DiskMotion& motion,
+                                           const airbearing::GasParams& gas, airbearing::FlowFactor flow,
+                                           airbearing::ConvectionScheme scheme,
+                                           const DynamicSuspensionParams& suspension,
+                                           const Attitude& attitude, std::vector<double> P0)
     : impl_(std::make_unique<Impl>(slider, gas, suspension)) {
   auto& m = *impl_;
   if (auto e = suspension.validate(); !e.empty()) throw ConfigError("linearization: suspension." + join(e));
@@ -650,7 +712,8 @@ BearingLinearization::BearingLinearization(const airbearing::GridGeometry& grid,
   if (!P0.empty() && P0.size() != m.n)
     throw ConfigError(fmt::format("linearization: the pressure has {} values, the grid {}", P0.size(), m.n));
   const auto rep = airbearing::solve_reynolds(op, P0, so);
-  if (!rep.converged()) throw NumericalError("linearization: the steady Reynolds solve failed: " + rep.message);
+  if (!rep.converged())
+    throw NumericalError("linearization: the steady Reynolds solve failed: " + rep.message);
   m.P0 = P0;
   m.H0 = m.problem0->film.cell;
   m.fixed.resize(m.n);
@@ -669,8 +732,8 @@ BearingLinearization::BearingLinearization(const airbearing::GridGeometry& grid,
   for (std::size_t k = 0; k < vals.size(); ++k) trip.emplace_back(rows[k], cols[k], vals[k]);
   m.JP.resize(static_cast<Eigen::Index>(m.n), static_cast<Eigen::Index>(m.n));
   m.JP.setFromTriplets(trip.begin(), trip.end());
-  // Central differences in q of the residual at P0 and of the drag (the film is linear in q for the cell means,
-  // cubic for face H^3: the central difference's error is eps^2 relative).
+  // Central differences in q of the residual at P0 and of the drag (the film is linear in q for the cell
+  // means, cubic for face H^3: the central difference's error is eps^2 relative).
   const auto q0 = to_load_point(attitude, slider, suspension.x, suspension.y);
   const double hz = 1e-3 * kFilmScale;
   const double steps[3] = {hz, hz / slider.length, hz / slider.width};
@@ -694,12 +757,14 @@ BearingLinearization::BearingLinearization(const airbearing::GridGeometry& grid,
       r[i] = m.fixed[i] ? 0.0 : (R[0][i] - R[1][i]) / (2 * steps[k]);
       h[i] = (H[0][i] - H[1][i]) / (2 * steps[k]);
     }
-    m.ddrag_dq[static_cast<std::size_t>(k)] = Eigen::Vector2d(d[0].x - d[1].x, d[0].y - d[1].y) / (2 * steps[k]);
+    m.ddrag_dq[static_cast<std::size_t>(k)] =
+        Eigen::Vector2d(d[0].x - d[1].x, d[0].y - d[1].y) / (2 * steps[k]);
   }
 }
 BearingLinearization::~BearingLinearization() = default;
 
-std::array<std::array<std::complex<double>, 3>, 3> BearingLinearization::dynamic_stiffness(std::complex<double> s) const {
+std::array<std::array<std::complex<double>, 3>, 3> BearingLinearization::dynamic_stiffness(
+    std::complex<double> s) const {
   using Cplx = std::complex<double>;
   const auto& m = *impl_;
   Eigen::SparseMatrix<Cplx> A = m.JP.cast<Cplx>();
@@ -711,8 +776,9 @@ std::array<std::array<std::complex<double>, 3>, 3> BearingLinearization::dynamic
   A.makeCompressed();
   Eigen::SparseLU<Eigen::SparseMatrix<Cplx>, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(A);
-  if (lu.info() != Eigen::Success) throw NumericalError("linearization: the complex factorization failed at s = " +
-                                                        fmt::format("{:g}{:+g}i", s.real(), s.imag()));
+  if (lu.info() != Eigen::Success)
+    throw NumericalError("linearization: the complex factorization failed at s = " +
+                         fmt::format("{:g}{:+g}i", s.real(), s.imag()));
   std::array<std::array<Cplx, 3>, 3> K{};
   for (int k = 0; k < 3; ++k) {
     const auto ku = static_cast<std::size_t>(k);
@@ -722,7 +788,8 @@ std::array<std::array<std::complex<double>, 3>, 3> BearingLinearization::dynamic
           m.fixed[i] ? Cplx(0) : -(m.dRdq[ku][i] + s * m.sigma * m.area[i] * m.P0[i] * m.dHdq[ku][i]);
     const Eigen::VectorXcd dP = lu.solve(b);
     std::vector<double> re(m.n), im(m.n);
-    for (std::size_t i = 0; i < m.n; ++i) re[i] = dP[static_cast<Eigen::Index>(i)].real(), im[i] = dP[static_cast<Eigen::Index>(i)].imag();
+    for (std::size_t i = 0; i < m.n; ++i)
+      re[i] = dP[static_cast<Eigen::Index>(i)].real(), im[i] = dP[static_cast<Eigen::Index>(i)].imag();
     const Eigen::Vector3d fr = m.forces(m.pressure_integrals(re), m.drag_change(re) + m.ddrag_dq[ku]);
     const Eigen::Vector3d fi = m.forces(m.pressure_integrals(im), m.drag_change(im));
     for (int r = 0; r < 3; ++r) K[static_cast<std::size_t>(r)][ku] = -Cplx(fr[r], fi[r]);
@@ -730,25 +797,29 @@ std::array<std::array<std::complex<double>, 3>, 3> BearingLinearization::dynamic
   return K;
 }
 
-std::array<std::array<std::complex<double>, 3>, 3> airbearing_dynamic_stiffness(const BearingLinearization& lin,
-                                                                               double omega) {
+std::array<std::array<std::complex<double>, 3>, 3> airbearing_dynamic_stiffness(
+    const BearingLinearization& lin, double omega) {
   return lin.dynamic_stiffness(std::complex<double>(0.0, omega));
 }
 
 std::vector<PredictedMode> predict_modes(const BearingLinearization& lin, const DynamicSuspensionParams& sp,
                                          double tolerance, int max_iterations) {
   using Cplx = std::complex<double>;
-  // Companion form in mass-normalized coordinates y = M^(1/2) q, which puts all three DOFs on the scale omega^2.
+  // Companion form in mass-normalized coordinates y = M^(1/2) q, which puts all three DOFs on the scale
+  // omega^2.
   const Eigen::Vector3d mass(sp.mass, sp.pitch_inertia, sp.roll_inertia);
   const Eigen::Vector3d damp(sp.vertical_damping, sp.pitch_damping, sp.roll_damping);
   const Eigen::Vector3d stiff(sp.vertical_stiffness, sp.pitch_stiffness, sp.roll_stiffness);
   // Companion form in the mass-normalized coordinates y = M^(1/2) q and w = y' / w0, w0 the largest static
-  // frequency: every entry is then of the order of the eigenvalues (with y' itself the matrix mixed 1 and w0^2, and
-  // the eigenvalues came out with 1e-5 of noise).
+  // frequency: every entry is then of the order of the eigenvalues (with y' itself the matrix mixed 1 and
+  // w0^2, and the eigenvalues came out with 1e-5 of noise).
   const auto K0 = lin.dynamic_stiffness(0.0);
   double w0 = 0;
   for (int i = 0; i < 3; ++i)
-    w0 = std::max(w0, std::sqrt(std::abs(stiff[i] + K0[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)].real()) / mass[i]));
+    w0 = std::max(
+        w0,
+        std::sqrt(std::abs(stiff[i] + K0[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)].real()) /
+                  mass[i]));
   if (!(w0 > 0)) w0 = 1.0;
   auto roots = [&](Cplx s) {
     const auto Kab = lin.dynamic_stiffness(s);
@@ -756,7 +827,8 @@ std::vector<PredictedMode> predict_modes(const BearingLinearization& lin, const 
     for (int i = 0; i < 3; ++i) {
       A(i, 3 + i) = w0;
       for (int k = 0; k < 3; ++k) {
-        const Cplx kk = (i == k ? stiff[i] : 0.0) + Kab[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+        const Cplx kk =
+            (i == k ? stiff[i] : 0.0) + Kab[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
         A(3 + i, k) = -kk / (std::sqrt(mass[i] * mass[k]) * w0);
       }
       A(3 + i, 3 + i) = -damp[i] / mass[i];
@@ -764,9 +836,9 @@ std::vector<PredictedMode> predict_modes(const BearingLinearization& lin, const 
     Eigen::ComplexEigenSolver<Eigen::Matrix<Cplx, 6, 6>> es(A);
     return std::pair{es.eigenvalues(), es.eigenvectors()};
   };
-  // K(s) changes strongly between s = 0 and the modes' frequencies (tfc3's roll stiffness by half), so the modes of
-  // K(0) are poor starts: every root with Im s >= 0 of K(0) and of K at each of those roots seeds a fixed-point
-  // iteration (s <- the root of K(s) nearest to s); the distinct fixed points are the modes.
+  // K(s) changes strongly between s = 0 and the modes' frequencies (tfc3's roll stiffness by half), so the
+  // modes of K(0) are poor starts: every root with Im s >= 0 of K(0) and of K at each of those roots seeds a
+  // fixed-point iteration (s <- the root of K(s) nearest to s); the distinct fixed points are the modes.
   std::vector<Cplx> seeds;
   {
     const auto ev0 = roots(0.0).first;

@@ -1,7 +1,7 @@
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -19,9 +19,9 @@ using namespace hdi::airbearing;
 using namespace hdi::simulation;
 
 namespace {
-// tfc3 (examples/tfc3: 0.8 g at 63 um behind the centre, 0.32 uN m pitch torque, 10000 rpm at 27 mm and 5.5 deg
-// skew, FK slip, standard air) on a coarse uniform grid, with a femto slider's mass and inertias and the example
-// suspension's vertical stiffness.
+// tfc3 (examples/tfc3: 0.8 g at 63 um behind the centre, 0.32 uN m pitch torque, 10000 rpm at 27 mm and 5.5
+// deg skew, FK slip, standard air) on a coarse uniform grid, with a femto slider's mass and inertias and the
+// example suspension's vertical stiffness.
 struct Tfc3 {
   SliderGeometry g;
   std::unique_ptr<SurfaceModel> surface;
@@ -57,9 +57,11 @@ struct Tfc3 {
 }  // namespace
 
 namespace {
-// Poles of the sampled multichannel signal y[c][k] (time step h) by the matrix pencil method (Hua and Sarkar, IEEE
-// Trans. ASSP 38 (1990) 814): the right singular vectors of the stacked Hankel matrices, shifted by one sample.
-std::vector<std::complex<double>> matrix_pencil(const std::vector<std::vector<double>>& y, double h, int order) {
+// Poles of the sampled multichannel signal y[c][k] (time step h) by the matrix pencil method (Hua and Sarkar,
+// IEEE Trans. ASSP 38 (1990) 814): the right singular vectors of the stacked Hankel matrices, shifted by one
+// sample.
+std::vector<std::complex<double>> matrix_pencil(const std::vector<std::vector<double>>& y, double h,
+                                                int order) {
   const auto n = static_cast<Eigen::Index>(y.front().size());
   const Eigen::Index lp = n / 3, rows = n - lp;
   Eigen::MatrixXd Y(rows * static_cast<Eigen::Index>(y.size()), lp + 1);
@@ -90,8 +92,8 @@ std::complex<double> nearest(const std::vector<std::complex<double>>& poles, std
 TEST_CASE("started 10 % off in hm and pitch, tfc3 settles to the steady solver's attitude on the same grid",
           "[simulation][dynamic]") {
   Tfc3 f(65);
-  // Dashpots give the modes 10-20 % of damping, so that the slider settles within a few hundred steps; they do not
-  // move the equilibrium, which is the steady balance.
+  // Dashpots give the modes 10-20 % of damping, so that the slider settles within a few hundred steps; they
+  // do not move the equilibrium, which is the steady balance.
   f.sp.vertical_damping = 0.5, f.sp.pitch_damping = 5e-9, f.sp.roll_damping = 5e-9;
   std::vector<double> P;
   const auto steady = f.steady(P);
@@ -118,10 +120,12 @@ TEST_CASE("started 10 % off in hm and pitch, tfc3 settles to the steady solver's
   CHECK(solver.state().loads.total_force() == Approx(f.sp.preload).epsilon(2e-3));
 }
 
-TEST_CASE("started 10 % off in hm and pitch, tfc3 on hdi fly's 193^2 adaptive grid settles to its steady attitude",
-          "[simulation][dynamic][.slow]") {
-  // The slow version of the settling test above, on the grid `hdi fly examples/tfc3` flies on (193^2, adapted once);
-  // 1500 steps of 20-30 ms (its slowest mode settles more slowly than at 65^2: after 150 us hm was 0.21 % off).
+TEST_CASE(
+    "started 10 % off in hm and pitch, tfc3 on hdi fly's 193^2 adaptive grid settles to its steady attitude",
+    "[simulation][dynamic][.slow]") {
+  // The slow version of the settling test above, on the grid `hdi fly examples/tfc3` flies on (193^2, adapted
+  // once); 1500 steps of 20-30 ms (its slowest mode settles more slowly than at 65^2: after 150 us hm was
+  // 0.21 % off).
   Tfc3 f(9);
   f.sp.vertical_damping = 0.5, f.sp.pitch_damping = 5e-9, f.sp.roll_damping = 5e-9;
   SteadyOptions so;
@@ -132,8 +136,8 @@ TEST_CASE("started 10 % off in hm and pitch, tfc3 on hdi fly's 193^2 adaptive gr
   const hdi::core::Grid2D initial{hdi::core::make_uniform_grid(0, f.g.length, 193),
                                   hdi::core::make_uniform_grid(0, f.g.width, 193)};
   auto res = solve_steady_adaptive(*f.surface, f.g, initial, f.motion, standard_air_25c(),
-                                   FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw, {5e-9, 100e-6, 0.0},
-                                   f.sp.steady_load(), so, ao);
+                                   FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw,
+                                   {5e-9, 100e-6, 0.0}, f.sp.steady_load(), so, ao);
   REQUIRE(res.report.converged());
   const Attitude steady = res.report.attitude;
   f.sp.reference_spacing = to_load_point(steady, f.g, f.sp.x, f.sp.y)[0];
@@ -157,8 +161,8 @@ TEST_CASE("started 10 % off in hm and pitch, tfc3 on hdi fly's 193^2 adaptive gr
 TEST_CASE("small impulses in z, pitch and roll ring at the modes the linearized Reynolds equation predicts",
           "[simulation][dynamic]") {
   Tfc3 f(65);
-  // A lighter roll inertia moves the roll mode away from the pitch mode (at tfc3's own inertias they lie within
-  // 0.2 %, too close to tell apart in a few periods), and light dashpots make every mode decay.
+  // A lighter roll inertia moves the roll mode away from the pitch mode (at tfc3's own inertias they lie
+  // within 0.2 %, too close to tell apart in a few periods), and light dashpots make every mode decay.
   f.sp.roll_inertia = 1.3e-14;
   f.sp.vertical_damping = 0.05, f.sp.pitch_damping = 5e-10, f.sp.roll_damping = 2e-10;
   std::vector<double> P;
@@ -198,9 +202,10 @@ TEST_CASE("small impulses in z, pitch and roll ring at the modes the linearized 
   for (const auto& m : modes) {
     const auto p = nearest(poles, m.s);
     const double f_fit = p.imag() / (2 * std::numbers::pi), zeta_fit = -p.real() / std::abs(p);
-    INFO("predicted " << m.frequency << " Hz, zeta " << m.damping_ratio << "; fitted " << f_fit << " Hz, zeta "
-                      << zeta_fit);
-    // 2 %, the issue's bound; the time discretization's own share is (w dt)^2 / 12 = 2.5e-3 at the highest mode.
+    INFO("predicted " << m.frequency << " Hz, zeta " << m.damping_ratio << "; fitted " << f_fit
+                      << " Hz, zeta " << zeta_fit);
+    // 2 %, the issue's bound; the time discretization's own share is (w dt)^2 / 12 = 2.5e-3 at the highest
+    // mode.
     CHECK(f_fit == Approx(m.frequency).epsilon(0.02));
     CHECK(zeta_fit == Approx(m.damping_ratio).epsilon(0.02));
   }
@@ -208,7 +213,8 @@ TEST_CASE("small impulses in z, pitch and roll ring at the modes the linearized 
 
 TEST_CASE("an impulse response converges in the time step with order 2 (BDF2 film, Newmark structure)",
           "[simulation][dynamic]") {
-  // The order is a property of the time discretization alone: a coarse grid serves (the same discrete system).
+  // The order is a property of the time discretization alone: a coarse grid serves (the same discrete
+  // system).
   Tfc3 f(33);
   std::vector<double> P;
   const auto steady = f.steady(P);
@@ -231,17 +237,19 @@ TEST_CASE("an impulse response converges in the time step with order 2 (BDF2 fil
                e3 = std::abs(hm_at(1e-8, t_end) - ref);
   const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
   INFO("errors " << e1 << " " << e2 << " " << e3 << " m: observed orders " << p1 << ", " << p2);
-  // The asymptotic range is reached at these steps (w dt <= 0.18 at the highest mode); the reference's own error is
-  // (1/4)^2 of the finest run's, 6 % of it.
+  // The asymptotic range is reached at these steps (w dt <= 0.18 at the highest mode); the reference's own
+  // error is (1/4)^2 of the finest run's, 6 % of it.
   CHECK(p2 == Approx(2.0).margin(0.15));
   CHECK(p1 == Approx(2.0).margin(0.2));
 }
 
-TEST_CASE("the film force under a prescribed squeeze converges with order 2 for BDF2 and 1 for backward Euler",
-          "[simulation][dynamic]") {
-  // A slider of 1 kg moves at its initial velocity (the bearing's millinewtons change it by 1e-15 m in 2 us), which
-  // Newmark integrates exactly: the force's time error is the film's alone. In the coupled impulse response above,
-  // backward Euler's first-order film term is 30 times smaller than Newmark's second-order one at these steps.
+TEST_CASE(
+    "the film force under a prescribed squeeze converges with order 2 for BDF2 and 1 for backward Euler",
+    "[simulation][dynamic]") {
+  // A slider of 1 kg moves at its initial velocity (the bearing's millinewtons change it by 1e-15 m in 2 us),
+  // which Newmark integrates exactly: the force's time error is the film's alone. In the coupled impulse
+  // response above, backward Euler's first-order film term is 30 times smaller than Newmark's second-order
+  // one at these steps.
   Tfc3 f(33);
   f.sp.mass = 1.0, f.sp.pitch_inertia = 1.0, f.sp.roll_inertia = 1.0;
   std::vector<double> P;
@@ -262,20 +270,22 @@ TEST_CASE("the film force under a prescribed squeeze converges with order 2 for 
   };
   const double t_end = 2e-6, ref = force_at(TimeScheme::Bdf2, 2.5e-9, t_end);
   for (auto [scheme, order] : {std::pair{TimeScheme::Bdf2, 2.0}, {TimeScheme::BackwardEuler, 1.0}}) {
-    const double e1 = std::abs(force_at(scheme, 4e-8, t_end) - ref), e2 = std::abs(force_at(scheme, 2e-8, t_end) - ref),
+    const double e1 = std::abs(force_at(scheme, 4e-8, t_end) - ref),
+                 e2 = std::abs(force_at(scheme, 2e-8, t_end) - ref),
                  e3 = std::abs(force_at(scheme, 1e-8, t_end) - ref);
     const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
-    INFO("scheme order " << order << ": errors " << e1 << " " << e2 << " " << e3 << " N, observed orders " << p1 << ", "
-                         << p2);
+    INFO("scheme order " << order << ": errors " << e1 << " " << e2 << " " << e3 << " N, observed orders "
+                         << p1 << ", " << p2);
     // Asymptotic at these steps; the reference's error is under (1/4)^2 of the finest BDF2 run's.
     CHECK(p2 == Approx(order).margin(0.15));
     CHECK(p1 == Approx(order).margin(0.2));
   }
 }
 
-TEST_CASE("a uniform disk height d under the slider gives the loads of the slider lowered by d", "[simulation][dynamic]") {
-  // The film per control volume and face is the exact slider moment less d: mean (h - d)^3 from the first three
-  // moments equals the moment of the lowered slider (to round-off).
+TEST_CASE("a uniform disk height d under the slider gives the loads of the slider lowered by d",
+          "[simulation][dynamic]") {
+  // The film per control volume and face is the exact slider moment less d: mean (h - d)^3 from the first
+  // three moments equals the moment of the lowered slider (to round-off).
   Tfc3 f(33);
   DynamicOptions opt;
   opt.reynolds.threads = 1;
@@ -302,7 +312,8 @@ TEST_CASE("invalid dynamic settings are refused with the field named", "[simulat
   f.sp.mass = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(f.solver(DynamicOptions{}), Catch::Contains("suspension.mass"));
   Tfc3 g(9);
-  g.sp.pitch_stiffness = 1e-5;  // roll stiffness 0 with no roll torque: fine; with one, the steady solver cannot
+  g.sp.pitch_stiffness =
+      1e-5;  // roll stiffness 0 with no roll torque: fine; with one, the steady solver cannot
   g.sp.roll_torque = 1e-7;
   CHECK_THROWS_AS(g.sp.steady_load(), hdi::ConfigError);
   auto s = g.solver(DynamicOptions{});
