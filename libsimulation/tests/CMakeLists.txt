@@ -2,6 +2,7 @@ hdi_add_catch_test(test_simulation PREFIX "simulation: "
   SOURCES test_run_file.cpp test_case_file.cpp test_fly_job.cpp test_sensitivity.cpp test_fly_runs.cpp test_contact_loads.cpp
           test_dynamics_file.cpp
           test_mutation.cpp
+          test_dynamic_solver.cpp
   LIBS hdi::simulation fmt::fmt)
 
 # Our legacy files against the reference's (gzip-compressed in data/tfc3_reference): zlib reads them.
