@@ -1,0 +1,81 @@
+#pragma once
+/// \file The dynamic flying job (`hdi dynamic`): a dynamic case (a folder with rail.dat + dynamics.def, a
+/// dynamics.def, or a TOML dynamic case) set up on its grid (adapted by a first steady solve when iadpt = 1), run
+/// step by step with DynamicSolver, and its history written as it goes: the 4.21 files fhhist.dat, hpoint.dat,
+/// load.dat, x.dat / y.dat (docs/formats.md "Dynamic outputs"), dynamic.csv (SI) and dynamic.json (the summary).
+/// Supported: the spring-damper suspension (isusp 0) on a smooth disk at constant speed, radius and skew; every other
+/// dynamic input (modal / FE suspension, disk or slider topography, track profile, seek, speed profile, flutter,
+/// contact zones, intermolecular forces, shock, symmetric grid) is refused with an InputError naming its line.
+///
+/// Checkpoints (checkpoint_every > 0): after every N steps the job writes checkpoint.txt: the step, the state and the
+/// pressure, the grid and the run's identity, doubles in hexadecimal so that they read back bit for bit. DynamicSolver
+/// exports no history (the BDF2 film level before the last, the predictor's levels, the step Jacobian and when it
+/// was refreshed, the sweep / multigrid switch), and re-seeding it with start() at a checkpoint loses the squeeze
+/// film's state (on tfc3 at 49^2 that moved hm by up to 2.7 nm and made the run fail). So a restart sets the run up
+/// again, steps silently up to the checkpoint's step, checks that it reproduced the checkpoint's state bit for bit,
+/// drops what the stopped run wrote after that step and continues: the same numbers as an uninterrupted run, at the
+/// cost of the replayed steps (one thread, or any fixed number, keeps the reductions reproducible).
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hdi/airbearing/steady.hpp"
+#include "hdi/simulation/dynamic_solver.hpp"
+
+namespace hdi::simulation {
+
+/// Progress after a step, for the caller's eyes.
+struct DynamicProgress {
+  long step = 0, steps = 0;      ///< steps done (counting those before a restart), steps of the whole run
+  double time = 0, end_time = 0; ///< simulated time now and at the end [s]
+  double wall_seconds = 0;       ///< since this job started stepping
+  double steps_per_second = 0;   ///< of this job
+  double eta_seconds = 0;        ///< wall time still needed at that rate
+  const DynamicState* state = nullptr;
+};
+
+struct DynamicJobOptions {
+  std::string case_path = ".";   ///< a folder holding dynamics.def + rail.dat, a dynamics.def, or a .toml case
+  std::string output_dir;        ///< where outputs go (default: the case's folder); created
+  /// Overrides for quick looks and tests: a uniform n x n grid instead of the case's (and no adaptation), the time
+  /// step and end time [s]; 0 keeps the case's.
+  std::size_t grid_nodes = 0;
+  double time_step = 0, end_time = 0;
+  bool from_steady = false;      ///< start at the steady attitude on the run's grid (with the case's rates)
+  int output_every = 1;          ///< a row in the history files every this many steps (and the last step), >= 1
+  int checkpoint_every = 0;      ///< steps between checkpoints (0: none), see the file comment
+  std::string restart;           ///< a checkpoint.txt to continue from (same case and options)
+  int threads = 0;               ///< Reynolds solve threads (0: OpenMP's default)
+  std::function<void(const DynamicProgress&)> on_progress;  ///< after every step
+  std::function<void(const std::string&)> on_warning;
+  std::vector<std::string> validate() const;
+};
+
+struct DynamicJobResult {
+  enum class Status { Completed, Interrupted, Failed };
+  Status status = Status::Failed;
+  std::string message;             ///< why it failed, or where it stopped
+  long steps = 0;                  ///< steps done, those before a restart included
+  long first_step = 0;             ///< the step it started from (0, or the checkpoint's)
+  DynamicState final_state;
+  DynamicStatistics statistics;    ///< this job's steps only
+  double wall_seconds = 0;
+  std::size_t nx = 0, ny = 0;      ///< the grid of the run
+  airbearing::Attitude steady;     ///< the steady attitude when one was solved (adaptive grid or from_steady)
+  bool has_steady = false;
+  std::vector<std::string> written, warnings;
+  bool ok() const { return status == Status::Completed; }
+  /// A few lines for stdout: status, steps, final attitude, files.
+  std::string report() const;
+};
+const char* to_string(DynamicJobResult::Status s);
+
+/// Runs a dynamic case. Throws InputError (file, line, field) for bad or unsupported input, before anything runs.
+/// An interruption (core::interrupt_requested between steps, or core::Interrupted from a solve) stops it between
+/// steps: the files hold every finished step and say where it stopped, a checkpoint of the last finished step is
+/// written when checkpoint_every > 0, and core::Interrupted is thrown with that note. A failed step ends the run
+/// with Status::Failed (the files say why).
+DynamicJobResult run_dynamic_job(const DynamicJobOptions& options);
+
+}  // namespace hdi::simulation

@@ -1,0 +1,605 @@
+// The dynamic flying job: case set-up, the time loop, the history files, checkpoints (dynamic_job.hpp).
+#include "hdi/simulation/dynamic_job.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "hdi/airbearing/adaptive_steady.hpp"
+#include "hdi/airbearing/geometry_grid.hpp"
+#include "hdi/airbearing/rail_file.hpp"
+#include "hdi/airbearing/surface.hpp"
+#include "hdi/core/error.hpp"
+#include "hdi/core/grid.hpp"
+#include "hdi/core/grid_io.hpp"
+#include "hdi/core/interrupt.hpp"
+#include "hdi/simulation/dynamic_case_file.hpp"
+#include "hdi/simulation/result_writers.hpp"
+
+namespace hdi::simulation {
+namespace fs = std::filesystem;
+using namespace airbearing;
+
+namespace {
+
+constexpr double kGravity = 9.80665;  // kilogram-force of the 4.21 files' forces [N / kg]
+
+// The case file a path names: a folder's dynamics.def, or the path itself.
+std::string case_file_of(const std::string& path) {
+  if (fs::is_directory(path)) return (fs::path(path) / "dynamics.def").string();
+  return path;
+}
+
+struct CaseRef {
+  const DynamicCaseFile& cf;
+  std::string path;
+  InputError error(const std::string& field, const std::string& problem) const {
+    auto k = cf.sources.find(field);
+    const std::string name = k == cf.sources.end() ? field : k->second.first;
+    const int line = k == cf.sources.end() ? 0 : k->second.second;
+    return InputError(path, line, name, problem);
+  }
+  void unsupported(bool used, const std::string& field, const std::string& what) const {
+    if (used)
+      throw error(field, "not yet supported by hdi dynamic: " + what +
+                             " (supported: the spring-damper suspension isusp = 0 on a smooth disk at constant "
+                             "speed, radius and skew; docs/formats.md \"Dynamic outputs\")");
+  }
+};
+
+// Refuses what the job cannot run yet, each at its line.
+void check_supported(const CaseRef& r) {
+  const DynamicCase& c = r.cf.dyn;
+  r.unsupported(c.suspension != SuspensionModel::SpringDamper, "isusp",
+                fmt::format("suspension model isusp = {} (modal or finite element)", static_cast<int>(c.suspension)));
+  r.unsupported(!c.disk_waves.empty(), "nwave", "disk waviness");
+  r.unsupported(!c.zones.empty(), "nzone", "radial zone profiles");
+  r.unsupported(!c.disk_asperities.empty(), "nasper", "disk asperities");
+  r.unsupported(!c.slider_waves.empty(), "nswave", "slider waviness");
+  r.unsupported(!c.slider_asperities.empty(), "nsasper", "slider asperities");
+  r.unsupported(c.track_profile, "ims", "a point-by-point track profile");
+  r.unsupported(!c.seek_times.empty(), "seek profile", "track seeking");
+  r.unsupported(!c.speed_times.empty(), "speed profile", "a time-dependent disk speed");
+  r.unsupported(c.flutter, "iflut", "disk flutter");
+  r.unsupported(c.arm_velocity != 0, "vact", "an actuator velocity (the slider moving across the disk)");
+  r.unsupported(!c.contact_zones.empty(), "ncz", "asperity contact zones");
+  r.unsupported(c.intermolecular, "imfmode", "intermolecular forces");
+  r.unsupported(c.shock != 0, "useshock", "a shock load");
+  r.unsupported(c.symmetric_grid, "isymmetry", "a symmetric grid");
+  r.unsupported(c.x0 != 0 || c.y0 != 0 || c.yaw0 != 0 || c.vx0 != 0 || c.vy0 != 0 || c.yaw_rate0 != 0,
+                "init_disp_x", "in-plane (x, y, yaw) motion");
+  r.unsupported(!c.has_air && c.altitude != 0, "halt", "an altitude (give p0, al, vis)");
+}
+
+FlowFactor flow_of(SlipModel s) {
+  switch (s) {
+    case SlipModel::Continuum: return FlowFactor(FlowModel::Continuum);
+    case SlipModel::FirstOrder: return FlowFactor(FlowModel::FirstOrderSlip);
+    case SlipModel::SecondOrder: return FlowFactor(FlowModel::SecondOrderSlip);
+    case SlipModel::FukuiKaneko: break;
+  }
+  return FlowFactor(FlowModel::FukuiKaneko);
+}
+
+ConvectionScheme scheme_of(const CaseRef& r) {
+  switch (r.cf.dyn.convection_scheme) {
+    case 1: return ConvectionScheme::PowerLaw;
+    case 2: return ConvectionScheme::Central;
+    case 3: return ConvectionScheme::Upwind;
+    case 4: return ConvectionScheme::Hybrid;
+    default: break;
+  }
+  throw r.error("idisc", fmt::format("expected 1, 2, 3 or 4, found {}", r.cf.dyn.convection_scheme));
+}
+
+core::Grid1D series(const CaseRef& r, const std::string& field, std::size_t n, double length,
+                    const std::vector<double>& cp, const std::vector<long>& ci, const std::vector<double>& ratios) {
+  core::GeometricSeriesSpec spec;
+  spec.total_points = n;
+  spec.control_points = cp;
+  for (long v : ci) spec.control_index.push_back(static_cast<std::size_t>(std::max(0L, v)));
+  spec.ratios = ratios;
+  auto problems = spec.validate(0.0, length);
+  if (!problems.empty()) throw r.error(field, problems.front());
+  try {
+    return core::make_geometric_series_grid(0.0, length, spec);
+  } catch (const ConfigError& e) {
+    throw r.error(field, e.what());
+  }
+}
+
+// ---- text helpers: hexadecimal doubles for the checkpoint (exact round trip) ----
+std::string hex(double v) { return fmt::format("{:a}", v); }
+double unhex(const std::string& s, const std::string& file, int line, const std::string& field) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size())
+    throw InputError(file, line, field, "expected a number, found '" + s + "'");
+  return v;
+}
+
+struct Checkpoint {
+  long step = 0;
+  std::string identity;  // case, dt, grid: a restart must be of the same run
+  DynamicState state;
+  double reference_spacing = 0;
+  core::Grid2D grid;
+  std::vector<double> pressure;
+};
+
+void write_vector(std::ostream& o, const std::string& key, const std::vector<double>& v) {
+  o << key << ' ' << v.size();
+  for (double x : v) o << ' ' << hex(x);
+  o << '\n';
+}
+
+void write_checkpoint(const fs::path& path, const Checkpoint& c) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream o(tmp);
+    if (!o) throw Error("cannot write " + tmp.string());
+    o << "hdisim dynamic checkpoint 1\n";
+    o << "identity " << c.identity << '\n';
+    o << "step " << c.step << '\n';
+    const auto& s = c.state;
+    o << "time " << hex(s.time) << '\n';
+    o << "attitude " << hex(s.attitude.hm) << ' ' << hex(s.attitude.pitch) << ' ' << hex(s.attitude.roll) << '\n';
+    o << "q " << hex(s.q[0]) << ' ' << hex(s.q[1]) << ' ' << hex(s.q[2]) << '\n';
+    o << "velocity " << hex(s.velocity[0]) << ' ' << hex(s.velocity[1]) << ' ' << hex(s.velocity[2]) << '\n';
+    o << "reference_spacing " << hex(c.reference_spacing) << '\n';
+    write_vector(o, "grid_x", c.grid.x.nodes());
+    write_vector(o, "grid_y", c.grid.y.nodes());
+    write_vector(o, "pressure", c.pressure);
+    if (!o.flush()) throw Error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);  // a checkpoint is whole or not there
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the checkpoint");
+  Checkpoint c;
+  std::string line;
+  int n = 0;
+  auto next = [&](const std::string& key) -> std::vector<std::string> {
+    if (!std::getline(in, line)) throw InputError(path, n + 1, key, "expected the line '" + key + " ...', found the end");
+    ++n;
+    std::istringstream ls(line);
+    std::string k;
+    ls >> k;
+    if (k != key) throw InputError(path, n, key, "expected the line '" + key + " ...', found '" + k + "'");
+    std::vector<std::string> words;
+    for (std::string w; ls >> w;) words.push_back(w);
+    return words;
+  };
+  if (!std::getline(in, line) || line != "hdisim dynamic checkpoint 1")
+    throw InputError(path, 1, "header", "expected 'hdisim dynamic checkpoint 1'");
+  ++n;
+  {
+    std::getline(in, line);
+    ++n;
+    if (line.rfind("identity ", 0) != 0) throw InputError(path, n, "identity", "expected the run's identity");
+    c.identity = line.substr(9);
+  }
+  auto nums = [&](const std::string& key, std::size_t count) {
+    auto w = next(key);
+    if (w.size() != count) throw InputError(path, n, key, fmt::format("expected {} values, found {}", count, w.size()));
+    std::vector<double> v;
+    for (const auto& s : w) v.push_back(unhex(s, path, n, key));
+    return v;
+  };
+  auto vec = [&](const std::string& key) {
+    auto w = next(key);
+    if (w.empty()) throw InputError(path, n, key, "expected a count");
+    const auto count = static_cast<std::size_t>(std::stoul(w[0]));
+    if (w.size() != count + 1) throw InputError(path, n, key, fmt::format("expected {} values, found {}", count, w.size() - 1));
+    std::vector<double> v;
+    for (std::size_t i = 1; i < w.size(); ++i) v.push_back(unhex(w[i], path, n, key));
+    return v;
+  };
+  c.step = static_cast<long>(nums("step", 1)[0]);
+  c.state.time = nums("time", 1)[0];
+  auto a = nums("attitude", 3);
+  c.state.attitude = {a[0], a[1], a[2]};
+  auto q = nums("q", 3);
+  c.state.q = {q[0], q[1], q[2]};
+  auto v = nums("velocity", 3);
+  c.state.velocity = {v[0], v[1], v[2]};
+  c.reference_spacing = nums("reference_spacing", 1)[0];
+  try {
+    c.grid.x = core::Grid1D(vec("grid_x"));
+    c.grid.y = core::Grid1D(vec("grid_y"));
+  } catch (const ConfigError& e) {
+    throw InputError(path, n, "grid", e.what());
+  }
+  c.pressure = vec("pressure");
+  if (c.pressure.size() != c.grid.nx() * c.grid.ny())
+    throw InputError(path, n, "pressure", "expected a value per grid node");
+  return c;
+}
+
+// Keeps the first `rows` lines of a file (a restart drops what an interrupted run wrote after its checkpoint).
+void truncate_lines(const fs::path& path, std::size_t rows) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot continue " + path.string() + ": it is not there");
+  std::vector<std::string> lines;
+  for (std::string l; lines.size() < rows && std::getline(in, l);) lines.push_back(l);
+  in.close();
+  if (lines.size() < rows)
+    throw Error(fmt::format("cannot continue {}: it holds {} rows, the checkpoint needs {}", path.string(),
+                            lines.size(), rows));
+  std::ofstream o(path, std::ios::trunc);
+  for (const auto& l : lines) o << l << '\n';
+}
+
+// The history files, a row per output step, flushed as they are written.
+class History {
+ public:
+  History(const fs::path& out, bool append, const SurfaceModel& surface, const SliderGeometry& slider)
+      : surface_(surface), slider_(slider) {
+    const auto mode = append ? "a" : "w";
+    for (const char* name : {"fhhist.dat", "hpoint.dat", "load.dat", "dynamic.csv"}) {
+      const fs::path p = out / name;
+      FILE* f = std::fopen(p.string().c_str(), mode);
+      if (!f) throw Error("cannot write " + p.string());
+      files_.push_back(f);
+      paths_.push_back(p.string());
+    }
+    if (!append)
+      std::fprintf(files_[3],
+                   "step,time_s,hm_m,pitch_rad,roll_rad,z_m,vz_m_per_s,pitch_rate_rad_per_s,roll_rate_rad_per_s,"
+                   "force_N,force_pos_N,force_neg_N,xc_m,yc_m,coupling_iterations,cycles\n");
+  }
+  ~History() {
+    for (FILE* f : files_) std::fclose(f);
+  }
+  History(const History&) = delete;
+  History& operator=(const History&) = delete;
+  static std::vector<std::string> names() { return {"fhhist.dat", "hpoint.dat", "load.dat", "dynamic.csv"}; }
+  static std::size_t header_lines(std::size_t file) { return file == 3 ? 1 : 0; }
+
+  void row(long step, const DynamicState& s, const DynamicStepReport* rep) {
+    const auto& a = s.attitude;
+    const double L = slider_.length;
+    // 4.21's roll: + when the outer rail flies higher, the opposite of ours (docs/formats.md "dynamics.def")
+    std::fprintf(files_[0], "%17.9E %17.9E %17.9E %17.9E %17.9E\n", s.time, a.hm, a.pitch, -a.roll, 0.0);
+    std::fprintf(files_[1], "%17.9E", s.time);
+    for (const auto& p : slider_.points_of_interest) std::fprintf(files_[1], " %17.9E", surface_.spacing(a, p.x, p.y));
+    std::fprintf(files_[1], "\n");
+    const auto& l = s.loads;
+    std::fprintf(files_[2], "%17.9E %17.9E %17.9E %17.9E %17.9E %17.9E\n", s.time, l.force / kGravity, l.xc / L,
+                 l.yc / L, l.force_pos / kGravity, l.force_neg / kGravity);
+    std::fprintf(files_[3], "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n",
+                 step, s.time, a.hm, a.pitch, a.roll, s.q[0], s.velocity[0], s.velocity[1], s.velocity[2], l.force,
+                 l.force_pos, l.force_neg, l.xc, l.yc, rep ? rep->coupling_iterations : 0, rep ? rep->cycles : 0);
+    for (FILE* f : files_) std::fflush(f);
+  }
+  const std::vector<std::string>& paths() const { return paths_; }
+
+ private:
+  const SurfaceModel& surface_;
+  const SliderGeometry& slider_;
+  std::vector<FILE*> files_;
+  std::vector<std::string> paths_;
+};
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') o += '\\', o += ch;
+    else if (static_cast<unsigned char>(ch) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(ch));
+    else o += ch;
+  }
+  return o + "\"";
+}
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
+
+}  // namespace
+
+std::vector<std::string> DynamicJobOptions::validate() const {
+  std::vector<std::string> p;
+  if (!(time_step >= 0) || !std::isfinite(time_step)) p.push_back("time_step: expected >= 0 s (0: the case's)");
+  if (!(end_time >= 0) || !std::isfinite(end_time)) p.push_back("end_time: expected >= 0 s (0: the case's)");
+  if (output_every < 1) p.push_back("output_every: expected >= 1");
+  if (checkpoint_every < 0) p.push_back("checkpoint_every: expected >= 0");
+  if (grid_nodes != 0 && grid_nodes < 5) p.push_back("grid_nodes: expected 0 (the case's grid) or >= 5");
+  return p;
+}
+
+const char* to_string(DynamicJobResult::Status s) {
+  switch (s) {
+    case DynamicJobResult::Status::Completed: return "completed";
+    case DynamicJobResult::Status::Interrupted: return "interrupted";
+    case DynamicJobResult::Status::Failed: break;
+  }
+  return "failed";
+}
+
+std::string DynamicJobResult::report() const {
+  std::string r = fmt::format("hdi dynamic: {} after {} steps ({} x {} grid, {:.2f} s)\n", to_string(status), steps, nx,
+                              ny, wall_seconds);
+  if (!message.empty()) r += "  " + message + "\n";
+  const auto& a = final_state.attitude;
+  r += fmt::format("  t = {:.6g} s: hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad\n", final_state.time,
+                   a.hm * 1e9, a.pitch * 1e6, a.roll * 1e6);
+  if (has_steady)
+    r += fmt::format("  steady attitude: hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad\n", steady.hm * 1e9,
+                     steady.pitch * 1e6, steady.roll * 1e6);
+  for (const auto& w : written) r += "  wrote " + w + "\n";
+  return r;
+}
+
+DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
+  if (auto p = opt.validate(); !p.empty()) throw ConfigError("dynamic job: " + p.front());
+  DynamicJobResult result;
+  const std::string case_path = case_file_of(opt.case_path);
+  const DynamicCaseFile cf = read_dynamic_case(case_path);
+  const CaseRef ref{cf, case_path};
+  check_supported(ref);
+  const DynamicCase& c = cf.dyn;
+  result.warnings = cf.warnings;
+  for (const auto& w : cf.warnings)
+    if (opt.on_warning) opt.on_warning(w);
+
+  const fs::path out = opt.output_dir.empty() ? fs::path(cf.folder.empty() ? "." : cf.folder) : fs::path(opt.output_dir);
+  fs::create_directories(out);
+
+  // Slider, air, flow, disk, suspension
+  const auto rail = read_rail_file(cf.rail_path, {});
+  const SliderGeometry& slider = rail.geometry;
+  const SurfaceModel surface(slider);
+  GasParams gas;
+  if (c.has_air) gas = {c.p0, c.mean_free_path, c.viscosity};
+  const FlowFactor flow = flow_of(c.slip);
+  const ConvectionScheme scheme = scheme_of(ref);
+  const DiskMotion motion{c.disk_speed, c.radius, c.skew, c.cg_x, c.cg_y};
+  DynamicSuspensionParams sp;
+  sp.mass = c.mass, sp.pitch_inertia = c.pitch_inertia, sp.roll_inertia = c.roll_inertia;
+  sp.preload = c.load, sp.x = c.load_x, sp.y = c.load_y;
+  sp.vertical_stiffness = c.vertical_stiffness, sp.pitch_stiffness = c.pitch_stiffness;
+  sp.roll_stiffness = c.roll_stiffness;
+  sp.vertical_damping = c.vertical_damping, sp.pitch_damping = c.pitch_damping, sp.roll_damping = c.roll_damping;
+  sp.static_pitch = c.static_pitch, sp.static_roll = c.static_roll;
+  if (auto p = sp.validate(); !p.empty()) throw ref.error("amz", p.front());
+
+  DynamicOptions dopt;
+  dopt.dt = opt.time_step > 0 ? opt.time_step : c.time_step;
+  dopt.reynolds.threads = opt.threads;
+  const double end_time = opt.end_time > 0 ? opt.end_time : c.end_time;
+  const long steps = std::lround(end_time / dopt.dt);
+  if (steps < 1) throw ref.error("tf", fmt::format("expected an end time of at least one step ({:g} s), found {:g} s",
+                                                   dopt.dt, end_time));
+  // The initial rates: 4.21's vz is the gravity centre's; the solver's z is the load point's (dynamic_solver.hpp:
+  // the spacing at (x, y) is z - pitch (x - xl) - roll (y - yl)).
+  const std::array<double, 3> rates0{c.vz + c.pitch_rate * (c.cg_x - c.load_x) + c.roll_rate * (c.cg_y - c.load_y),
+                                     c.pitch_rate, c.roll_rate};
+  const Attitude file_attitude{c.hm, c.pitch, c.roll};
+
+  // Restart: the checkpoint gives the grid, the state and the reference spacing
+  Checkpoint ck;
+  const bool restart = !opt.restart.empty();
+  const std::string identity =
+      fmt::format("{} dt {} n {} steady {}", fs::absolute(case_path).lexically_normal().string(), hex(dopt.dt),
+                  opt.grid_nodes, opt.from_steady ? 1 : 0);
+  if (restart) {
+    ck = read_checkpoint(opt.restart);
+    if (ck.identity != identity)
+      throw InputError(opt.restart, 2, "identity",
+                       "the checkpoint is of another run: expected '" + identity + "', found '" + ck.identity + "'");
+    if (ck.step > steps) throw InputError(opt.restart, 3, "step", "the checkpoint is past the run's end");
+  }
+
+  // Grid: the checkpoint's, the override, or the case's (adapted by a steady solve with iadpt = 1)
+  core::Grid2D grid;
+  std::unique_ptr<GridGeometry> geometry;
+  std::vector<double> P0;
+  Attitude start = file_attitude;
+  const SuspensionLoad load = sp.steady_load();
+  SteadyOptions steady_opt;
+  steady_opt.reynolds.threads = opt.threads;
+  auto solve_steady = [&](const GridGeometry& gg) {
+    SteadySolver s(gg, slider, motion, gas, flow, scheme);
+    auto rep = s.solve(file_attitude, load, steady_opt);
+    if (!rep.converged())
+      throw NumericalError("the steady solve for the start did not converge: " + rep.message);
+    result.steady = rep.attitude, result.has_steady = true;
+    P0 = s.last_pressure();
+  };
+  if (opt.grid_nodes > 0) {
+    grid = {core::make_uniform_grid(0, slider.length, opt.grid_nodes),
+            core::make_uniform_grid(0, slider.width, opt.grid_nodes)};
+    geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid, opt.threads));
+    if (opt.from_steady) solve_steady(*geometry);
+  } else {
+    if (c.old_grid) {
+      grid.x = core::read_grid_file((fs::path(cf.folder) / "x.dat").string(), slider.length);
+      grid.y = core::read_grid_file((fs::path(cf.folder) / "y.dat").string(), slider.length);
+    } else {
+      grid.x = series(ref, "nx", static_cast<std::size_t>(c.nx), slider.length, c.x_sections, c.x_section_nodes,
+                      c.x_ratios);
+      grid.y = series(ref, "ny", static_cast<std::size_t>(c.ny), slider.width, c.y_sections, c.y_section_nodes,
+                      c.y_ratios);
+    }
+    if (c.adaptive_grid) {
+      AdaptiveSteadyOptions ao;
+      ao.grid.difmax_x = ao.grid.difmax_y = c.difmax;
+      ao.grid.decay_x = ao.grid.decay_y = c.decay;
+      ao.grid.ipmax_x = ao.grid.ipmax_y = static_cast<int>(c.gradient_weight);
+      auto ar = solve_steady_adaptive(surface, slider, grid, motion, gas, flow, scheme, file_attitude, load,
+                                      steady_opt, ao);
+      if (!ar.report.converged())
+        throw NumericalError("the steady solve that adapts the grid did not converge: " + ar.report.message);
+      grid = ar.grid();
+      geometry = std::move(ar.geometry);
+      result.steady = ar.report.attitude, result.has_steady = true;
+      P0 = ar.solver->last_pressure();
+    } else {
+      geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid, opt.threads));
+      if (opt.from_steady) solve_steady(*geometry);
+    }
+  }
+  result.nx = grid.x.size(), result.ny = grid.y.size();
+  if (restart && (grid.x.nodes() != ck.grid.x.nodes() || grid.y.nodes() != ck.grid.y.nodes()))
+    throw InputError(opt.restart, 0, "grid_x",
+                     "the run's set-up gives another grid than the checkpoint's (a different thread count?): the "
+                     "restart cannot reproduce the run");
+  if (opt.from_steady) start = result.steady;
+  if (!opt.from_steady) P0.clear();  // the file's attitude: the film's start is solved there, cold
+  // The vertical spring is relaxed at the start's load-point spacing (kept through restarts).
+  sp.reference_spacing = to_load_point(start, slider, sp.x, sp.y)[0];
+
+  DynamicSolver solver(*geometry, slider, motion, gas, flow, scheme, sp, dopt);
+  long step = 0;
+  solver.start(start, rates0, 0.0, P0);
+  if (restart) {
+    // DynamicSolver exports no history (the BDF2 film level before the last, the predictor's levels, the step
+    // Jacobian and its refresh count, the sweep / multigrid switch), so a restart steps again, silently, up to the
+    // checkpoint, and checks that it got there bit for bit before it continues (dynamic_job.hpp).
+    for (; step < ck.step; ++step) {
+      core::check_interrupt();
+      const auto rep = solver.step();
+      if (!rep.ok())
+        throw NumericalError(fmt::format("the restart's replay failed at step {}: {}", step + 1, rep.message));
+    }
+    const auto& s = solver.state();
+    if (s.time != ck.state.time || s.q != ck.state.q || s.velocity != ck.state.velocity ||
+        s.attitude.hm != ck.state.attitude.hm || s.attitude.pitch != ck.state.attitude.pitch ||
+        s.attitude.roll != ck.state.attitude.roll || solver.pressure() != ck.pressure)
+      throw InputError(opt.restart, 0, "state",
+                       fmt::format("the replay to step {} does not reproduce the checkpoint's state bit for bit (hm "
+                                   "{:a} against {:a} m): the restart cannot continue this run",
+                                   ck.step, s.attitude.hm, ck.state.attitude.hm));
+  }
+  result.first_step = step;
+
+  // Files: x.dat / y.dat / geom.dat of the grid; the histories (continued after the checkpoint's rows)
+  fields::write_grid_files(out, surface, grid, slider.length, result.written);
+  const auto rows_at = [&](long k) { return static_cast<std::size_t>(k / opt.output_every + 1); };
+  if (restart) {
+    const auto names = History::names();
+    for (std::size_t i = 0; i < names.size(); ++i) truncate_lines(out / names[i], History::header_lines(i) + rows_at(ck.step));
+  }
+  History history(out, restart, surface, slider);
+  for (const auto& p : history.paths()) result.written.push_back(p);
+  if (!restart) history.row(0, solver.state(), nullptr);
+
+  const fs::path ck_path = out / "checkpoint.txt";
+  auto checkpoint_of = [&](long k) {
+    Checkpoint c2;
+    c2.step = k, c2.identity = identity, c2.state = solver.state(), c2.reference_spacing = sp.reference_spacing;
+    c2.grid = grid, c2.pressure = solver.pressure();
+    return c2;
+  };
+
+  // The time loop
+  std::string stopped;
+  int stop_signal = 0;
+  DynamicStepReport last;
+  last.status = DynamicStepReport::Status::Ok;
+  const auto t_start = std::chrono::steady_clock::now();
+  long done_here = 0;
+  while (step < steps) {
+    if (core::interrupt_requested()) {
+      stop_signal = core::interrupt_signal();
+      break;
+    }
+    try {
+      last = solver.step();
+    } catch (const core::Interrupted& e) {  // a solve polled the request: the step is not taken
+      stop_signal = e.signal();
+      break;
+    }
+    if (!last.ok()) break;
+    ++step, ++done_here;
+    const bool final = step == steps;
+    if (step % opt.output_every == 0 || final) history.row(step, solver.state(), &last);
+    if (opt.checkpoint_every > 0 && step % opt.checkpoint_every == 0 && !final) write_checkpoint(ck_path, checkpoint_of(step));
+    if (opt.on_progress) {
+      DynamicProgress pr;
+      pr.step = step, pr.steps = steps, pr.time = solver.state().time, pr.end_time = static_cast<double>(steps) * dopt.dt;
+      pr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      pr.steps_per_second = pr.wall_seconds > 0 ? static_cast<double>(done_here) / pr.wall_seconds : 0;
+      pr.eta_seconds = pr.steps_per_second > 0 ? static_cast<double>(steps - step) / pr.steps_per_second : 0;
+      pr.state = &solver.state();
+      try {
+        opt.on_progress(pr);
+      } catch (...) {  // the observer's trouble is not the job's
+      }
+    }
+  }
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  result.steps = step;
+  result.final_state = solver.state();
+  result.statistics = solver.statistics();
+  const bool interrupted = step < steps && last.ok();
+  if (step == steps) {
+    result.status = DynamicJobResult::Status::Completed;
+  } else if (interrupted) {
+    result.status = DynamicJobResult::Status::Interrupted;
+    if (step % opt.output_every != 0) history.row(step, solver.state(), &last);  // the files end where it stopped
+    result.message = fmt::format("interrupted at step {} of {}, t = {:.9g} s: every file holds the steps up to there",
+                                 step, steps, solver.state().time);
+    if (opt.checkpoint_every > 0) {
+      // Continuing from the last regular checkpoint keeps the run identical to an uninterrupted one.
+      result.message += fmt::format("; continue with --restart {} (step {})", ck_path.string(),
+                                    step / opt.checkpoint_every * opt.checkpoint_every);
+    }
+    stopped = result.message;
+  } else {
+    result.status = DynamicJobResult::Status::Failed;
+    result.message = fmt::format("step {} failed ({}): {}", step + 1, to_string(last.status), last.message);
+  }
+  if (fs::exists(ck_path) && opt.checkpoint_every > 0) result.written.push_back(ck_path.string());
+
+  // The summary
+  {
+    const fs::path jp = out / "dynamic.json";
+    std::ofstream j(jp);
+    const auto& s = result.final_state;
+    const auto& st = result.statistics;
+    j << "{\n  \"program\": \"hdisim 0.1.0\",\n";
+    j << "  \"case\": " << json_string(case_path) << ",\n  \"rail\": " << json_string(cf.rail_path) << ",\n";
+    j << "  \"status\": " << json_string(to_string(result.status)) << ",\n  \"message\": " << json_string(result.message)
+      << ",\n";
+    j << "  \"parameters\": {\"dt_s\": " << json_number(dopt.dt) << ", \"end_time_s\": " << json_number(static_cast<double>(steps) * dopt.dt)
+      << ", \"steps\": " << steps << ", \"nx\": " << result.nx << ", \"ny\": " << result.ny
+      << ", \"adaptive_grid\": " << (c.adaptive_grid && opt.grid_nodes == 0 ? "true" : "false")
+      << ", \"start\": " << json_string(opt.from_steady ? "steady attitude" : "case attitude")
+      << ", \"output_every\": " << opt.output_every << ", \"checkpoint_every\": " << opt.checkpoint_every
+      << ", \"restarted_from_step\": " << result.first_step << "},\n";
+    j << "  \"models\": {\"suspension\": \"spring-damper (isusp 0)\", \"slip\": " << json_string(to_string(flow.model()))
+      << ", \"convection_scheme\": " << json_string(to_string(scheme))
+      << ", \"film_time_scheme\": \"BDF2 (first step backward Euler)\", \"structure\": \"Newmark average acceleration\""
+      << ", \"coupling_tolerance_m\": " << json_number(dopt.coupling_tolerance)
+      << ", \"reynolds_tolerance\": " << json_number(dopt.reynolds.tolerance) << ", \"gas\": {\"pressure_Pa\": "
+      << json_number(gas.pressure) << ", \"mean_free_path_m\": " << json_number(gas.mean_free_path)
+      << ", \"viscosity_Pa_s\": " << json_number(gas.viscosity) << "}},\n";
+    j << "  \"steps_done\": " << result.steps << ",\n  \"statistics\": {\"steps\": " << st.steps
+      << ", \"coupling_iterations\": " << st.coupling_iterations << ", \"cycles\": " << st.cycles
+      << ", \"sweeps\": " << st.sweeps << ", \"jacobian_solves\": " << st.jacobian_solves
+      << ", \"not_converged\": " << st.not_converged << ", \"solver_seconds\": " << json_number(st.seconds)
+      << "},\n  \"wall_seconds\": " << json_number(result.wall_seconds) << ",\n";
+    if (result.has_steady)
+      j << "  \"steady_attitude\": {\"hm_m\": " << json_number(result.steady.hm)
+        << ", \"pitch_rad\": " << json_number(result.steady.pitch) << ", \"roll_rad\": " << json_number(result.steady.roll)
+        << "},\n";
+    j << "  \"final_state\": {\"time_s\": " << json_number(s.time) << ", \"hm_m\": " << json_number(s.attitude.hm)
+      << ", \"pitch_rad\": " << json_number(s.attitude.pitch) << ", \"roll_rad\": " << json_number(s.attitude.roll)
+      << ", \"z_m\": " << json_number(s.q[0]) << ", \"vz_m_per_s\": " << json_number(s.velocity[0])
+      << ", \"pitch_rate_rad_per_s\": " << json_number(s.velocity[1])
+      << ", \"roll_rate_rad_per_s\": " << json_number(s.velocity[2]) << ", \"force_N\": " << json_number(s.loads.force)
+      << "}\n}\n";
+    result.written.push_back(jp.string());
+  }
+  if (!stopped.empty()) throw core::Interrupted(stop_signal, stopped);
+  return result;
+}
+
+}  // namespace hdi::simulation
