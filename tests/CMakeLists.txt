@@ -43,6 +43,16 @@ if(TARGET hdi)
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties("app: hdi fly stopped by a signal keeps its finished runs and says where it stopped; threads wait passively" PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS: stopped in run" FAIL_REGULAR_EXPRESSION "FAIL:")
+  add_test(NAME "app: hdi dynamic runs tfc3-dynamic on a coarse grid and writes the 4.21 history files"
+           COMMAND hdi dynamic ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic --grid 33 --end-time 2e-6 --threads 1
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/app_dynamic)
+  set_tests_properties("app: hdi dynamic runs tfc3-dynamic on a coarse grid and writes the 4.21 history files" PROPERTIES
+    PASS_REGULAR_EXPRESSION "completed after 20 steps \\(33 x 33 grid.*wrote [^\n]*fhhist.dat.*wrote [^\n]*dynamic.json")
+  add_test(NAME "app: hdi dynamic stopped by a signal keeps its steps, and its restart equals an uninterrupted run"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dynamic_interrupt.sh $<TARGET_FILE:hdi>
+                   ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties("app: hdi dynamic stopped by a signal keeps its steps, and its restart equals an uninterrupted run" PROPERTIES
+    PASS_REGULAR_EXPRESSION "PASS: stopped at step" FAIL_REGULAR_EXPRESSION "FAIL:")
   add_test(NAME "app: hdi convert names file line and key of a bad TOML case"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_case.cmake)

@@ -544,8 +544,8 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   } else if (interrupted) {
     result.status = DynamicJobResult::Status::Interrupted;
     if (step % opt.output_every != 0) history.row(step, solver.state(), &last);  // the files end where it stopped
-    result.message = fmt::format("interrupted at step {} of {}, t = {:.9g} s: every file holds the steps up to there",
-                                 step, steps, solver.state().time);
+    result.message = fmt::format("{} at step {} of {}, t = {:.9g} s: every file holds the steps up to there",
+                                 core::Interrupted(stop_signal).what(), step, steps, solver.state().time);
     if (opt.checkpoint_every > 0) {
       // Continuing from the last regular checkpoint keeps the run identical to an uninterrupted one.
       result.message += fmt::format("; continue with --restart {} (step {})", ck_path.string(),

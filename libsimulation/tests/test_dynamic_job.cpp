@@ -150,7 +150,7 @@ TEST_CASE("a dynamic run interrupted and restarted from its checkpoint gives the
   }
   hdi::core::clear_interrupt();
   INFO(note);
-  CHECK(note.find("interrupted at step 17 of 30") != std::string::npos);
+  CHECK(note.find(" at step 17 of 30") != std::string::npos);
   CHECK(read_rows(b / "fhhist.dat").size() == 18);  // steps 0..17: the files end where it stopped
   CHECK(read_text(b / "dynamic.json").find("\"status\": \"interrupted\"") != std::string::npos);
 
