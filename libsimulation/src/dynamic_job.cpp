@@ -558,6 +558,27 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   }
   if (fs::exists(ck_path) && opt.checkpoint_every > 0) result.written.push_back(ck_path.string());
 
+  // The last level's pressure: p2.dat (P = p / pa, ny lines of nx values, like pressNN.dat) and its picture
+  {
+    const fs::path pp = out / "p2.dat";
+    FILE* f = std::fopen(pp.string().c_str(), "w");
+    if (!f) throw Error("cannot write " + pp.string());
+    const auto& P = solver.pressure();
+    for (std::size_t j = 0; j < result.ny; ++j) {
+      for (std::size_t i = 0; i < result.nx; ++i) std::fprintf(f, " %.10E", P[i + result.nx * j]);
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+    result.written.push_back(pp.string());
+    fields::RunFields rf;
+    rf.index = 1;
+    rf.title = fmt::format("t = {:.6g} s", solver.state().time);
+    rf.grid = &grid;
+    rf.pressure = &P;
+    rf.pa = gas.pressure;
+    fields::write_pressure_files(out, slider, rf, false, result.written);
+  }
+
   // The summary
   {
     const fs::path jp = out / "dynamic.json";

@@ -122,6 +122,12 @@ TEST_CASE("the dynamic job on tfc3 writes 4.21's fhhist, hpoint and load columns
     ++row;
   }
   CHECK(row == fh.size());
+  // p2.dat: the last level's p / pa, ny lines of nx values (printed to 11 significant digits)
+  const auto p2 = read_rows(out / "p2.dat");
+  REQUIRE(p2.size() == 33);
+  REQUIRE(p2[0].size() == 33);
+  for (std::size_t j = 0; j < 33; j += 8)
+    for (std::size_t i = 0; i < 33; i += 8) CHECK(p2[j][i] == Approx(solver.pressure()[i + 33 * j]).epsilon(1e-10));
   const auto csv = read_rows(out / "dynamic.csv", 1);
   CHECK(csv.size() == 9);
   const std::string json = read_text(out / "dynamic.json");

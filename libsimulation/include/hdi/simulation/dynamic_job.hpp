@@ -2,7 +2,8 @@
 /// \file The dynamic flying job (`hdi dynamic`): a dynamic case (a folder with rail.dat + dynamics.def, a
 /// dynamics.def, or a TOML dynamic case) set up on its grid (adapted by a first steady solve when iadpt = 1), run
 /// step by step with DynamicSolver, and its history written as it goes: the 4.21 files fhhist.dat, hpoint.dat,
-/// load.dat, x.dat / y.dat (docs/formats.md "Dynamic outputs"), dynamic.csv (SI) and dynamic.json (the summary).
+/// load.dat, x.dat / y.dat (docs/formats.md "Dynamic outputs"), dynamic.csv (SI) and dynamic.json (the summary), and
+/// at the end p2.dat (the last pressure) with its picture press01.svg.
 /// Supported: the spring-damper suspension (isusp 0) on a smooth disk at constant speed, radius and skew; every other
 /// dynamic input (modal / FE suspension, disk or slider topography, track profile, seek, speed profile, flutter,
 /// contact zones, intermolecular forces, shock, symmetric grid) is refused with an InputError naming its line.
