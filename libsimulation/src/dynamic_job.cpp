@@ -386,8 +386,8 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   Checkpoint ck;
   const bool restart = !opt.restart.empty();
   const std::string identity =
-      fmt::format("{} dt {} n {} steady {}", fs::absolute(case_path).lexically_normal().string(), hex(dopt.dt),
-                  opt.grid_nodes, opt.from_steady ? 1 : 0);
+      fmt::format("{} dt {} n {} steady {} output {}", fs::absolute(case_path).lexically_normal().string(),
+                  hex(dopt.dt), opt.grid_nodes, opt.from_steady ? 1 : 0, opt.output_every);
   if (restart) {
     ck = read_checkpoint(opt.restart);
     if (ck.identity != identity)
