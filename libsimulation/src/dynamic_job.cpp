@@ -198,7 +198,10 @@ Checkpoint read_checkpoint(const std::string& path) {
   auto vec = [&](const std::string& key) {
     auto w = next(key);
     if (w.empty()) throw InputError(path, n, key, "expected a count");
-    const auto count = static_cast<std::size_t>(std::stoul(w[0]));
+    const double counted = unhex(w[0], path, n, key);
+    if (!(counted >= 0 && counted < 1e9) || counted != std::floor(counted))
+      throw InputError(path, n, key, "expected a count");
+    const auto count = static_cast<std::size_t>(counted);
     if (w.size() != count + 1) throw InputError(path, n, key, fmt::format("expected {} values, found {}", count, w.size() - 1));
     std::vector<double> v;
     for (std::size_t i = 1; i < w.size(); ++i) v.push_back(unhex(w[i], path, n, key));
