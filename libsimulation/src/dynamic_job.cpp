@@ -22,6 +22,7 @@
 #include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
+#include "field_files.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -483,7 +484,7 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   result.first_step = step;
 
   // Files: x.dat / y.dat / geom.dat of the grid; the histories (continued after the checkpoint's rows)
-  fields::write_grid_files(out, surface, grid, slider.length, result.written);
+  detail::write_grid_files(out, surface, grid, slider.length, result.written);
   const auto rows_at = [&](long k) { return static_cast<std::size_t>(k / opt.output_every + 1); };
   if (restart) {
     const auto names = History::names();
@@ -573,13 +574,13 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     }
     std::fclose(f);
     result.written.push_back(pp.string());
-    fields::RunFields rf;
+    detail::RunFields rf;
     rf.index = 1;
     rf.title = fmt::format("t = {:.6g} s", solver.state().time);
     rf.grid = &grid;
     rf.pressure = &P;
-    rf.pa = gas.pressure;
-    fields::write_pressure_files(out, slider, rf, false, result.written);
+    rf.attitude = solver.state().attitude;
+    detail::write_pressure_files(out, surface, slider, rf, false, result.written);
   }
 
   // The summary

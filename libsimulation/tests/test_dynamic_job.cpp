@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "case_folder.hpp"
+#include "temp_folder.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
@@ -42,12 +43,7 @@ std::string read_text(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-fs::path fresh(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("hdisim_dynjob_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh(const std::string& name) { return hdi::test::temp_folder("hdisim_dynjob_" + name); }
 DynamicJobOptions coarse(const fs::path& out, double end_time) {
   DynamicJobOptions o;
   o.case_path = src("examples/tfc3-dynamic");
