@@ -304,7 +304,7 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
     Eigen::Vector3d qc = qs, q_best = qs, r_prev = Eigen::Vector3d::Zero(), s_prev = Eigen::Vector3d::Zero();
     std::vector<double> Pc = Ps, P_best;
     double best = std::numeric_limits<double>::infinity(), prev_imb = best;
-    int stale = 0;
+    int stale = 0, backtracks = 0;
     bool have_step = false;
     for (int step = 0; step < opt.coupled_updates; ++step) {
       const BearingLoads b = loads_scaled(to_att(qc), load, Pc, full, extra_scale);
@@ -320,6 +320,15 @@ SteadyReport SteadySolver::solve_stage(const Attitude& initial, const Suspension
       }
       if (imb < best) best = imb, q_best = qc, P_best = Pc, stale = 0;
       else if (++stale >= 4 || imb > 4 * best) break;
+      // A step that raised the imbalance by half or more is taken back halfway and measured again (at most twice
+      // in a row; smaller rises, and those near the tolerance, are the loose solves' noise).
+      if (have_step && imb > 1.5 * prev_imb && imb > 100 * opt.load_tolerance && backtracks < 2) {
+        s_prev *= 0.5;
+        qc -= s_prev;
+        ++backtracks;
+        continue;
+      }
+      backtracks = 0;
       if (have_step && imb < prev_imb) J += (rc - r_prev - J * s_prev) * s_prev.transpose() / s_prev.squaredNorm();
       r_prev = rc, prev_imb = imb, have_step = false;
       if (imb > 0.5 * opt.load_tolerance) {  // otherwise the attitude stays and the next solve is the tight one
