@@ -376,6 +376,14 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   DynamicOptions dopt;
   dopt.dt = opt.time_step > 0 ? opt.time_step : c.time_step;
   dopt.reynolds.threads = opt.threads;
+  // The case's tolerances in their file's sense. akmax is the Reynolds solves' relative residual (as hdi fly takes
+  // it, when in (0, 1e-3]). 4.21's emax is the normalized change of the flying height between the predicted and the
+  // final values of a step (manual 3.2.4), so the coupling tolerance is emax times the initial spacing (tfc3-dynamic:
+  // 1e-4 x 6.87 nm = 6.9e-13 m, beside the solver's own 1e-12 m). CML Air's emax is a load error, which the
+  // coupling does not measure: the solver's tolerance stays (dynamic.json states the tolerances used).
+  if (c.reynolds_tolerance > 0 && c.reynolds_tolerance <= 1e-3) dopt.reynolds.tolerance = c.reynolds_tolerance;
+  if (c.coupling_measure == CouplingMeasure::AttitudeChange && c.coupling_tolerance > 0)
+    dopt.coupling_tolerance = c.coupling_tolerance * std::max(std::abs(c.hm), 1e-9);
   const double end_time = opt.end_time > 0 ? opt.end_time : c.end_time;
   const long steps = std::lround(end_time / dopt.dt);
   if (steps < 1) throw ref.error("tf", fmt::format("expected an end time of at least one step ({:g} s), found {:g} s",

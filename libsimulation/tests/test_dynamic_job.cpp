@@ -96,6 +96,10 @@ TEST_CASE("the dynamic job on tfc3 writes 4.21's fhhist, hpoint and load columns
   DynamicOptions dopt;
   dopt.dt = 1e-7;
   dopt.reynolds.threads = 1;
+  // The file's akmax (1e-7) and emax (1e-4 of the initial 6.8718 nm, 4.21's "normalized difference of the flying
+  // heights", manual 3.2.4).
+  dopt.reynolds.tolerance = 1e-7;
+  dopt.coupling_tolerance = 1e-4 * 6.8718e-9;
   DynamicSolver solver(gg, g, motion, GasParams{}, FlowFactor(FlowModel::FukuiKaneko), ConvectionScheme::PowerLaw, sp,
                        dopt);
   solver.start(a0, {5e-4, 0, 0});
