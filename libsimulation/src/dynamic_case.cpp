@@ -1,3 +1,4 @@
+#include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/dynamic_case.hpp"
 
 #include <fmt/format.h>
@@ -45,7 +46,7 @@ std::vector<Problem> problems_of(const DynamicCase& c) {
        c.cg_depth);
   need(fin(c.altitude) && c.altitude >= -500 && c.altitude <= 11000, "halt", "an altitude in [-500, 11000] m",
        c.altitude);
-  need(fin(c.load) && c.load >= 0 && c.load <= units::kg_force, "f0", "a load in [0, 1] kg", c.load);
+  need(fin(c.load) && c.load >= 0 && c.load <= ModelChoices::reference_gravity, "f0", "a load in [0, 1] kg", c.load);
   need(fin(c.load_x) && std::abs(c.load_x - c.length / 2) <= c.length, "xf0",
        "a load point within a slider length of the centre", c.load_x);
   need(fin(c.load_y) && std::abs(c.load_y - c.width / 2) <= c.length, "yf0",

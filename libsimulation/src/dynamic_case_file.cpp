@@ -1,3 +1,4 @@
+#include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
 
 #include <fmt/format.h>
@@ -175,7 +176,7 @@ void from_steady(DynamicCase& c, const CaseFile& steady) {
   c.layout = DynamicsLayout::CmlAir4039;
   c.length = rail.geometry.length, c.width = rail.geometry.width;
   c.cg_x = c.length / 2, c.cg_y = c.width / 2;
-  c.load = r.f0 * units::kg_force, c.load_x = c.length / 2 + r.xf0, c.load_y = c.width / 2 + r.yf0;
+  c.load = r.f0 * r.models.gravity, c.load_x = c.length / 2 + r.xf0, c.load_y = c.width / 2 + r.yf0;
   if (r.usestiff != 0) c.static_pitch = r.psa, c.static_roll = r.rsa;
   c.pitch_stiffness = r.skp, c.roll_stiffness = r.skr;
   c.has_air = true, c.p0 = r.p0, c.mean_free_path = r.mean_free_path, c.viscosity = r.viscosity;

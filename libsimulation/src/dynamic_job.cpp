@@ -1,4 +1,5 @@
 // The dynamic flying job: case set-up, the time loop, the history files, checkpoints (dynamic_job.hpp).
+#include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/dynamic_job.hpp"
 
 #include <fmt/format.h>
@@ -30,7 +31,7 @@ using namespace airbearing;
 
 namespace {
 
-constexpr double kGravity = 9.80665;  // kilogram-force of the 4.21 files' forces [N / kg]
+constexpr double kGravity = ModelChoices::reference_gravity;  // the 4.21 files' kilogram-force [N / kg], as read
 
 // The case file a path names: a folder's dynamics.def, or the path itself.
 std::string case_file_of(const std::string& path) {

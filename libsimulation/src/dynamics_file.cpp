@@ -1,3 +1,4 @@
+#include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/dynamics_file.hpp"
 
 #include <fmt/format.h>
@@ -177,7 +178,8 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
   const std::string yf0_label = d.line_ahead();
   auto p2 = d.record({"f0", "xf0", "yf0", "amz", "aip", "air"}, "f0 xf0 yf0 amz aip air");
   const bool yf0_width = options.yf0_over_width.value_or(yf0_label.find("yf0(/yl)") != std::string::npos);
-  c.load = p2[0] * units::kg_force, c.load_x = p2[1] * xl, c.load_y = c.width / 2 + p2[2] * (yf0_width ? c.width : xl);
+  c.load = p2[0] * ModelChoices::reference_gravity;  // kg at the reference's g, as run.dat's f0
+  c.load_x = p2[1] * xl, c.load_y = c.width / 2 + p2[2] * (yf0_width ? c.width : xl);
   c.mass = p2[3], c.pitch_inertia = p2[4], c.roll_inertia = p2[5];
   auto p3 = d.record({"rpm", "dt", "tf", "ra", "rif", "rof"}, "rpm dt tf ra rif rof");
   c.disk_speed = p3[0] * units::rpm, c.time_step = p3[1], c.end_time = p3[2], c.radius = p3[3];
@@ -484,7 +486,7 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   s += row({xl, yl, norm(c.cg_x), centred(c.cg_y), norm(c.cg_depth), c.altitude});
   s += v4039 ? "f0(kg)         xf0(/xl)       yf0(/xl)       amz            aip            air\n"
              : "f0             xf0            yf0            amz            aip            air\n";
-  s += row({scaled(c.load, units::kg_force), norm(c.load_x), centred(c.load_y), c.mass, c.pitch_inertia,
+  s += row({scaled(c.load, ModelChoices::reference_gravity), norm(c.load_x), centred(c.load_y), c.mass, c.pitch_inertia,
             c.roll_inertia});
   s += "rpm            dt(s)          tf(s)          ra             rif            rof\n";
   s += row({scaled(c.disk_speed, units::rpm), c.time_step, c.end_time, c.radius, c.inner_radius, c.outer_radius});

@@ -88,7 +88,7 @@ TEST_CASE("the dynamic job on tfc3 writes 4.21's fhhist, hpoint and load columns
   const DiskMotion motion{10000 * 2 * pi / 60, 2.7e-2, 5.5 * pi / 180, 0.5 * L, g.width / 2};
   DynamicSuspensionParams sp;
   sp.mass = 5.7477e-7, sp.pitch_inertia = 3.714e-14, sp.roll_inertia = 2.6004e-14;
-  sp.preload = 8e-4 * 9.80665, sp.x = 0.5741176470588235 * L, sp.y = g.width / 2;
+  sp.preload = 8e-4 * 9.81, sp.x = 0.5741176470588235 * L, sp.y = g.width / 2;
   sp.vertical_stiffness = 18, sp.pitch_stiffness = 1.745e-5, sp.roll_stiffness = 1.745e-5;
   sp.vertical_damping = 1e-10, sp.pitch_damping = 1e-17, sp.roll_damping = 1e-17;
   const Attitude a0{6.8718e-9, 1.17281e-4, -2.175e-6};
@@ -115,7 +115,7 @@ TEST_CASE("the dynamic job on tfc3 writes 4.21's fhhist, hpoint and load columns
     CHECK(fh[row][2] == Approx(s.attitude.pitch).epsilon(1e-9));
     CHECK(fh[row][3] == Approx(-s.attitude.roll).epsilon(1e-9));  // 4.21's roll sign
     CHECK(fh[row][4] == 0.0);                                      // no off-track motion
-    CHECK(ld[row][1] == Approx(s.loads.force / 9.80665).epsilon(1e-9));  // kilogram-force
+    CHECK(ld[row][1] == Approx(s.loads.force / 9.81).epsilon(1e-9));  // kilogram-force at the reference's g
     CHECK(ld[row][2] == Approx(s.loads.xc / L).epsilon(1e-9));
     CHECK(hp[row][1] == Approx(surface.spacing(s.attitude, g.points_of_interest[0].x, g.points_of_interest[0].y))
                             .epsilon(1e-9));

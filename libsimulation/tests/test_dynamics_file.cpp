@@ -26,7 +26,8 @@ std::string slurp(const std::string& path) {
 }
 const std::string k421 = "libsimulation/tests/data/dyn421_manual_sample_dynamics.def";
 const std::string k4039 = "libsimulation/tests/data/cmlair4039_manual_sample_dynamics.def";
-constexpr double kDeg = std::numbers::pi / 180, kRpm = 2 * std::numbers::pi / 60, kGravity = 9.80665;
+constexpr double kDeg = std::numbers::pi / 180, kRpm = 2 * std::numbers::pi / 60,
+                 kGravity = 9.81;  // legacy files' kg at the reference's g (model_choices.hpp)
 // Relative 1e-15: the expected values are the manual's numbers put through the documented conversion (one product
 // or quotient each), which the reader may evaluate in another order: a few ulp.
 Approx same(double v) { return Approx(v).epsilon(1e-15).margin(1e-300); }
