@@ -52,13 +52,7 @@ bool is_run_dat_name(const std::string& path) {
 }
 
 CaseFile parse_case_toml(const std::string& name, const std::string& text) {
-  toml::table doc;
-  try {
-    doc = toml::parse(std::string_view(text), std::string_view(name));
-  } catch (const toml::parse_error& e) {
-    const int line = line_of(e.source());
-    throw InputError(name, line, key_at_line(text, line), fmt::format("malformed TOML: {}", e.description()));
-  }
+  toml::table doc = parse_toml_document(name, text);
   CaseFile c;
   RunFile& f = c.run;
   Section root(name, &doc, "");

@@ -229,13 +229,7 @@ bool looks_like_dynamic_toml(const std::string& text) {
 }
 
 DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::string& text) {
-  toml::table doc;
-  try {
-    doc = toml::parse(std::string_view(text), std::string_view(name));
-  } catch (const toml::parse_error& e) {
-    const int line = line_of(e.source());
-    throw InputError(name, line, key_at_line(text, line), fmt::format("malformed TOML: {}", e.description()));
-  }
+  toml::table doc = parse_toml_document(name, text);
   DynamicCaseFile out;
   DynamicCase& c = out.dyn;
   c.layout = DynamicsLayout::CmlAir4039;

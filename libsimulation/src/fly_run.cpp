@@ -164,14 +164,16 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     AdaptiveSteadyOptions ao;
     ao.passes = fc_.adapt_passes;
     ao.grid = fc_.adapt_options;
-    auto configure = [&](SteadySolver& s) {
+    // Every solver of the run gets the case's drag and contact loads; `contact` follows the answer's grid, so the
+    // error estimate's coarse solver (configure_coarse) leaves it alone.
+    auto configure_coarse = [&](SteadySolver& s) -> ContactLoads* {
       s.set_drag(drag_for(run));
-      if (auto* cl = contact_for(s.grid().grid, motion)) s.set_extra_loads(cl->model(), cl->settings()), contact = cl;
+      ContactLoads* cl = contact_for(s.grid().grid, motion);
+      if (cl) s.set_extra_loads(cl->model(), cl->settings());
+      return cl;
     };
-    // The error estimate's coarse solver gets the same loads but leaves `contact` on the answer's grid.
-    auto configure_coarse = [&](SteadySolver& s) {
-      s.set_drag(drag_for(run));
-      if (auto* cl = contact_for(s.grid().grid, motion)) s.set_extra_loads(cl->model(), cl->settings());
+    auto configure = [&](SteadySolver& s) {
+      if (auto* cl = configure_coarse(s)) contact = cl;
     };
     AttitudeError error;
     // With an accuracy asked for, the grid is refined (a node between every two) until the estimate meets it.

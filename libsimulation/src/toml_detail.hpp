@@ -739,4 +739,14 @@ class Writer {
 };
 
 
+/// Parses a TOML case's text; malformed TOML is an InputError naming the file, the line and the key there.
+inline toml::table parse_toml_document(const std::string& name, const std::string& text) {
+  try {
+    return toml::parse(std::string_view(text), std::string_view(name));
+  } catch (const toml::parse_error& e) {
+    const int line = line_of(e.source());
+    throw InputError(name, line, key_at_line(text, line), fmt::format("malformed TOML: {}", e.description()));
+  }
+}
+
 }  // namespace hdi::simulation::detail
