@@ -162,11 +162,82 @@ std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<dou
   return w;
 }
 
-// One axis of adapt_grid: density on the old nodes plus the band bounds, equidistributed, snapped.
+// Trapezoid integral of a density linear between the sample points.
+double integral(const std::vector<double>& s, const std::vector<double>& w) {
+  double a = 0;
+  for (std::size_t k = 0; k + 1 < s.size(); ++k) a += 0.5 * (w[k] + w[k + 1]) * (s[k + 1] - s[k]);
+  return a;
+}
+
+// Growth of the wall zones' cells away from a zone: the floor's cell size is max_cell + kWallGrowth * distance, so
+// neighbouring cells grow by about 1 + kWallGrowth (a jump from the zone's cells straight to the coarse ones put a
+// 0.125 um cell beside a 1.4 um one and left most of the zone's gain unused on deep-walls: docs/grids.md 7).
+constexpr double kWallGrowth = 0.5;
+
+// Sample points that carry the graded floor beside each zone: its bounds, a point just outside each, and the
+// nodes of the geometric series of cells growing from max_cell on both sides.
+void add_zone_samples(const std::vector<WallZone>& zones, double size, std::vector<double>& extra) {
+  const double delta = 1e-9 * size;
+  for (const auto& z : zones) {
+    for (double v : {z.lower - delta, z.lower, z.upper, z.upper + delta}) extra.push_back(v);
+    double d = z.max_cell;
+    for (int k = 0; k < 60 && d < size; ++k, d = d * (1 + kWallGrowth) + z.max_cell) {
+      extra.push_back(z.lower - d);
+      extra.push_back(z.upper + d);
+    }
+  }
+}
+
+// The density raised in and beside the wall zones so that n equidistributed nodes give cells of at most
+// max_cell + kWallGrowth * (distance to the zone) there: w >= T / ((n - 1) h(s)), T the integral of the raised
+// density (a fixed point; a contraction because the floor takes at most `share` of the nodes). When the floor would
+// need more than that share, every zone's cells are scaled up by the same factor.
+std::vector<double> wall_floor(const std::vector<double>& s, const std::vector<double>& w,
+                               const std::vector<WallZone>& zones, std::size_t n, double share) {
+  if (zones.empty() || n < 3) return w;
+  auto cell = [&](double x, double scale) {  // the floor's cell size at x
+    double h = std::numeric_limits<double>::infinity();
+    for (const auto& z : zones) {
+      const double d = x < z.lower ? z.lower - x : (x > z.upper ? x - z.upper : 0.0);
+      h = std::min(h, scale * z.max_cell + kWallGrowth * d);
+    }
+    return h;
+  };
+  const double cells = static_cast<double>(n - 1);
+  auto raised = [&](double T, double scale) {
+    std::vector<double> out(w.size());
+    for (std::size_t i = 0; i < s.size(); ++i) out[i] = std::max(w[i], T / (cells * cell(s[i], scale)));
+    return out;
+  };
+  // Cells the floor alone would take where it governs: the integral of 1 / h over the samples where 1 / h exceeds
+  // the plain density's share of cells, at the fixed point. Scale up until that is at most `share` of the cells.
+  double scale = 1.0;
+  std::vector<double> out;
+  for (int round = 0; round < 60; ++round) {
+    double T = integral(s, w);
+    bool converged = false;
+    for (int it = 0; it < 200; ++it) {
+      out = raised(T, scale);
+      const double T2 = integral(s, out);
+      converged = std::abs(T2 - T) <= 1e-13 * T2;
+      T = T2;
+      if (converged || !std::isfinite(T) || T > 1e12 * integral(s, w)) break;
+    }
+    std::vector<double> floor_only(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) floor_only[i] = out[i] > w[i] ? out[i] : 0.0;
+    const double taken = converged ? integral(s, floor_only) / T : 1.0;
+    if (converged && taken <= share) return out;
+    scale *= converged ? std::max(1.05, taken / share) : 2.0;
+  }
+  return w;  // not reached for share < 1: the floor vanishes as the scale grows
+}
+
+// One axis of adapt_grid: density on the old nodes plus the band and wall-zone bounds, equidistributed, snapped.
 core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, double size, std::size_t n_new,
                         double difmax, double decay, const std::vector<RefinementBand>& bands,
                         const std::vector<double>& edges, bool snap, double min_ratio, bool faces,
-                        const std::vector<int>& sides, double max_cell_factor) {
+                        const std::vector<int>& sides, double max_cell_factor, const std::vector<WallZone>& zones,
+                        double zone_share) {
   if (*std::max_element(weights.begin(), weights.end()) <= kNoiseGradient)
     std::fill(weights.begin(), weights.end(), 0.0);
   std::vector<double> s = old.nodes();
@@ -178,6 +249,7 @@ core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, do
   const double delta = 1e-9 * size;
   for (const auto& b : bands)
     for (double v : {b.lower - delta, b.lower, b.upper, b.upper + delta}) extra.push_back(v);
+  add_zone_samples(zones, size, extra);
   if (!extra.empty()) {
     std::vector<double> s2 = s, w2 = weights;
     for (double v : extra) {
@@ -195,7 +267,9 @@ core::Grid1D adapt_axis(const core::Grid1D& old, std::vector<double> weights, do
     for (std::size_t k : order)
       if (s.empty() || s2[k] > s.back()) s.push_back(s2[k]), weights.push_back(w2[k]);
   }
-  const auto density = floor_density(s, density_from_weights(s, weights, difmax, decay, bands), max_cell_factor);
+  const auto density = wall_floor(
+      s, floor_density(s, density_from_weights(s, weights, difmax, decay, bands), max_cell_factor), zones, n_new,
+      zone_share);
   auto grid = equidistribute(s, density, n_new);
   if (snap && !edges.empty())
     grid = faces ? snap_faces_to_edges(grid, edges, min_ratio, 1e-3, sides) : snap_to_edges(grid, edges, min_ratio);
@@ -231,6 +305,10 @@ std::vector<std::string> AdaptiveGridOptions::validate(double length, double wid
       p.push_back(fmt::format("geometry_weight_{} must be >= 0 (0 = pressure gradient only), got {:g}", axis, gw));
   if (!(snap_min_cell_ratio > 0 && snap_min_cell_ratio < 1))
     p.push_back(fmt::format("snap_min_cell_ratio must lie in (0, 1), got {:g}", snap_min_cell_ratio));
+  if (!(wall_film_fraction >= 0) || !std::isfinite(wall_film_fraction))
+    p.push_back(fmt::format("wall_film_fraction must be >= 0 (0: walls get no zones), got {:g}", wall_film_fraction));
+  if (!(wall_node_share > 0 && wall_node_share < 1))
+    p.push_back(fmt::format("wall_node_share must lie in (0, 1), got {:g}", wall_node_share));
   if (!(max_cell_factor == 0 || max_cell_factor > 1) || !std::isfinite(max_cell_factor))
     p.push_back(fmt::format("max_cell_factor must be 0 (no floor) or > 1 (largest cell over the uniform one), got {:g}",
                             max_cell_factor));
@@ -450,8 +528,135 @@ std::vector<int> raised_sides(const SliderGeometry& slider, int axis, const std:
   return out;
 }
 
+namespace {
+// wall_zones; with proud_only false, every sloped segment of every wall (4 cells across), for the edges that get a
+// node instead of a face.
+std::vector<WallZone> wall_segments(const SliderGeometry& slider, int axis, double fraction, const Attitude* attitude,
+                                    bool proud_only, double reference_cell = 0) {
+  if (axis != 0 && axis != 1) throw ConfigError(fmt::format("wall zones: axis must be 0 (x) or 1 (y), got {}", axis));
+  if (!(fraction > 0)) return {};
+  const SurfaceModel surface(slider);
+  const double size = axis == 0 ? slider.length : slider.width;
+  const double eps = 1e-7 * std::max(slider.length, slider.width);
+  std::vector<WallZone> zones;
+  for (const auto& rail : slider.rails) {
+    const std::size_t nv = rail.vertices.size();
+    double area2 = 0;  // twice the signed area: > 0 counter-clockwise in (x, y)
+    for (std::size_t k = 0; k < nv; ++k) {
+      const Point2 a = rail.vertices[k], b = rail.vertices[(k + 1) % nv];
+      area2 += a.x * b.y - b.x * a.y;
+    }
+    for (std::size_t k = 0; k < nv && k < rail.wall.size(); ++k) {
+      const int w = rail.wall[k];
+      if (w <= 0 || static_cast<std::size_t>(w) > slider.wall_profiles.size()) continue;
+      const WallProfile& prof = slider.wall_profiles[static_cast<std::size_t>(w - 1)];
+      const Point2 a = rail.vertices[k], b = rail.vertices[(k + 1) % nv];
+      const double along = axis == 0 ? std::abs(b.y - a.y) : std::abs(b.x - a.x);
+      const double across = axis == 0 ? std::abs(b.x - a.x) : std::abs(b.y - a.y);
+      if (!(along > 0) || across > 1e-6 * along) continue;
+      const double c = axis == 0 ? 0.5 * (a.x + b.x) : 0.5 * (a.y + b.y);
+      bool visible = false;  // as rail_edge_coordinates: the owning rail differs on the two sides somewhere
+      for (int t = 0; t < 8 && !visible; ++t) {
+        const double f = (t + 0.5) / 8.0;
+        const double px = a.x + f * (b.x - a.x), py = a.y + f * (b.y - a.y);
+        visible = axis == 0 ? surface.owner(c - eps, py) != surface.owner(c + eps, py)
+                            : surface.owner(px, c - eps) != surface.owner(px, c + eps);
+      }
+      if (!visible) continue;
+      // Outward normal of a counter-clockwise polygon's edge a -> b: (dy, -dx).
+      const double normal = axis == 0 ? (b.y - a.y) : -(b.x - a.x);
+      const double out = normal * area2 > 0 ? 1.0 : -1.0;
+      const double t0 = axis == 0 ? std::min(a.y, b.y) : std::min(a.x, b.x);
+      // Only the part of a wall that stands proud of its own rail (shallower than the rail's top: a rim) is a
+      // film minimum the faces cannot represent; a wall that descends from its rail's top is a softened step,
+      // which the snapped faces and the exact moments already represent (model1's 0.2-4 um walls: 401^2 and
+      // 801^2 agree to 0.01 % in hm without zones, docs/grids.md 7).
+      const double top = rail.kind == RailKind::Step ? rail.recess[0] : -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i + 1 < prof.distance.size(); ++i) {
+        const double d0 = prof.distance[i], d1 = prof.distance[i + 1], dr = prof.recess[i + 1] - prof.recess[i];
+        if (!(d1 > d0) || dr == 0) continue;
+        if (proud_only && !(std::min(prof.recess[i], prof.recess[i + 1]) < top - 1e-3 * std::abs(dr))) continue;
+        const double slope = std::abs(dr) / (d1 - d0);
+        double cap = (d1 - d0) / 4;
+        if (attitude && proud_only) {
+          // Films at the segment's ends (just inside it) and on the rail's top just inside the edge, the smallest
+          // of three points along the edge each (away from the corners, where another edge's wall may stand).
+          auto film_at = [&](double d) {
+            double h = std::numeric_limits<double>::infinity();
+            for (double f : {0.25, 0.5, 0.75}) {
+              const double u = c + out * d, v = t0 + f * along;
+              const double x = axis == 0 ? u : v, y = axis == 0 ? v : u;
+              if (x >= 0 && x <= slider.length && y >= 0 && y <= slider.width)
+                h = std::min(h, surface.spacing(*attitude, x, y));
+            }
+            return std::max(h, 1e-10);
+          };
+          const double h0 = film_at(d0 + 1e-3 * (d1 - d0)), h1 = film_at(d1 - 1e-3 * (d1 - d0));
+          const double htop = film_at(-std::max(1e-3 * (d1 - d0), eps));
+          if (!std::isfinite(h0) || !std::isfinite(h1) || !std::isfinite(htop)) continue;
+          const double film = std::min(h0, h1);
+          // The film changes by less than the fraction across the segment: nothing to resolve.
+          if (std::abs(dr) <= fraction * film) continue;
+          // The segment's resistance to flow across it, as extra length of the rail's film: integral of
+          // (htop / h)^3 ds - length with h linear from h0 to h1. Below a quarter of the plain cell it cannot
+          // matter (model1's 0.6 um rim at x = 241 um: its resolution changed the load by 1e-5 relative).
+          const double len = d1 - d0;
+          const double extra = htop * htop * htop * len * (h0 + h1) / (2 * h0 * h0 * h1 * h1) - len;
+          if (reference_cell > 0 && extra < 0.25 * reference_cell) continue;
+          // At least four cells across it, more where the film is thin against the slope.
+          cap = std::max(fraction * film / slope, len / 16);
+          cap = std::min(cap, len / 4);
+        }
+        const double lo = std::max(0.0, c + std::min(out * d0, out * d1));
+        const double hi = std::min(size, c + std::max(out * d0, out * d1));
+        if (hi > lo) zones.push_back({lo, hi, cap, c});
+      }
+    }
+  }
+  std::sort(zones.begin(), zones.end(), [](const WallZone& p, const WallZone& q) { return p.lower < q.lower; });
+  return zones;
+}
+}  // namespace
+
+std::vector<WallZone> wall_zones(const SliderGeometry& slider, int axis, double fraction, const Attitude* attitude,
+                                 double reference_cell) {
+  return wall_segments(slider, axis, fraction, attitude, true, reference_cell);
+}
+
+std::string WallResolution::note() const {
+  if (unresolved == 0) return {};
+  return fmt::format("{} of {} wall zones under-resolved (worst: the wall at {} = {:.2f} um has cells up to {:.3g} um "
+                     "where its profile needs {:.3g} um); the error estimate does not include that error",
+                     unresolved, zones, worst_axis == 0 ? "x" : "y", worst_edge * 1e6, worst_cell * 1e6,
+                     worst_max_cell * 1e6);
+}
+
+WallResolution check_wall_resolution(const core::Grid2D& grid, const SliderGeometry& slider, double fraction,
+                                     const Attitude* attitude, double slack) {
+  WallResolution r;
+  for (int axis : {0, 1}) {
+    const auto& g = axis == 0 ? grid.x : grid.y;
+    const double cell = (axis == 0 ? slider.length : slider.width) / static_cast<double>(std::max<std::size_t>(g.size(), 2) - 1);
+    for (const auto& z : wall_zones(slider, axis, fraction, attitude, cell)) {
+      ++r.zones;
+      double largest = 0;  // cells whose midpoint lies in the zone, or that hold the whole zone
+      for (std::size_t k = 0; k + 1 < g.size(); ++k) {
+        const double a = g[k], b = g[k + 1], m = 0.5 * (a + b);
+        if ((m >= z.lower && m <= z.upper) || (a <= z.lower && b >= z.upper)) largest = std::max(largest, b - a);
+      }
+      const double ratio = largest / z.max_cell;
+      if (ratio > slack) ++r.unresolved;
+      if (ratio > r.worst_ratio)
+        r.worst_ratio = ratio, r.worst_edge = z.edge, r.worst_axis = axis, r.worst_cell = largest,
+        r.worst_max_cell = z.max_cell;
+    }
+  }
+  return r;
+}
+
 core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, std::size_t nx_new,
-                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options) {
+                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options,
+                        const Attitude* attitude) {
   auto problems = options.validate(slider.length, slider.width);
   const std::size_t nx = grid.nx(), ny = grid.ny();
   if (nx < 2 || ny < 2) problems.push_back(fmt::format("the first grid must have at least 2 x 2 nodes, got {} x {}", nx, ny));
@@ -506,16 +711,36 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   auto wx = weights(0, options.adapt_mode_x, options.ipmax_x, options.geometry_weight_x);
   auto wy = weights(1, options.adapt_mode_y, options.ipmax_y, options.geometry_weight_y);
   core::Grid2D out;
-  const auto ex = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{};
-  const auto ey = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{};
+  const auto zx = wall_zones(slider, 0, options.wall_film_fraction, attitude,
+                             slider.length / static_cast<double>(std::max<std::size_t>(nx_new, 2) - 1));
+  const auto zy = wall_zones(slider, 1, options.wall_film_fraction, attitude,
+                             slider.width / static_cast<double>(std::max<std::size_t>(ny_new, 2) - 1));
+  // Edges inside a wall zone get a node, not a face: the zone's cells resolve the wall, and a face put just beside
+  // such an edge takes the wall's extreme film (a rim's top) over the whole link; with a node on the edge each
+  // face samples one smooth side (docs/grids.md 7).
+  auto split = [](const std::vector<double>& edges, const std::vector<WallZone>& zones, bool walled) {
+    std::vector<double> kept;
+    for (double e : edges)
+      if (std::any_of(zones.begin(), zones.end(), [&](const WallZone& z) { return e >= z.lower && e <= z.upper; }) ==
+          walled)
+        kept.push_back(e);
+    return kept;
+  };
+  const auto ax = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{};
+  const auto ay = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{};
+  const auto sx = wall_segments(slider, 0, 1.0, nullptr, false), sy_all = wall_segments(slider, 1, 1.0, nullptr, false);
+  const auto ex = split(ax, zx, false), ey = split(ay, zy, false);
+  const auto wx_edges = split(ax, zx, true), wy_edges = split(ay, zy, true);
   // x edges: the face upstream (below); y edges: the face on the raised side.
   const auto sy = options.snap_to_rail_edges && options.snap_y_faces ? raised_sides(slider, 1, ey) : std::vector<int>{};
   out.x = adapt_axis(grid.x, std::move(wx), slider.length, nx_new, options.difmax_x, options.decay_x, options.x_bands,
                      ex, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_x_faces, {},
-                     options.max_cell_factor);
+                     options.max_cell_factor, zx, options.wall_node_share);
+  if (!wx_edges.empty()) out.x = snap_to_edges(out.x, wx_edges, options.snap_min_cell_ratio);
   out.y = adapt_axis(grid.y, std::move(wy), slider.width, ny_new, options.difmax_y, options.decay_y, options.y_bands,
                      ey, options.snap_to_rail_edges, options.snap_min_cell_ratio, options.snap_y_faces, sy,
-                     options.max_cell_factor);
+                     options.max_cell_factor, zy, options.wall_node_share);
+  if (!wy_edges.empty()) out.y = snap_to_edges(out.y, wy_edges, options.snap_min_cell_ratio);
   return out;
 }
 

@@ -97,7 +97,8 @@ AdaptiveSteadyResult solve_steady_adaptive(const SurfaceModel& surface, const Sl
     if (!out.report.converged() || pass >= options.passes) break;
     attitude = out.report.attitude;  // the next grid starts from the attitude found
     const auto t1 = Clock::now();
-    grid = adapt_grid(out.geometry->grid, out.solver->last_pressure(), initial.nx(), initial.ny(), slider, options.grid);
+    grid = adapt_grid(out.geometry->grid, out.solver->last_pressure(), initial.nx(), initial.ny(), slider, options.grid,
+                      &out.report.attitude);
     out.geometry_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
   }
   if (options.estimate_error && out.report.converged()) {
@@ -138,7 +139,7 @@ AttitudeError estimate_attitude_error(const SurfaceModel& surface, const SliderG
   };
   // The coarse grid: half the intervals of the fine one, adapted to its pressure like the passes (or every other
   // node of a uniform or given grid), solved from the fine attitude with its Jacobian.
-  const core::Grid2D coarse = adapted ? adapt_grid(fine, fine_pressure, cx, cy, slider, options.grid)
+  const core::Grid2D coarse = adapted ? adapt_grid(fine, fine_pressure, cx, cy, slider, options.grid, &fine_report.attitude)
                                       : core::Grid2D{every_other(fine.x), every_other(fine.y)};
   const GridGeometry geometry = build_grid_geometry(surface, coarse);
   SteadySolver solver(geometry, slider, motion, gas, flow, scheme);

@@ -623,3 +623,135 @@ TEST_CASE("a face just upstream of tfc3's trailing step gives a coarse load clos
                                                                                 << y_nodes.load * grams);
   CHECK(std::abs(raised.load - fine.load) < 0.75 * std::abs(y_nodes.load - fine.load));
 }
+
+namespace {
+// A slider with two step rails: a "rim" rail at 150 nm recess whose walls stand proud of it (recess 0 at its edges,
+// 100 nm at 0.5 um outside), and a pad at 0 recess whose walls descend from its top (0 -> 100 nm over 0.5 um).
+SliderGeometry rim_slider(bool reversed) {
+  SliderGeometry g = bare_slider(0.85e-3, 0.7e-3, 2.5e-6);
+  g.wall_profiles.push_back(WallProfile{{0.0, 0.5e-6}, {0.0, 100e-9}});
+  auto rim = hdi::test::rect_rail(0.5e-3, 0.2e-3, 0.8e-3, 0.5e-3, 150e-9, 1);
+  auto pad = hdi::test::rect_rail(0.1e-3, 0.1e-3, 0.2e-3, 0.6e-3, 0.0, 1);
+  if (reversed) std::reverse(rim.vertices.begin(), rim.vertices.end()), std::reverse(pad.vertices.begin(), pad.vertices.end());
+  g.rails = {rim, pad};
+  return g;
+}
+}  // namespace
+
+TEST_CASE("wall zones cover the proud part of a wall outside its edge, with the cell the film's slope asks for",
+          "[airbearing][adaptive][walls]") {
+  // Flat film: hm 20 nm, no pitch, roll, crown. On the rim's walls the film runs from 20 nm at the edge to 120 nm
+  // 0.5 um outside: slope 0.2, so a cell of 0.5 * film / slope = 50 nm lets the film change by at most half of
+  // itself (the film is taken 1e-3 of the segment inside it: 20.1 nm, 50.25 nm). The pad's walls descend from its
+  // own top: no zone.
+  const Attitude att{20e-9, 0, 0};
+  for (bool reversed : {false, true}) {
+    const auto slider = rim_slider(reversed);
+    const auto zx = wall_zones(slider, 0, 0.5, &att, slider.length / 192);
+    const auto zy = wall_zones(slider, 1, 0.5, &att, slider.width / 192);
+    REQUIRE(zx.size() == 2);
+    REQUIRE(zy.size() == 2);
+    // Exact bounds: the edge and 0.5 um outside it (rounding of the sums only).
+    CHECK(zx[0].lower == Approx(0.4995e-3).epsilon(1e-12));
+    CHECK(zx[0].upper == Approx(0.5e-3).epsilon(1e-12));
+    CHECK(zx[1].lower == Approx(0.8e-3).epsilon(1e-12));
+    CHECK(zx[1].upper == Approx(0.8005e-3).epsilon(1e-12));
+    CHECK(zy[0].lower == Approx(0.1995e-3).epsilon(1e-12));
+    CHECK(zy[1].upper == Approx(0.5005e-3).epsilon(1e-12));
+    for (const auto& z : {zx[0], zx[1], zy[0], zy[1]}) CHECK(z.max_cell == Approx(0.5 * 20.1e-9 / 0.2).epsilon(1e-6));
+  }
+  // Without an attitude: four cells across the segment.
+  const auto plain = wall_zones(rim_slider(false), 0, 0.5);
+  REQUIRE(plain.size() == 2);
+  CHECK(plain[0].max_cell == Approx(0.125e-6).epsilon(1e-12));
+  // A film so thick that the wall changes it by less than half: no zone.
+  const Attitude high{300e-9, 0, 0};
+  CHECK(wall_zones(rim_slider(false), 0, 0.5, &high).empty());
+  CHECK(wall_zones(rim_slider(false), 0, 0.0, &att).empty());
+}
+
+TEST_CASE("the adapted grid resolves the wall zones, and the check reports a grid that does not",
+          "[airbearing][adaptive][walls]") {
+  const auto slider = rim_slider(false);
+  const Attitude att{20e-9, 50e-6, 0};
+  Grid2D first{make_uniform_grid(0, slider.length, 65), make_uniform_grid(0, slider.width, 65)};
+  std::vector<double> P(65 * 65, 1.0);
+  for (std::size_t j = 0; j < 65; ++j)
+    for (std::size_t i = 0; i < 65; ++i) P[i + 65 * j] = 1.0 + std::sin(kPi * first.x[i] / slider.length);
+  AdaptiveGridOptions on;
+  const auto with = adapt_grid(first, P, 193, 193, slider, on, &att);
+  const auto res = check_wall_resolution(with, slider, on.wall_film_fraction, &att);
+  CHECK(res.zones == 4);
+  CHECK(res.unresolved == 0);
+  CHECK(res.worst_ratio <= 2.0);
+  CHECK(res.note().empty());
+  // The same options without zones: 4.4 um cells where 0.05 um are needed.
+  AdaptiveGridOptions off = on;
+  off.wall_film_fraction = 0;
+  const auto without = adapt_grid(first, P, 193, 193, slider, off, &att);
+  const auto bad = check_wall_resolution(without, slider, on.wall_film_fraction, &att);
+  CHECK(bad.unresolved == 4);
+  CHECK(bad.worst_ratio > 20);
+  CHECK(bad.note().find("under-resolved") != std::string::npos);
+  // Each wall edge gets a node (not a face) when it has a zone: a face beside it would take the rim's top film.
+  for (double e : {0.5e-3, 0.8e-3}) {
+    const std::size_t k = with.x.locate(e);
+    CHECK((with.x[k] == e || with.x[k + 1] == e));
+  }
+  // Too few nodes for the zones: they take at most wall_node_share of them, and the check says so.
+  const auto small = adapt_grid(first, P, 33, 33, slider, on, &att);
+  CHECK(check_wall_resolution(small, slider, on.wall_film_fraction, &att).unresolved > 0);
+}
+
+TEST_CASE("on a slider with proud rims the wall zones bring the adapted grid's load to a rim-resolving grid's",
+          "[airbearing][adaptive][walls]") {
+  // examples/sliders/deep-walls: its rear step rail (150 nm) has walls that start at recess 0, 1 um rims standing
+  // proud of it. At a fixed attitude near its answer the load is compared with a grid that resolves every rail edge
+  // with 0.15 um cells over +-1.5 um and 8 um cells elsewhere (docs/grids.md 7: 0.1 um and 2 um cells change that
+  // load by 0.05 mN of 15 mN of lift). The adapted grids are built from a first solution on 97^2, as the fly job does.
+  const auto slider = read_rail_file(hdi::test::source_path("examples/sliders/deep-walls/rail.dat")).geometry;
+  const SurfaceModel surface(slider);
+  DiskMotion m{10000 * 2 * kPi / 60, 27e-3, 5.5 * kPi / 180, slider.length / 2, slider.width / 2};
+  const Attitude att{38e-9, 77e-6, -6.2e-6};
+  auto load_on = [&](const Grid2D& grid, std::vector<double>* P = nullptr) {
+    auto gg = build_grid_geometry(surface, grid);
+    auto problem = make_bearing_problem(gg, slider, att, m, standard_air_25c(), FlowModel::FukuiKaneko, att.hm);
+    std::vector<double> p;
+    SolverOptions opt;
+    opt.tolerance = 1e-9;
+    REQUIRE(solve_reynolds(problem, p, opt).converged());
+    ReynoldsOperator op(problem);
+    if (P) *P = p;
+    return pressure_forces(op, p).total;
+  };
+  auto banded = [&](double size, const std::vector<double>& edges) {
+    std::vector<double> x{0.0};
+    auto fill = [&](double to, double h) {
+      const double from = x.back();
+      if (to <= from) return;
+      const auto n = static_cast<std::size_t>(std::ceil((to - from) / h));
+      for (std::size_t i = 1; i <= n; ++i) x.push_back(from + (to - from) * double(i) / double(n));
+    };
+    for (double e : edges) fill(std::max(e - 1.5e-6, x.back()), 8e-6), fill(std::min(e + 1.5e-6, size), 0.15e-6);
+    fill(size, 8e-6);
+    return Grid1D(x);
+  };
+  const Grid2D reference{banded(slider.length, rail_edge_coordinates(slider, 0)),
+                         banded(slider.width, rail_edge_coordinates(slider, 1))};
+  const double ref = load_on(reference);
+  Grid2D first{make_uniform_grid(0, slider.length, 97), make_uniform_grid(0, slider.width, 97)};
+  std::vector<double> P;
+  load_on(first, &P);
+  AdaptiveGridOptions on, off;
+  off.wall_film_fraction = 0;
+  const double with = load_on(adapt_grid(first, P, 193, 193, slider, on, &att));
+  const double without = load_on(adapt_grid(first, P, 193, 193, slider, off, &att));
+  const double uniform = load_on(Grid2D{make_uniform_grid(0, slider.length, 193), make_uniform_grid(0, slider.width, 193)});
+  const double lift = standard_air_25c().pressure * slider.length * slider.length;  // normalization of the loads [N]
+  WARN("deep-walls load at 38 nm / 77 / -6.2 urad [mN]: rim-resolving grid " << ref * lift * 1e3 << ", adapted 193^2 "
+       "with wall zones " << with * lift * 1e3 << ", without " << without * lift * 1e3 << ", uniform 193^2 "
+       << uniform * lift * 1e3);
+  // The zones must remove most of the adapted grid's error, and leave it below the uniform grid's.
+  CHECK(std::abs(with - ref) < 0.3 * std::abs(without - ref));
+  CHECK(std::abs(with - ref) < std::abs(uniform - ref));
+}

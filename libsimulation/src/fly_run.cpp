@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "hdi/airbearing/bearing.hpp"
 #include "hdi/core/error.hpp"
@@ -176,6 +177,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
       if (auto* cl = configure_coarse(s)) contact = cl;
     };
     AttitudeError error;
+    airbearing::WallResolution walls;
     // With an accuracy asked for, the grid is refined (a node between every two) until the estimate meets it.
     std::optional<core::Grid2D> refined;
     for (Attitude from = start;;) {
@@ -208,15 +210,18 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
           sr.reynolds_solves += cost.reynolds_solves, sr.cycles += cost.cycles, sr.seconds += cost.seconds;
         }
       }
+      walls = airbearing::check_wall_resolution(*grid, g, ao.grid.wall_film_fraction, &sr.attitude);
       if (!sr.converged() || !(fc_.accuracy > 0)) break;
-      const double rel = error.relative(sr.attitude);
+      // Under-resolved walls: the estimate cannot see their error, so the accuracy is not known to be met.
+      const double rel = walls.unresolved ? std::numeric_limits<double>::infinity() : error.relative(sr.attitude);
       if (rel <= fc_.accuracy) break;
       const std::size_t nx = 2 * initial.nx() - 1, ny = 2 * initial.ny() - 1;
       if (std::max(nx, ny) > fc_.accuracy_max_nodes) {
         warnings.push_back(fmt::format("run {}: accuracy {:g} not reached on the {} x {} grid (estimate {:.2g}{}); the "
                                        "next grid, {} x {}, is beyond the {} nodes a side allowed",
                                        c.index, fc_.accuracy, initial.nx(), initial.ny(), rel,
-                                       error.valid ? "" : ", " + error.note, nx, ny, fc_.accuracy_max_nodes));
+                                       error.valid ? (walls.unresolved ? ", " + walls.note() : "") : ", " + error.note,
+                                       nx, ny, fc_.accuracy_max_nodes));
         break;
       }
       auto midpoints = [](const core::Grid1D& a) {
@@ -233,6 +238,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
     }
     if (error.valid) c.err_hm = error.hm, c.err_pitch = error.pitch, c.err_roll = error.roll;
     else if (sr.converged()) c.error_note = error.note;
+    if (walls.unresolved) c.error_note += (c.error_note.empty() ? "" : "; ") + walls.note();
     c.grid_nx = grid->nx(), c.grid_ny = grid->ny();
     c.solved_attitude = true;
     c.attitude = sr.attitude;
@@ -275,7 +281,7 @@ bool SliderRuns::solve(FlyCaseResult& c, std::vector<std::string>& warnings, Run
   std::size_t clamped = 0;
   for (int pass = 0; pass <= (fc_.adaptive ? fc_.adapt_passes : 0); ++pass) {
     if (pass > 0) {
-      geo = &geometry_for(adapt_grid(geo->grid, Pf, fc_.initial.nx(), fc_.initial.ny(), g, fc_.adapt_options));
+      geo = &geometry_for(adapt_grid(geo->grid, Pf, fc_.initial.nx(), fc_.initial.ny(), g, fc_.adapt_options, &att));
       Pf.clear();
       c.adapted = true;
     }

@@ -212,7 +212,9 @@ class LegacyWriter final : public ResultWriter {
     for (const auto& c : res.cases) {
       if (c.refinements > 0)
         dat.print("run {}: the grid was refined {} time(s) to meet the accuracy asked for\n", c.index, c.refinements);
-      if (!c.error_note.empty()) dat.print("run {}: no error estimate: {}\n", c.index, one_line(c.error_note));
+      if (!c.error_note.empty())
+        dat.print("run {}: {}: {}\n", c.index, std::isfinite(c.err_hm) ? "the error estimate's caveat" : "no error estimate",
+                  one_line(c.error_note));
     }
     if (header_.contact_on) {
       dat.print("contact and intermolecular loads (forces g, torques about the load point uN m, friction g, real "

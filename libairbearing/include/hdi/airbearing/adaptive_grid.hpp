@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hdi/airbearing/geometry.hpp"
+#include "hdi/airbearing/surface.hpp"
 #include "hdi/core/grid.hpp"
 
 namespace hdi::airbearing {
@@ -53,6 +54,16 @@ struct AdaptiveGridOptions {
   /// reach of a few nodes whatever the weights elsewhere (floor_density; docs/grids.md 2). 0: no floor (the earlier
   /// behaviour: on model1 with difmax 60 it left 48 um cells over the leading pads, 27 uniform cells).
   double max_cell_factor = 3.0;
+  /// Walls on axis-parallel rail edges that stand proud of their own rail (a rim shallower than the rail's top: a
+  /// film minimum narrower than the cells elsewhere, which a face cannot represent; wall_zones): each such sloped
+  /// profile segment across which the film changes by more than this fraction of itself gets cells of
+  /// fraction * film / slope, at least 4 and at most 16 across the segment (the film at the segment's shallow end at
+  /// the attitude adapt_grid is given; without one, 4 across). A 1 um rim standing 150 nm proud of a step rail
+  /// chokes the flow onto it (docs/grids.md 7). 0: no zones (the behaviour before 2026-12-22).
+  double wall_film_fraction = 0.5;
+  /// The largest share of the nodes the wall zones may take, in (0, 1); when the zones would need more, every
+  /// zone's cells grow by the same factor and check_wall_resolution reports the walls as under-resolved.
+  double wall_node_share = 0.4;
   /// Lists every problem (empty when valid) for a slider of the given length and width [m].
   std::vector<std::string> validate(double length, double width) const;
 };
@@ -105,11 +116,50 @@ std::vector<int> raised_sides(const SliderGeometry& slider, int axis, const std:
 /// inside the slider. An edge counts as parallel when its direction is within 1e-6 rad of the axis.
 std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis);
 
+/// One sloped segment of a wall on an axis-parallel rail edge, along the axis normal to the edge, and the largest
+/// cell that resolves it.
+struct WallZone {
+  double lower = 0.0, upper = 0.0;  ///< the segment's extent [m] along the axis
+  double max_cell = 0.0;            ///< the largest cell there [m]
+  double edge = 0.0;                ///< the rail edge's coordinate [m]
+};
+
+/// Zones of the walls on the visible axis-parallel rail edges (axis 0: edges parallel to y, zones along x): one per
+/// sloped profile segment shallower than its rail's top whose film changes by more than `fraction` across it
+/// (AdaptiveGridOptions::wall_film_fraction; the film from `attitude` when given, the smallest of the spacings at
+/// the segment's two ends at three points along the edge), clipped to the slider, sorted by lower bound.
+/// fraction <= 0 gives none.
+/// With an attitude and reference_cell > 0 (the uniform cell of the grid being made), a segment whose resistance to
+/// flow across it, counted as extra length of the rail top's film (integral of (h_top / h)^3 minus its length), is
+/// below a quarter of that cell gets no zone.
+std::vector<WallZone> wall_zones(const SliderGeometry& slider, int axis, double fraction,
+                                 const Attitude* attitude = nullptr, double reference_cell = 0);
+
+/// How well a grid resolves the wall zones: each zone's largest cell against its max_cell.
+struct WallResolution {
+  std::size_t zones = 0;        ///< wall zones on both axes
+  std::size_t unresolved = 0;   ///< zones whose largest cell exceeds max_cell by more than the slack
+  double worst_ratio = 0.0;     ///< largest (largest cell / max_cell) over all zones
+  double worst_edge = 0.0;      ///< that zone's edge [m]
+  int worst_axis = 0;           ///< that zone's axis (0 x, 1 y)
+  double worst_cell = 0.0, worst_max_cell = 0.0;  ///< that zone's largest cell and max_cell [m]
+  /// One sentence for result files ("" when every zone is resolved).
+  std::string note() const;
+};
+
+/// Checks a grid (any: uniform, adapted, read from x.dat / y.dat) against the wall zones of `slider` at `attitude`;
+/// a zone counts as unresolved when its largest cell exceeds max_cell * slack (slack 2: the adapted grid meets
+/// max_cell only up to the share of nodes the zones may take and the trapezoid rule of the equidistribution).
+WallResolution check_wall_resolution(const core::Grid2D& grid, const SliderGeometry& slider, double fraction,
+                                     const Attitude* attitude, double slack = 2.0);
+
 /// A new grid of nx_new by ny_new nodes adapted to a first solution on `grid`: P holds p / pa at the nodes of
 /// `grid` (index i + nx j, x fastest as core::Field2D), which must span the slider [0, L] x [0, W] in metres.
 /// P may be empty when both axes adapt to the geometry. A uniform P (no gradient) gives uniform lines along a
 /// pressure-mode axis (then refined in bands and snapped). Throws ConfigError for invalid options or inputs.
+/// `attitude` (may be null): the attitude P was solved at, for the films of the wall zones.
 core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, std::size_t nx_new,
-                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options = {});
+                        std::size_t ny_new, const SliderGeometry& slider, const AdaptiveGridOptions& options = {},
+                        const Attitude* attitude = nullptr);
 
 }  // namespace hdi::airbearing

@@ -106,7 +106,9 @@ struct FlyCaseResult {
   double err_hm = std::numeric_limits<double>::quiet_NaN();
   double err_pitch = std::numeric_limits<double>::quiet_NaN();
   double err_roll = std::numeric_limits<double>::quiet_NaN();
-  std::string error_note;        ///< why a fly-height run has no estimate (a grid too small to halve, ...)
+  /// Why a fly-height run has no estimate (a grid too small to halve, ...), or what its estimate leaves out (walls
+  /// the grid does not resolve: airbearing::check_wall_resolution).
+  std::string error_note;
   std::size_t grid_nx = 0, grid_ny = 0;  ///< nodes of the grid the answer was solved on
   int refinements = 0;           ///< grid refinements made for FlyJobOptions::accuracy
 };
