@@ -19,6 +19,11 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(SuiteSparseUmfpack REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # threads of the Reynolds solver (GCC's libgomp)
+# Generic formats by the libraries their fields trust (docs/design.md "Libraries for generic formats"): libpng (and
+# its zlib) for the pictures, OpenSSL's libcrypto for SHA-256 and base64, nlohmann-json for every JSON file.
+find_package(PNG REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(nlohmann_json 3 REQUIRED)
 
 include(HdiHelpers)
 

@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <zlib.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -124,7 +126,8 @@ struct Picture {
   std::vector<core::Rgb> palette;
   std::vector<std::uint8_t> index;  // row 0 at the top
 };
-// Decodes the indexed PNG that pressure_svg embeds (8-bit palette, filter 0, stored deflate blocks).
+// Decodes the indexed PNG that pressure_svg embeds (8-bit palette, no interlace): the chunks read here, the zlib
+// stream inflated by zlib, each row's filter (PNG spec 2nd ed. 9.2-9.4: None, Sub, Up, Average, Paeth) undone here.
 Picture decode_png(const std::vector<std::uint8_t>& png) {
   auto be32 = [&](std::size_t at) {
     return (std::uint32_t{png[at]} << 24) | (std::uint32_t{png[at + 1]} << 16) | (std::uint32_t{png[at + 2]} << 8) | png[at + 3];
@@ -139,6 +142,7 @@ Picture decode_png(const std::vector<std::uint8_t>& png) {
       pic.width = be32(d), pic.height = be32(d + 4);
       REQUIRE(png[d + 8] == 8);
       REQUIRE(png[d + 9] == 3);
+      REQUIRE(png[d + 12] == 0);
     } else if (type == "PLTE") {
       for (std::size_t k = 0; k < len; k += 3) pic.palette.push_back({png[d + k], png[d + k + 1], png[d + k + 2]});
     } else if (type == "IDAT") {
@@ -146,19 +150,29 @@ Picture decode_png(const std::vector<std::uint8_t>& png) {
     }
     p += 12 + len;
   }
-  std::vector<std::uint8_t> raw;
-  for (std::size_t p = 2, last = 0; !last;) {
-    last = z.at(p) & 1;
-    REQUIRE(((z[p] >> 1) & 3) == 0);
-    const std::size_t len = z.at(p + 1) | (z.at(p + 2) << 8);
-    raw.insert(raw.end(), z.begin() + static_cast<std::ptrdiff_t>(p + 5), z.begin() + static_cast<std::ptrdiff_t>(p + 5 + len));
-    p += 5 + len;
-  }
-  REQUIRE(raw.size() == (pic.width + 1) * pic.height);
+  const std::size_t row = pic.width + 1;
+  std::vector<std::uint8_t> raw(row * pic.height);
+  uLongf n = static_cast<uLongf>(raw.size());
+  REQUIRE(uncompress(raw.data(), &n, z.data(), static_cast<uLong>(z.size())) == Z_OK);
+  REQUIRE(n == raw.size());
+  std::vector<std::uint8_t> prev(pic.width, 0), cur(pic.width);
   for (std::size_t r = 0; r < pic.height; ++r) {
-    REQUIRE(raw[r * (pic.width + 1)] == 0);
-    pic.index.insert(pic.index.end(), raw.begin() + static_cast<std::ptrdiff_t>(r * (pic.width + 1) + 1),
-                     raw.begin() + static_cast<std::ptrdiff_t>((r + 1) * (pic.width + 1)));
+    const std::uint8_t filter = raw[r * row];
+    const std::uint8_t* f = raw.data() + r * row + 1;
+    for (std::size_t c = 0; c < pic.width; ++c) {
+      const int a = c ? cur[c - 1] : 0, b = prev[c], ab = c ? prev[c - 1] : 0;
+      int pred = 0;
+      if (filter == 1) pred = a;
+      else if (filter == 2) pred = b;
+      else if (filter == 3) pred = (a + b) / 2;
+      else if (filter == 4) {
+        const int p0 = a + b - ab, pa = std::abs(p0 - a), pb = std::abs(p0 - b), pc = std::abs(p0 - ab);
+        pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : ab;
+      } else REQUIRE(filter == 0);
+      cur[c] = static_cast<std::uint8_t>(f[c] + pred);
+    }
+    pic.index.insert(pic.index.end(), cur.begin(), cur.end());
+    prev = cur;
   }
   return pic;
 }
