@@ -57,6 +57,7 @@ Action add_dynamic_command(CLI::App& app) {
     };
     opt->on_warning = [](const std::string& w) { fmt::print(stderr, "hdi: warning: {}\n", w); };
     core::install_interrupt_handlers();  // Ctrl-C / SIGTERM stops between steps and says where
+    opt->command_line = command_line();
     auto result = simulation::run_dynamic_job(*opt);
     fmt::print("{}", result.report());
     if (core::interrupt_requested()) {

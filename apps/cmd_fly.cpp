@@ -77,6 +77,7 @@ Action add_fly_command(CLI::App& app) {
     };
     opt->on_warning = [](const std::string& w) { fmt::print(stderr, "hdi: warning: {}\n", w); };
     core::install_interrupt_handlers();  // Ctrl-C stops between V-cycles and says where (a second one at once)
+    opt->command_line = command_line();
     auto result = simulation::run_fly_job(*opt);
     fmt::print("{}", result.report());
     if (core::interrupt_requested()) {  // a signal after the last poll: the job finished, and then stops

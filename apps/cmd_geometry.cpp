@@ -45,6 +45,7 @@ Action add_geometry_command(CLI::App& app) {
     opt->read.width = (*dims)[1] * 1e-3;
     opt->read.thickness = (*dims)[2] * 1e-3;
     opt->write_files = !*no_files;
+    opt->command_line = command_line();
     auto result = simulation::run_geometry_job(*opt);
     fmt::print("{}", result.report());
     return 0;

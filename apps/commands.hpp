@@ -3,8 +3,14 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace hdi::app {
+/// The process's command line (argv), set by main, for the provenance of the result files.
+inline std::vector<std::string>& command_line() {
+  static std::vector<std::string> args;
+  return args;
+}
 /// Each subcommand registers itself on the parser and returns the action to run when it is selected.
 using Action = std::function<int()>;
 Action add_geometry_command(CLI::App& app);

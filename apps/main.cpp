@@ -1,5 +1,5 @@
 // hdi: the hdisim command-line tool. Subcommands are thin layers over the hdi::simulation facade.
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/core/memory.hpp"
@@ -16,10 +17,15 @@ int main(int argc, char** argv) {
   // skipped for the other commands)
   if (argc > 1 && (std::string_view(argv[1]) == "fly" || std::string_view(argv[1]) == "dynamic")) hdi::core::prefer_passive_openmp_wait(argv);
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
-  CLI::App app{
-      "hdi - head-disk interface simulation (hdisim 0.1.0)\n"
-      "Reads the CML tools' input files as they are (rail.dat in every layout) and writes their outputs.\n"
-      "Example:  hdi geometry examples/tfc3/rail.dat --out out/tfc3"};
+  hdi::app::command_line().assign(argv, argv + argc);
+  CLI::App app{fmt::format("hdi - head-disk interface simulation ({})\n"
+                           "Reads the CML tools' input files as they are (rail.dat in every layout) and writes their "
+                           "outputs.\n"
+                           "Example:  hdi geometry examples/tfc3/rail.dat --out out/tfc3",
+                           hdi::core::program_name())};
+  // hdi --version: the version and the commit the build was configured from (every result file records both)
+  app.set_version_flag("--version", fmt::format("hdi ({}, commit {})", hdi::core::program_name(),
+                                                 hdi::core::program_commit()));
   app.require_subcommand(1);
   auto geometry = hdi::app::add_geometry_command(app);
   auto fly = hdi::app::add_fly_command(app);

@@ -55,6 +55,17 @@ if(TARGET hdi)
                    ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties("app: hdi dynamic stopped by a signal keeps its steps, and its restart equals an uninterrupted run" PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS: stopped at step" FAIL_REGULAR_EXPRESSION "FAIL:")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME "app: the JSON files of hdi fly, dynamic and geometry parse with Python's json and their provenance holds the inputs' SHA-256"
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_files.py $<TARGET_FILE:hdi>
+                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties("app: the JSON files of hdi fly, dynamic and geometry parse with Python's json and their provenance holds the inputs' SHA-256"
+      PROPERTIES PASS_REGULAR_EXPRESSION "PASS: hdi geometry" FAIL_REGULAR_EXPRESSION "FAIL:")
+  endif()
+  add_test(NAME "app: hdi --version prints the version and the commit" COMMAND hdi --version)
+  set_tests_properties("app: hdi --version prints the version and the commit" PROPERTIES
+    PASS_REGULAR_EXPRESSION "hdisim ${PROJECT_VERSION}, commit [^)]+\\)")
   add_test(NAME "app: hdi convert names file line and key of a bad TOML case"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_case.cmake)

@@ -22,8 +22,10 @@
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
 #include "field_files.hpp"
+#include "json_io.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -295,17 +297,6 @@ class History {
   std::vector<std::string> paths_;
 };
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\', o += ch;
-    else if (static_cast<unsigned char>(ch) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(ch));
-    else o += ch;
-  }
-  return o + "\"";
-}
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
-
 }  // namespace
 
 std::vector<std::string> DynamicJobOptions::validate() const {
@@ -344,6 +335,7 @@ std::string DynamicJobResult::report() const {
 DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   if (auto p = opt.validate(); !p.empty()) throw ConfigError("dynamic job: " + p.front());
   DynamicJobResult result;
+  result.provenance = Provenance::start("dynamic", opt.command_line, opt.threads);
   const std::string case_path = case_file_of(opt.case_path);
   const DynamicCaseFile cf = read_dynamic_case(case_path);
   const CaseRef ref{cf, case_path};
@@ -358,6 +350,12 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
 
   // Slider, air, flow, disk, suspension
   const auto rail = read_rail_file(cf.rail_path, {});
+  auto& prov = result.provenance;
+  prov.add_input(is_toml_name(case_path) ? "case" : "dynamics.def", case_path);
+  prov.add_input("rail", cf.rail_path);
+  if (c.old_grid && opt.grid_nodes == 0)
+    for (const char* f : {"x.dat", "y.dat"}) prov.add_input(f, (fs::path(cf.folder) / f).string());
+  if (!opt.restart.empty()) prov.add_input("checkpoint", opt.restart);
   const SliderGeometry& slider = rail.geometry;
   const SurfaceModel surface(slider);
   GasParams gas;
@@ -459,6 +457,19 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     }
   }
   result.nx = grid.x.size(), result.ny = grid.y.size();
+  prov.nx = result.nx, prov.ny = result.ny;
+  prov.grid = fmt::format("{} x {}{}", result.nx, result.ny,
+                          opt.grid_nodes > 0   ? " (uniform, --grid)"
+                          : c.adaptive_grid    ? " (adapted by the steady solve at the start)"
+                          : c.old_grid         ? " (x.dat / y.dat)"
+                                               : " (the case's series)");
+  prov.add_model("suspension", "spring-damper (isusp 0)");
+  prov.add_model("slip", to_string(flow.model()));
+  prov.add_model("convection_scheme", to_string(scheme));
+  prov.add_model("film_time_scheme", "BDF2 (first step backward Euler)");
+  prov.add_model("structure", "Newmark average acceleration");
+  prov.add_model("start", opt.from_steady ? "steady attitude" : "case attitude");
+  prov.add_model("time_step_s", fmt::format("{}", dopt.dt));
   if (restart && (grid.x.nodes() != ck.grid.x.nodes() || grid.y.nodes() != ck.grid.y.nodes()))
     throw InputError(opt.restart, 0, "grid_x",
                      "the run's set-up gives another grid than the checkpoint's (a different thread count?): the "
@@ -594,43 +605,66 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
 
   // The summary
   {
+    using detail::Json, detail::number_or_null;
     const fs::path jp = out / "dynamic.json";
-    std::ofstream j(jp);
     const auto& s = result.final_state;
     const auto& st = result.statistics;
-    j << "{\n  \"program\": \"hdisim 0.1.0\",\n";
-    j << "  \"case\": " << json_string(case_path) << ",\n  \"rail\": " << json_string(cf.rail_path) << ",\n";
-    j << "  \"status\": " << json_string(to_string(result.status)) << ",\n  \"message\": " << json_string(result.message)
-      << ",\n";
-    j << "  \"parameters\": {\"dt_s\": " << json_number(dopt.dt) << ", \"end_time_s\": " << json_number(static_cast<double>(steps) * dopt.dt)
-      << ", \"steps\": " << steps << ", \"nx\": " << result.nx << ", \"ny\": " << result.ny
-      << ", \"adaptive_grid\": " << (c.adaptive_grid && opt.grid_nodes == 0 ? "true" : "false")
-      << ", \"start\": " << json_string(opt.from_steady ? "steady attitude" : "case attitude")
-      << ", \"output_every\": " << opt.output_every << ", \"checkpoint_every\": " << opt.checkpoint_every
-      << ", \"restarted_from_step\": " << result.first_step << "},\n";
-    j << "  \"models\": {\"suspension\": \"spring-damper (isusp 0)\", \"slip\": " << json_string(to_string(flow.model()))
-      << ", \"convection_scheme\": " << json_string(to_string(scheme))
-      << ", \"film_time_scheme\": \"BDF2 (first step backward Euler)\", \"structure\": \"Newmark average acceleration\""
-      << ", \"coupling_tolerance_m\": " << json_number(dopt.coupling_tolerance)
-      << ", \"reynolds_tolerance\": " << json_number(dopt.reynolds.tolerance) << ", \"gas\": {\"pressure_Pa\": "
-      << json_number(gas.pressure) << ", \"mean_free_path_m\": " << json_number(gas.mean_free_path)
-      << ", \"viscosity_Pa_s\": " << json_number(gas.viscosity) << "}},\n";
-    j << "  \"steps_done\": " << result.steps << ",\n  \"statistics\": {\"steps\": " << st.steps
-      << ", \"coupling_iterations\": " << st.coupling_iterations << ", \"cycles\": " << st.cycles
-      << ", \"sweeps\": " << st.sweeps << ", \"jacobian_solves\": " << st.jacobian_solves
-      << ", \"not_converged\": " << st.not_converged << ", \"solver_seconds\": " << json_number(st.seconds)
-      << "},\n  \"wall_seconds\": " << json_number(result.wall_seconds) << ",\n";
+    result.provenance.finish();
+    Json j = Json::object();
+    j["program"] = result.provenance.program;
+    j["case"] = case_path;
+    j["rail"] = cf.rail_path;
+    j["status"] = to_string(result.status);
+    j["message"] = result.message;
+    j["parameters"] = {{"dt_s", dopt.dt},
+                       {"end_time_s", static_cast<double>(steps) * dopt.dt},
+                       {"steps", steps},
+                       {"nx", result.nx},
+                       {"ny", result.ny},
+                       {"adaptive_grid", c.adaptive_grid && opt.grid_nodes == 0},
+                       {"start", opt.from_steady ? "steady attitude" : "case attitude"},
+                       {"output_every", opt.output_every},
+                       {"checkpoint_every", opt.checkpoint_every},
+                       {"restarted_from_step", result.first_step}};
+    j["models"] = {{"suspension", "spring-damper (isusp 0)"},
+                   {"slip", to_string(flow.model())},
+                   {"convection_scheme", to_string(scheme)},
+                   {"film_time_scheme", "BDF2 (first step backward Euler)"},
+                   {"structure", "Newmark average acceleration"},
+                   {"coupling_tolerance_m", number_or_null(dopt.coupling_tolerance)},
+                   {"reynolds_tolerance", number_or_null(dopt.reynolds.tolerance)},
+                   {"gas", {{"pressure_Pa", number_or_null(gas.pressure)},
+                            {"mean_free_path_m", number_or_null(gas.mean_free_path)},
+                            {"viscosity_Pa_s", number_or_null(gas.viscosity)}}}};
+    j["steps_done"] = result.steps;
+    j["statistics"] = {{"steps", st.steps},
+                       {"coupling_iterations", st.coupling_iterations},
+                       {"cycles", st.cycles},
+                       {"sweeps", st.sweeps},
+                       {"jacobian_solves", st.jacobian_solves},
+                       {"not_converged", st.not_converged},
+                       {"solver_seconds", number_or_null(st.seconds)}};
+    j["wall_seconds"] = number_or_null(result.wall_seconds);
     if (result.has_steady)
-      j << "  \"steady_attitude\": {\"hm_m\": " << json_number(result.steady.hm)
-        << ", \"pitch_rad\": " << json_number(result.steady.pitch) << ", \"roll_rad\": " << json_number(result.steady.roll)
-        << "},\n";
-    j << "  \"final_state\": {\"time_s\": " << json_number(s.time) << ", \"hm_m\": " << json_number(s.attitude.hm)
-      << ", \"pitch_rad\": " << json_number(s.attitude.pitch) << ", \"roll_rad\": " << json_number(s.attitude.roll)
-      << ", \"z_m\": " << json_number(s.q[0]) << ", \"vz_m_per_s\": " << json_number(s.velocity[0])
-      << ", \"pitch_rate_rad_per_s\": " << json_number(s.velocity[1])
-      << ", \"roll_rate_rad_per_s\": " << json_number(s.velocity[2]) << ", \"force_N\": " << json_number(s.loads.force)
-      << "}\n}\n";
+      j["steady_attitude"] = {{"hm_m", number_or_null(result.steady.hm)},
+                              {"pitch_rad", number_or_null(result.steady.pitch)},
+                              {"roll_rad", number_or_null(result.steady.roll)}};
+    j["final_state"] = {{"time_s", number_or_null(s.time)},
+                        {"hm_m", number_or_null(s.attitude.hm)},
+                        {"pitch_rad", number_or_null(s.attitude.pitch)},
+                        {"roll_rad", number_or_null(s.attitude.roll)},
+                        {"z_m", number_or_null(s.q[0])},
+                        {"vz_m_per_s", number_or_null(s.velocity[0])},
+                        {"pitch_rate_rad_per_s", number_or_null(s.velocity[1])},
+                        {"roll_rate_rad_per_s", number_or_null(s.velocity[2])},
+                        {"force_N", number_or_null(s.loads.force)}};
+    j["provenance"] = detail::provenance_json(result.provenance, false);
+    detail::write_json_file(jp, j);
     result.written.push_back(jp.string());
+    // provenance.json: the record with every file written (the 4.21 history files have no room for it)
+    result.provenance.outputs = result.written;
+    result.provenance.outputs.push_back((out / "provenance.json").string());
+    result.written.push_back(write_provenance(out, result.provenance));
   }
   if (!stopped.empty()) throw core::Interrupted(stop_signal, stopped);
   return result;

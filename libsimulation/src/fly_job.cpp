@@ -10,9 +10,11 @@
 #include "fly_run.hpp"
 #include "fly_setup.hpp"
 #include "hdi/airbearing/svg.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/core/units.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
 
 namespace hdi::simulation {
@@ -34,9 +36,9 @@ void write_geometry_only(const detail::FlyCase& fc, FlyJobResult& res) {
   }
   const auto m = surface.min_spacing(att);
   auto dat = fmt::output_file((out / "result.dat").string());
-  dat.print("hdisim 0.1.0 geometry only (isolv = 2); grid {} x {}; attitude hm {:.5E} m, pitch {:.5E} rad, roll "
+  dat.print("{} geometry only (isolv = 2); grid {} x {}; attitude hm {:.5E} m, pitch {:.5E} rad, roll "
             "{:.5E} rad\n",
-            fc.initial.nx(), fc.initial.ny(), att.hm, att.pitch, att.roll);
+            core::program_name(), fc.initial.nx(), fc.initial.ny(), att.hm, att.pitch, att.roll);
   dat.print("fly heights at the points of interest (nm):\n");
   for (const auto& p : g0.points_of_interest) dat.print(" {:>10.4f}", surface.spacing(att, p.x, p.y) * 1e9);
   dat.print("\nminimum spacing {:.4f} nm at ({:.4f}, {:.4f}) mm (exact geometry)\n", m.h * 1e9, m.x * 1e3, m.y * 1e3);
@@ -82,17 +84,51 @@ int sensitivity_id(const SensitivityCase& v) {
   return 0;
 }
 
-FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
+// The inputs, model choices and grid of a case, in its provenance record.
+void record_case(const detail::FlyCase& fc, Provenance& p) {
+  p.add_input(is_toml_name(fc.run_path) ? "case" : "run", fc.run_path);
+  p.add_input("rail", fc.rail_path);
+  if (fc.run.ioldg)
+    for (const char* f : {"x.dat", "y.dat"}) p.add_input(f, (fc.folder / f).string());
+  p.add_model("drag", std::string(to_string(fc.models.drag)));
+  p.add_model("wall_corners", std::string(to_string(fc.models.wall_corners)));
+  p.add_model("wall_visibility", std::string(to_string(fc.models.wall_visibility)));
+  p.add_model("gravity_m_per_s2", fmt::format("{}", fc.models.gravity));
+  p.add_model("flow", to_string(detail::flow_for(fc.run).model()));
+  p.add_model("convection_scheme", to_string(detail::scheme_for(fc.run.ischeme)));
+  p.add_model("solution", !fc.solves ? "geometry only" : fc.fly_height ? "fly height" : "fixed attitude");
+  p.add_model("reynolds_solver", fc.solver.method == SolverOptions::Method::Direct ? "direct" : "multigrid");
+  p.add_model("asperity_contact", fc.contact.asperity ? "on" : "off");
+  p.add_model("intermolecular_forces", fc.contact.surface_forces ? "on" : "off");
+  p.nx = fc.initial.nx(), p.ny = fc.initial.ny();
+  p.grid = fmt::format("{} x {}{}{}", p.nx, p.ny,
+                       fc.adaptive ? fmt::format(", adapted to each run ({} pass{})", fc.adapt_passes, fc.adapt_passes == 1 ? "" : "es")
+                                   : "",
+                       fc.accuracy > 0 ? fmt::format(", refined to an estimated error of {:g}", fc.accuracy) : "");
+}
+
+// The end of a job's record: the end time and the files written (provenance.json among them).
+void finish_provenance(const fs::path& out, FlyJobResult& res) {
+  if (res.provenance.end_time.empty()) res.provenance.finish();  // the time result.dat and result.json give
+  res.provenance.outputs = res.written;
+  res.provenance.outputs.push_back((out / "provenance.json").string());
+  res.written.push_back(write_provenance(out, res.provenance));
+}
+
+FlyJobResult fly_job(const FlyJobOptions& opt, bool& started, Provenance& provenance) {
   FlyJobResult res;
   CallbackObserver observer;
   observer.run = opt.on_run;
   observer.warning = opt.on_warning;
   const detail::FlyCase fc = detail::set_up_fly_case(opt, res.warnings, observer);
+  record_case(fc, provenance);
+  res.provenance = provenance;
   res.run = fc.run;
   const auto& run = fc.run;
   const auto& out = fc.out;
   if (!fc.solves) {
     write_geometry_only(fc, res);
+    finish_provenance(out, res);
     return res;
   }
 
@@ -149,7 +185,13 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
                                                     : fmt::format("runs 1-{} are complete above", c.index - 1);
             const std::string note = fmt::format("{} during {}: {}; {} run(s) not solved", e.what(), where, done,
                                                  fc.total_runs - c.index + 1);
+            res.provenance.finish();
             reporter.stopped(res, note);
+            try {  // the stop must reach the caller whatever the disk says
+              for (const auto& f : reporter.paths()) res.written.push_back(f);
+              finish_provenance(out, res);
+            } catch (const std::exception&) {
+            }
             throw core::Interrupted(e.signal(),
                                     fmt::format("{} during {}; {} finished run(s) are in {} (result.dat, result.csv, "
                                                 "result.json say where the job stopped)",
@@ -171,23 +213,26 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   // Field files of the last run's grid (the reference writes its final grid) and slider.
   if (!last_surface) last_surface = std::make_unique<SurfaceModel>(fc.slider, detail::surface_params_for(fc.models));
   const auto files = reporter.paths();
+  res.provenance.finish();
   reporter.finish(res);
   detail::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   for (const auto& f : files) res.written.push_back(f);
+  finish_provenance(out, res);
   return res;
 }
 }  // namespace
 
 FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   bool started = false;
+  Provenance provenance = Provenance::start("fly", opt.command_line, opt.solver.threads);
   try {
-    return fly_job(opt, started);
+    return fly_job(opt, started, provenance);
   } catch (const Error& e) {
-    write_failed_job(detail::output_folder(opt), !opt.output_dir.empty(), e.what(), started);
+    write_failed_job(detail::output_folder(opt), !opt.output_dir.empty(), e.what(), started, &provenance);
     throw;
   } catch (const std::bad_alloc&) {
     write_failed_job(detail::output_folder(opt), !opt.output_dir.empty(),
-                     "out of memory (the case needs more memory than this machine gives)", started);
+                     "out of memory (the case needs more memory than this machine gives)", started, &provenance);
     throw;
   }
 }

@@ -24,7 +24,9 @@ void write_text(const std::string& path, const std::string& text) {
 
 GeometryJobResult run_geometry_job(const GeometryJobOptions& opt) {
   GeometryJobResult res;
+  res.provenance = Provenance::start("geometry", opt.command_line, 0);
   res.file = airbearing::read_rail_file(opt.rail_path, opt.read);
+  res.provenance.add_input("rail", opt.rail_path);
   const auto& g = res.file.geometry;
   airbearing::SurfaceModel surface(g);
   res.pieces = surface.piece_count();
@@ -37,6 +39,8 @@ GeometryJobResult run_geometry_job(const GeometryJobOptions& opt) {
   fs::create_directories(opt.output_dir, ec);
   if (ec) throw InputError(opt.output_dir, 0, "", fmt::format("cannot create the output folder: {}", ec.message()));
   const std::size_t nx = opt.nx ? opt.nx : 193, ny = opt.ny ? opt.ny : 193;
+  res.provenance.nx = nx, res.provenance.ny = ny;
+  res.provenance.grid = fmt::format("{} x {} (uniform, geom.dat)", nx, ny);
   core::Grid2D grid{core::make_uniform_grid(0, g.length, nx), core::make_uniform_grid(0, g.width, ny)};
   auto path = [&](const char* name) { return (fs::path(opt.output_dir) / name).string(); };
   core::write_grid_file(path("x.dat"), grid.x, g.length);
@@ -56,6 +60,10 @@ GeometryJobResult run_geometry_job(const GeometryJobOptions& opt) {
                                 layout == res.file.layout ? res.file.header2 : std::string());
     res.written.push_back(path(name.c_str()));
   }
+  res.provenance.finish();
+  res.provenance.outputs = res.written;
+  res.provenance.outputs.push_back(path("provenance.json"));
+  res.written.push_back(write_provenance(opt.output_dir, res.provenance));
   return res;
 }
 

@@ -9,12 +9,14 @@
 #include <fstream>
 #include <optional>
 
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/fortran_format.hpp"
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
 #include "hdi/simulation/fly_job.hpp"
+#include "json_io.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -67,40 +69,56 @@ std::string csv_header(std::size_t points) {
 }
 // A number, or nothing when it is not known (NaN: no estimate, no suction force).
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string(); }
-// A JSON number, or null.
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("null"); }
 // A CSV text field: quotes doubled.
 std::string csv_text(const std::string& t) {
   std::string s = "\"";
   for (char ch : t) s += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return s + "\"";
 }
-// A JSON string: quotes, backslashes and control characters escaped.
-std::string json_text(const std::string& raw) {
-  const std::string t = text_as_utf8(raw);  // messages may quote run.dat's Latin-1 lines
-  std::string s = "\"";
-  for (char ch : t) {
-    if (ch == '"' || ch == '\\') s += '\\', s += ch;
-    else if (static_cast<unsigned char>(ch) < 0x20) s += fmt::format("\\u{:04x}", static_cast<int>(ch));
-    else s += ch;
-  }
-  return s + "\"";
-}
-std::string json_poi(const FlyCaseResult& c) {
-  std::string s;
-  for (double h : c.poi_fh) s += fmt::format("{}{:.9g}", s.empty() ? "" : ", ", h);
-  return s;
-}
 // The stiffness matrix in SI (rows force N, pitch torque N m, roll torque N m about the load point; columns per m
 // toward the disk, per rad pitch, per rad roll), or null.
-std::string json_stiffness(const FlyCaseResult& c) {
-  if (!c.has_stiffness) return "null";
-  std::string s = "{\"rows\": [\"force_N\", \"pitch_torque_Nm\", \"roll_torque_Nm\"], \"columns\": [\"per_m_toward_disk\", "
-                  "\"per_rad_pitch\", \"per_rad_roll\"], \"values\": [";
-  for (int i = 0; i < 3; ++i)
-    s += fmt::format("{}[{:.9g}, {:.9g}, {:.9g}]", i ? ", " : "", stiffness_si(c, i, 0), stiffness_si(c, i, 1),
-                     stiffness_si(c, i, 2));
-  return s + "]}";
+detail::Json json_stiffness(const FlyCaseResult& c) {
+  if (!c.has_stiffness) return nullptr;
+  detail::Json values = detail::Json::array();
+  for (int i = 0; i < 3; ++i) values.push_back({stiffness_si(c, i, 0), stiffness_si(c, i, 1), stiffness_si(c, i, 2)});
+  return {{"rows", {"force_N", "pitch_torque_Nm", "roll_torque_Nm"}},
+          {"columns", {"per_m_toward_disk", "per_rad_pitch", "per_rad_roll"}},
+          {"values", values}};
+}
+// One run of result.json: its place in the case, the attitude and loads in SI, the model choices, the error
+// estimate and the status (the keys of the file before it went through nlohmann-json, in their order).
+detail::Json json_run(const FlyCaseResult& c) {
+  using detail::number_or_null;
+  detail::Json r = detail::Json::object();
+  r["run"] = c.index;
+  r["radius_m"] = c.radius, r["skew_deg"] = c.skew_deg, r["rpm"] = c.rpm, r["altitude_m"] = c.altitude;
+  r["hm_m"] = c.attitude.hm, r["pitch_rad"] = c.attitude.pitch, r["roll_rad"] = c.attitude.roll;
+  r["force_N"] = c.force, r["force_pos_N"] = c.force_pos, r["force_neg_N"] = c.force_neg;
+  r["xc_m"] = c.xc, r["yc_m"] = c.yc, r["pitch_torque_Nm"] = c.pitch_torque, r["roll_torque_Nm"] = c.roll_torque;
+  r["min_fh_m"] = c.min_fh, r["min_x_m"] = c.min_x, r["min_y_m"] = c.min_y;
+  r["contact_force_N"] = c.contact_force, r["contact_pitch_torque_Nm"] = c.contact_pitch_torque;
+  r["contact_roll_torque_Nm"] = c.contact_roll_torque;
+  r["imf_force_N"] = c.imf_force, r["imf_pitch_torque_Nm"] = c.imf_pitch_torque;
+  r["imf_roll_torque_Nm"] = c.imf_roll_torque;
+  r["friction_N"] = c.friction_force, r["real_contact_area_m2"] = c.real_contact_area;
+  r["contact_p_max_Pa"] = c.contact_p_max, r["total_force_N"] = c.total_force();
+  r["drag_x_N"] = c.drag_x, r["drag_y_N"] = c.drag_y;
+  r["shear_pitch_torque_Nm"] = c.shear_pitch_torque, r["shear_roll_torque_Nm"] = c.shear_roll_torque;
+  r["poi_fh_m"] = c.poi_fh;
+  r["stiffness"] = json_stiffness(c);
+  r["case"] = c.variant;
+  r["models"] = c.models.describe();
+  r["err_hm_m"] = number_or_null(c.err_hm), r["err_pitch_rad"] = number_or_null(c.err_pitch);
+  r["err_roll_rad"] = number_or_null(c.err_roll);
+  r["xc_pos_m"] = number_or_null(c.xc_pos), r["yc_pos_m"] = number_or_null(c.yc_pos);
+  r["xc_neg_m"] = number_or_null(c.xc_neg), r["yc_neg_m"] = number_or_null(c.yc_neg);
+  r["yaw_torque_Nm"] = c.yaw_torque, r["shear_force_x_N"] = c.shear_force_x, r["shear_force_y_N"] = c.shear_force_y;
+  r["grid"] = {c.grid_nx, c.grid_ny};
+  r["refinements"] = c.refinements;
+  r["error_note"] = c.error_note;
+  r["ok"] = c.ok;
+  r["status"] = c.status;
+  return r;
 }
 
 // result.dat in the reference's layout (CML Quick4 4.032, as its files show): a header with the case's radii,
@@ -122,9 +140,10 @@ class LegacyWriter final : public ResultWriter {
     static const RunFile none;
     const RunFile& run = h.run ? *h.run : none;
     const auto& g = h.slider;
-    // The reference's first two lines name the program and where to report bugs; ours the program and the model
-    // choices of the job (free text there: no reader takes values from them).
-    dat.print(" HDISIM VERSION 0.1.0   RESULT.DAT (CML QUICK4 4.032 LAYOUT)\n");
+    // The reference's first two lines name the program and where to report bugs; ours the program with the commit
+    // it was built from and the model choices of the job (free text there: no reader takes values from them).
+    dat.print(" HDISIM VERSION {}   RESULT.DAT (CML QUICK4 4.032 LAYOUT)   COMMIT {}\n", core::program_version(),
+              core::program_commit());
     dat.print(" MODELS: {}\n", h.models.describe());
     std::string radii, skews, rpms, alts;
     for (double r : run.radii) radii += fortran_f(r * 1e3, 8, 4);
@@ -234,6 +253,8 @@ class LegacyWriter final : public ResultWriter {
       dat.print("warnings:\n");
       for (const auto& w : res.warnings) dat.print("  {}\n", w);
     }
+    dat.print("provenance (also in provenance.json):\n");
+    for (const auto& l : res.provenance.text_lines()) dat.print("  {}\n", l);
   }
   fs::path path_;
   std::optional<fmt::ostream> dat_;
@@ -300,44 +321,19 @@ class JsonWriter final : public ResultWriter {
   }
   void add_run(const FlyCaseResult&) override {}
   void finish(const FlyJobResult& res, const std::string& interrupted) override {
-    auto f = fmt::output_file(path());
-    f.print("{{\n  \"program\": \"{}\",\n  \"mode\": \"{}\",\n  \"grid\": [{}, {}],\n  \"adaptive\": {},\n"
-            "  \"models\": {},\n{}  \"runs\": [\n",
-            header_.program, header_.fly_height ? "fly height" : "fixed attitude", header_.nx, header_.ny,
-            header_.adaptive ? "true" : "false", json_text(header_.models.describe()),
-            interrupted.empty() ? std::string() : fmt::format("  \"interrupted\": {},\n", json_text(interrupted)));
-    for (std::size_t k = 0; k < res.cases.size(); ++k) {
-      const auto& c = res.cases[k];
-      f.print("    {{\"run\": {}, \"radius_m\": {:.9g}, \"skew_deg\": {:.9g}, \"rpm\": {:.9g}, \"altitude_m\": {:.9g}, "
-              "\"hm_m\": {:.9g}, \"pitch_rad\": {:.9g}, \"roll_rad\": {:.9g}, \"force_N\": {:.9g}, \"force_pos_N\": "
-              "{:.9g}, \"force_neg_N\": {:.9g}, \"xc_m\": {:.9g}, \"yc_m\": {:.9g}, \"pitch_torque_Nm\": {:.9g}, "
-              "\"roll_torque_Nm\": {:.9g}, \"min_fh_m\": {:.9g}, \"min_x_m\": {:.9g}, \"min_y_m\": {:.9g}, "
-              "\"contact_force_N\": {:.9g}, "
-              "\"contact_pitch_torque_Nm\": {:.9g}, \"contact_roll_torque_Nm\": {:.9g}, \"imf_force_N\": {:.9g}, "
-              "\"imf_pitch_torque_Nm\": {:.9g}, \"imf_roll_torque_Nm\": {:.9g}, \"friction_N\": {:.9g}, "
-              "\"real_contact_area_m2\": {:.9g}, \"contact_p_max_Pa\": {:.9g}, \"total_force_N\": {:.9g}, "
-              "\"drag_x_N\": {:.9g}, \"drag_y_N\": {:.9g}, \"shear_pitch_torque_Nm\": {:.9g}, "
-              "\"shear_roll_torque_Nm\": {:.9g}, "
-              "\"poi_fh_m\": [{}], \"stiffness\": {}, \"case\": {}, \"models\": {}, \"err_hm_m\": {}, "
-              "\"err_pitch_rad\": {}, \"err_roll_rad\": {}, \"xc_pos_m\": {}, \"yc_pos_m\": {}, \"xc_neg_m\": {}, "
-              "\"yc_neg_m\": {}, \"yaw_torque_Nm\": {:.9g}, \"shear_force_x_N\": {:.9g}, "
-              "\"shear_force_y_N\": {:.9g}, \"grid\": [{}, {}], \"refinements\": {}, \"error_note\": {}, \"ok\": {}, "
-              "\"status\": {}}}{}\n",
-              c.index, c.radius, c.skew_deg, c.rpm, c.altitude, c.attitude.hm, c.attitude.pitch, c.attitude.roll,
-              c.force, c.force_pos, c.force_neg, c.xc, c.yc, c.pitch_torque, c.roll_torque, c.min_fh, c.min_x, c.min_y,
-              c.contact_force,
-              c.contact_pitch_torque, c.contact_roll_torque, c.imf_force, c.imf_pitch_torque, c.imf_roll_torque,
-              c.friction_force, c.real_contact_area, c.contact_p_max, c.total_force(), c.drag_x, c.drag_y,
-              c.shear_pitch_torque, c.shear_roll_torque, json_poi(c), json_stiffness(c), json_text(c.variant),
-              json_text(c.models.describe()), json_number(c.err_hm), json_number(c.err_pitch), json_number(c.err_roll),
-              json_number(c.xc_pos), json_number(c.yc_pos), json_number(c.xc_neg), json_number(c.yc_neg),
-              c.yaw_torque, c.shear_force_x, c.shear_force_y, c.grid_nx, c.grid_ny, c.refinements,
-              json_text(c.error_note), c.ok ? "true" : "false", json_text(c.status),
-              k + 1 < res.cases.size() ? "," : "");
-    }
-    f.print("  ],\n  \"warnings\": [");
-    for (std::size_t k = 0; k < res.warnings.size(); ++k) f.print("{}{}", k ? ", " : "", json_text(res.warnings[k]));
-    f.print("]\n}}\n");
+    detail::Json j = detail::Json::object();
+    j["program"] = header_.program;
+    j["mode"] = header_.fly_height ? "fly height" : "fixed attitude";
+    j["grid"] = {header_.nx, header_.ny};
+    j["adaptive"] = header_.adaptive;
+    j["models"] = header_.models.describe();
+    if (!interrupted.empty()) j["interrupted"] = interrupted;
+    detail::Json runs = detail::Json::array();
+    for (const auto& c : res.cases) runs.push_back(json_run(c));
+    j["runs"] = runs;
+    j["warnings"] = res.warnings;
+    j["provenance"] = detail::provenance_json(res.provenance, false);
+    detail::write_json_file(path_, j);
   }
 
  private:
@@ -402,7 +398,8 @@ std::vector<std::string> JobReporter::paths() const {
   return p;
 }
 
-void write_failed_job(const fs::path& out, bool create_folder, const std::string& why, bool started) {
+void write_failed_job(const fs::path& out, bool create_folder, const std::string& why, bool started,
+                      const Provenance* provenance) {
   std::error_code ec;
   if (create_folder) fs::create_directories(out, ec);
   if (!fs::is_directory(out, ec)) return;
@@ -414,7 +411,7 @@ void write_failed_job(const fs::path& out, bool create_folder, const std::string
       if (started)
         dat << "the job stopped:\n";
       else
-        dat << "hdisim 0.1.0 fly job stopped before its first run (input error); no run was solved\n"
+        dat << core::program_name() << " fly job stopped before its first run (input error); no run was solved\n"
             << fmt::format("{:>4}  {}\n", "run", "status");
       dat << fmt::format("{:>4}  {}\n", 0, status);
     }
@@ -437,10 +434,21 @@ void write_failed_job(const fs::path& out, bool create_folder, const std::string
       if (!started) csv << header << "\n";
       csv << row << "\n";
     }
-    auto f = fmt::output_file((out / "result.json").string());
-    f.print("{{\n  \"program\": \"hdisim 0.1.0\",\n  \"ok\": false,\n  \"error\": {},\n  \"runs\": [\n    {{\"run\": 0, "
-            "\"ok\": false, \"status\": {}}}\n  ]\n}}\n",
-            json_text(one_line(why)), json_text(status));
+    detail::Json j = detail::Json::object();
+    j["program"] = core::program_name();
+    j["ok"] = false;
+    j["error"] = one_line(why);
+    j["runs"] = detail::Json::array({detail::Json{{"run", 0}, {"ok", false}, {"status", status}}});
+    if (provenance) {
+      Provenance p = *provenance;
+      p.finish();
+      j["provenance"] = detail::provenance_json(p, false);
+      detail::write_json_file(out / "result.json", j);
+      for (const char* f : {"result.dat", "result.csv", "result.json"}) p.outputs.push_back((out / f).string());
+      write_provenance(out, p);
+    } else {
+      detail::write_json_file(out / "result.json", j);
+    }
   } catch (const std::exception&) {
     // the error itself is what the user needs to see; an unwritable folder adds nothing to it
   }

@@ -3,8 +3,8 @@ hdi_add_catch_test(test_simulation PREFIX "simulation: "
           test_dynamics_file.cpp
           test_mutation.cpp
           test_dynamic_solver.cpp test_dynamic_job.cpp
-          test_tfc3_attitude.cpp
-  LIBS hdi::simulation fmt::fmt)
+          test_tfc3_attitude.cpp test_provenance.cpp
+  LIBS hdi::simulation fmt::fmt nlohmann_json::nlohmann_json)
 
 # Our legacy files against the reference's (gzip-compressed in data/tfc3_reference): zlib reads them.
 find_package(ZLIB)

@@ -23,6 +23,7 @@
 
 #include "hdi/airbearing/steady.hpp"
 #include "hdi/simulation/dynamic_solver.hpp"
+#include "hdi/simulation/provenance.hpp"
 
 namespace hdi::simulation {
 
@@ -50,6 +51,8 @@ struct DynamicJobOptions {
   int threads = 0;               ///< Reynolds solve threads (0: OpenMP's default)
   std::function<void(const DynamicProgress&)> on_progress;  ///< after every step
   std::function<void(const std::string&)> on_warning;
+  /// The process's command line, argv[0] first, for the provenance of the result files (empty: a library call).
+  std::vector<std::string> command_line;
   std::vector<std::string> validate() const;
 };
 
@@ -66,6 +69,8 @@ struct DynamicJobResult {
   airbearing::Attitude steady;     ///< the steady attitude when one was solved (adaptive grid or from_steady)
   bool has_steady = false;
   std::vector<std::string> written, warnings;
+  /// Where the results came from, as dynamic.json and provenance.json record it.
+  Provenance provenance;
   bool ok() const { return status == Status::Completed; }
   /// A few lines for stdout: status, steps, final attitude, files.
   std::string report() const;

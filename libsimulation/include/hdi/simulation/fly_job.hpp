@@ -10,6 +10,7 @@
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/surface.hpp"
 #include "hdi/simulation/model_choices.hpp"
+#include "hdi/simulation/provenance.hpp"
 #include "hdi/simulation/run_file.hpp"
 
 namespace hdi::simulation {
@@ -44,6 +45,8 @@ struct FlyJobOptions {
   /// Called at once with a warning the caller should see before the job runs (a grid that needs gigabytes); it is
   /// also kept in the result's warnings, as all others are.
   std::function<void(const std::string&)> on_warning;
+  /// The process's command line, argv[0] first, for the provenance of the result files (empty: a library call).
+  std::vector<std::string> command_line;
 };
 
 /// One run (a radius/skew pair at one rpm and altitude).
@@ -116,6 +119,9 @@ struct FlyJobResult {
   RunFile run;
   std::vector<FlyCaseResult> cases;
   std::vector<std::string> written, warnings;
+  /// Where the results came from (version, commit, command line, inputs' SHA-256, models, grid, threads, host,
+  /// times), as result.json, result.dat's trailer and provenance.json record it.
+  Provenance provenance;
   std::string report() const;
 };
 

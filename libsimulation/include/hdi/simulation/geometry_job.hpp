@@ -6,6 +6,7 @@
 #include "hdi/airbearing/geometry.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/surface.hpp"
+#include "hdi/simulation/provenance.hpp"
 
 namespace hdi::simulation {
 
@@ -17,6 +18,8 @@ struct GeometryJobOptions {
   std::size_t nx = 0, ny = 0;           ///< grid of geom.dat (0: 193 x 193, the tfc3 default)
   bool write_files = true;              ///< write geom.dat, x.dat, y.dat, rails.svg
   std::string convert_layout;           ///< if set ("quick300", "quick400", "cml7"): also write rail_<layout>.dat
+  /// The process's command line, argv[0] first, for provenance.json (empty: a library call).
+  std::vector<std::string> command_line;
 };
 
 /// One recess level of the summary.
@@ -34,6 +37,7 @@ struct GeometryJobResult {
   std::size_t pieces = 0;               ///< trapezoids of the exact decomposition
   double mean_offset = 0;               ///< slider-averaged g [m] (exact integral / area)
   std::vector<std::string> written;     ///< files written
+  Provenance provenance;                ///< where the files came from (also in provenance.json beside them)
   /// A human-readable report of all of the above.
   std::string report() const;
 };

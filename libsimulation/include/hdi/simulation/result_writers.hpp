@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "hdi/airbearing/geometry.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/simulation/model_choices.hpp"
+#include "hdi/simulation/provenance.hpp"
 #include "hdi/simulation/run_file.hpp"
 
 namespace hdi::simulation {
@@ -46,7 +48,7 @@ class CallbackObserver : public JobObserver {
 
 /// What the result writers know of a job before its first run.
 struct JobHeader {
-  std::string program = "hdisim 0.1.0";
+  std::string program = core::program_name();
   bool fly_height = false;         ///< fly-height (isolv = 1) or fixed-attitude solution
   std::size_t nx = 0, ny = 0;      ///< the initial grid
   bool adaptive = false;           ///< grids adapted to each run
@@ -100,8 +102,10 @@ class JobReporter {
 
 /// result.dat, result.csv and result.json of a job that stopped on an error outside its runs: a row marked failed
 /// that says why. `started`: the job had written rows (the row is added to them) or not (the files are replaced).
-/// Writes nothing when the folder does not exist; never throws.
-void write_failed_job(const std::filesystem::path& folder, bool create_folder, const std::string& why, bool started);
+/// With `provenance` (the job's record as started), result.json holds it and provenance.json is written. Writes
+/// nothing when the folder does not exist; never throws.
+void write_failed_job(const std::filesystem::path& folder, bool create_folder, const std::string& why, bool started,
+                      const Provenance* provenance = nullptr);
 
 /// A message as one line (line breaks and the indentation after them become one space).
 std::string one_line(const std::string& message);
