@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -130,9 +131,9 @@ TEST_CASE("the dynamic job on tfc3 writes 4.21's fhhist, hpoint and load columns
     for (std::size_t i = 0; i < 33; i += 8) CHECK(p2[j][i] == Approx(solver.pressure()[i + 33 * j]).epsilon(1e-10));
   const auto csv = read_rows(out / "dynamic.csv", 1);
   CHECK(csv.size() == 9);
-  const std::string json = read_text(out / "dynamic.json");
-  CHECK(json.find("\"status\": \"completed\"") != std::string::npos);
-  CHECK(json.find("\"steps_done\": 30") != std::string::npos);
+  const auto json = nlohmann::json::parse(read_text(out / "dynamic.json"));
+  CHECK(json.at("status").get<std::string>() == "completed");
+  CHECK(json.at("steps_done").get<long>() == 30);
 }
 
 TEST_CASE("a dynamic run interrupted and restarted from its checkpoint gives the uninterrupted run's numbers bit for "
@@ -158,7 +159,7 @@ TEST_CASE("a dynamic run interrupted and restarted from its checkpoint gives the
   INFO(note);
   CHECK(note.find(" at step 17 of 30") != std::string::npos);
   CHECK(read_rows(b / "fhhist.dat").size() == 18);  // steps 0..17: the files end where it stopped
-  CHECK(read_text(b / "dynamic.json").find("\"status\": \"interrupted\"") != std::string::npos);
+  CHECK(nlohmann::json::parse(read_text(b / "dynamic.json")).at("status").get<std::string>() == "interrupted");
 
   auto again = coarse(b, 3e-6);
   again.checkpoint_every = 10;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
@@ -370,9 +371,10 @@ TEST_CASE("a case that cannot be read leaves a result.dat row marked failed in p
     REQUIRE(head.size() == row.size());
     const auto status = std::find(head.begin(), head.end(), "status") - head.begin();
     CHECK(row[static_cast<std::size_t>(status)].rfind("failed: ", 0) == 0);
-    const auto json = read_text(fs::path(opt.folder) / "result.json");
-    CHECK(json.find("\"ok\": false") != std::string::npos);
-    CHECK(json.find("converged") == std::string::npos);
+    const auto json = nlohmann::json::parse(read_text(fs::path(opt.folder) / "result.json"));
+    CHECK_FALSE(json.at("ok").get<bool>());
+    REQUIRE(json.at("runs").size() == 1);  // the earlier job's run is gone
+    CHECK(json.at("runs").at(0).at("status").get<std::string>().rfind("failed: ", 0) == 0);
   };
   // a missing rail file
   fs::rename(dir / "rail.dat", dir / "rail.keep");
@@ -418,9 +420,11 @@ TEST_CASE("result.json stays UTF-8 when a warning quotes a Latin-1 line of run.d
   opt.folder = dir.string();
   const auto res = run_fly_job(opt);
   REQUIRE(res.warnings.size() == 1);
-  const auto json = read_text(dir / "result.json");
-  CHECK(json.find("SBL_params (\xC2\xB5m)") != std::string::npos);  // the µ as UTF-8
-  CHECK(json.find("(\xB5m)") == std::string::npos);
+  const auto written = read_text(dir / "result.json");
+  CHECK(written.find("SBL_params (\xC2\xB5m)") != std::string::npos);  // the µ as UTF-8
+  CHECK(written.find("(\xB5m)") == std::string::npos);
+  const auto json = nlohmann::json::parse(written);  // throws on invalid UTF-8
+  CHECK(json.at("warnings").at(0).get<std::string>().find("SBL_params (\xC2\xB5m)") != std::string::npos);
 }
 
 TEST_CASE("the shear files add up to the shear force result.dat reports and to the reference's drag",
@@ -498,10 +502,16 @@ TEST_CASE("a fixed-attitude run computes the stiffness when istiff = 1, and it m
   REQUIRE(c.poi_fh.size() == 4);
   for (std::size_t k = 0; k < 4; ++k) CHECK(value(fmt::format("poi{}_fh_m", k + 1)) == Approx(c.poi_fh[k]));
   CHECK(value("min_x_m") == Approx(c.min_x));
-  const auto json = read_text(dir / "result.json");
-  CHECK(json.find("\"min_y_m\"") != std::string::npos);
-  CHECK(json.find("\"poi_fh_m\": [") != std::string::npos);
-  CHECK(json.find("\"per_rad_pitch\"") != std::string::npos);
+  const auto jrun = nlohmann::json::parse(read_text(dir / "result.json")).at("runs").at(0);
+  CHECK(jrun.at("min_y_m").get<double>() == c.min_y);  // the same double
+  REQUIRE(jrun.at("poi_fh_m").size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) CHECK(jrun.at("poi_fh_m").at(k).get<double>() == c.poi_fh[k]);
+  const auto& stiff = jrun.at("stiffness");
+  CHECK(stiff.at("columns").at(1).get<std::string>() == "per_rad_pitch");
+  REQUIRE(stiff.at("values").size() == 3);
+  for (const auto& r : stiff.at("values")) CHECK(r.size() == 3);
+  // the CSV's value to its 9 significant digits
+  CHECK(stiff.at("values").at(0).at(0).get<double>() == Approx(value("k_force_hm_N_per_m")).epsilon(1e-8));
 }
 
 TEST_CASE("shear and mass flow files of a flat film hold the Couette values", "[simulation][fly][fields]") {
@@ -571,7 +581,7 @@ TEST_CASE("a load the bearing cannot carry is a failed row, not a hang or a cras
   CHECK(res.cases[0].status.rfind("failed: ", 0) == 0);
   const auto dat = read_text(dir / "result.dat");
   CHECK(dat.find("failed: attitude not found") != std::string::npos);
-  CHECK(read_text(dir / "result.json").find("\"ok\": false") != std::string::npos);
+  CHECK_FALSE(nlohmann::json::parse(read_text(dir / "result.json")).at("runs").at(0).at("ok").get<bool>());
   // the job's warnings are kept with its results
   REQUIRE(res.warnings.size() == 1);
   CHECK(res.warnings[0].find("do_humidity") != std::string::npos);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "hdi/airbearing/gas.hpp"
 #include "hdi/core/error.hpp"
@@ -334,10 +335,10 @@ TEST_CASE("an interrupted job keeps its finished runs and says in its files wher
   CHECK(lines_starting(csv, "run,") == 1);  // the header
   CHECK(lines_starting(csv, "1,") == 1);
   CHECK(lines_starting(csv, "2,") == 0);
-  const auto json = text_of(dir / "result.json");
-  CHECK(json.find("\"interrupted\": \"interrupted (SIGINT) during run 2 of 3") != std::string::npos);
-  CHECK(json.find("\"run\": 1,") != std::string::npos);
-  CHECK(json.find("\"run\": 2,") == std::string::npos);
+  const auto json = nlohmann::json::parse(text_of(dir / "result.json"));
+  CHECK(json.at("interrupted").get<std::string>().rfind("interrupted (SIGINT) during run 2 of 3", 0) == 0);
+  REQUIRE(json.at("runs").size() == 1);
+  CHECK(json.at("runs").at(0).at("run").get<int>() == 1);
 }
 
 TEST_CASE("a job interrupted before its first run says that no run was finished", "[simulation][fly][interrupt]") {
