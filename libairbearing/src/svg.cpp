@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hdi/airbearing/geometry_grid.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/png.hpp"
 
@@ -54,6 +55,13 @@ std::string xml_escape(const std::string& s) {
     else o += c;
   }
   return o;
+}
+
+// What wrote the picture (a picture copied into a report keeps it): the program, its version and commit. The job's
+// full record (inputs and their SHA-256, command line) is provenance.json beside it.
+std::string provenance_metadata() {
+  return fmt::format("<metadata id=\"provenance\">written by {} (commit {})</metadata>\n",
+                     xml_escape(core::program_name()), xml_escape(core::program_commit()));
 }
 
 // Round tick step (1, 2 or 5 times a power of ten) giving about `n` intervals over `span`.
@@ -107,6 +115,7 @@ std::string rails_svg(const SurfaceModel& surface, double ppm) {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.0f} {:.0f}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       W, H, W, H);
+  s += provenance_metadata();
   s += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"{}\" stroke=\"black\"/>\n",
                    X(0), Y(g.width), g.length * ppm, g.width * ppm, depth_colour(t_of(g.base_recess)));
   s += rail_outlines_svg(
@@ -230,6 +239,7 @@ std::string pressure_svg(const SliderGeometry& g, const core::Grid2D& grid, std:
       "height=\"{:.0f}\" viewBox=\"0 0 {:.0f} {:.0f}\" font-family=\"sans-serif\" font-size=\"12\">\n"
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       Wsvg, Hsvg, Wsvg, Hsvg);
+  s += provenance_metadata();
   if (!opt.title.empty())
     s += fmt::format("<text x=\"{:.2f}\" y=\"20\" font-size=\"14\">{}</text>\n", left, xml_escape(opt.title));
   s += fmt::format("<image id=\"pressure-field\" x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" "

@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/svg.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/png.hpp"
 #include "test_util.hpp"
@@ -237,6 +239,14 @@ TEST_CASE("the pressure picture is well-formed XML with one outline per rail", "
   CHECK(outlines == k.g.rails.size());
   CHECK(k.g.rails.size() == 8);  // tfc3
   CHECK(images == 1);
+}
+
+TEST_CASE("both pictures name the program and the commit that wrote them in their metadata", "[airbearing][svg]") {
+  Case k;
+  const std::string expected = std::string("<metadata id=\"provenance\">written by hdisim ") +
+                               hdi::core::program_version() + " (commit " + hdi::core::program_commit() + ")</metadata>";
+  CHECK(pressure_svg(k.g, k.grid, k.P, {}).find(expected) != std::string::npos);
+  CHECK(rails_svg(SurfaceModel(k.g)).find(expected) != std::string::npos);
 }
 
 TEST_CASE("the cell with the peak pressure has the top colour of the colour bar", "[airbearing][svg]") {

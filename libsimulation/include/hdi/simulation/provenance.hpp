@@ -2,7 +2,8 @@
 /// \file Where a result came from: the program's version and commit, the command line, the input files with their
 /// SHA-256, the model choices, the grid, the thread count, the host and the start and end times. Every job keeps one
 /// (its result's `provenance`), embeds it in its JSON result files and in the free-text parts of the legacy files
-/// that have them (result.dat's first line and its trailer), and writes it beside its outputs as provenance.json,
+/// that have them (result.dat's first line and its trailer; the SVG pictures name program and commit in their
+/// metadata), and writes it beside its outputs as provenance.json,
 /// which covers the files whose layout has no room for it (docs/formats.md "Provenance"). A job records it with
 /// Provenance::start, add_input per file read, and at the end finish + write_provenance.
 #include <cstdint>
