@@ -1,6 +1,6 @@
 #pragma once
 /// \file The JSON files of hdi::simulation (result.json, dynamic.json, provenance.json, ...), all written and read
-/// through nlohmann-json: objects keep their keys in the order written; a double is printed in the shortest form
+/// through nlohmann-json: objects keep their keys in the order written; a double is printed in a short form
 /// that reads back to the same double (a non-finite one as null); text that is not UTF-8 (run.dat's Latin-1
 /// lines) is transcoded; a file that does not parse is an InputError naming its line.
 #include <cmath>

@@ -76,7 +76,7 @@ TEST_CASE("result.json holds each number of a run as the very double the job com
   const auto j = read_json(dir / "result.json");
   REQUIRE(j.at("runs").size() == 1);
   const auto& r = j.at("runs").at(0);
-  // written as text and parsed back: every value is the same double, bit for bit (shortest round-trip form)
+  // written as text and parsed back: every value is the same double, bit for bit (Grisu2 output, round trip guaranteed)
   const std::pair<const char*, double> values[] = {
       {"radius_m", c.radius},       {"skew_deg", c.skew_deg},       {"rpm", c.rpm},
       {"hm_m", c.attitude.hm},      {"pitch_rad", c.attitude.pitch}, {"roll_rad", c.attitude.roll},
