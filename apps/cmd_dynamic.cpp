@@ -44,10 +44,14 @@ Action add_dynamic_command(CLI::App& app) {
                   "write checkpoint.txt every N steps (--restart continues from it, see docs/formats.md)")
       ->check(CLI::Range(0, 100000000));
   cmd->add_option("--restart", opt->restart, "continue from a checkpoint.txt (same case and options)");
+  cmd->add_option("--vtk", opt->vtk_every,
+                  "write the fields for ParaView every N steps (vtk/dynamicNNNNNN.vtr: pressure, spacing; dynamic.pvd)")
+      ->check(CLI::Range(0, 100000000));
   cmd->add_option("--threads", opt->threads, "Reynolds solve threads (0: OpenMP's default)")->check(CLI::Range(0, 1024));
   return [opt]() {
     // Progress on stderr at most every 2 s: simulated time, steps per second, the wall time still needed.
     opt->on_progress = [last = std::chrono::steady_clock::time_point{}](const simulation::DynamicProgress& p) mutable {
+      if (p.start) return;  // the state before the first step
       const auto now = std::chrono::steady_clock::now();
       if (p.step != p.steps && now - last < std::chrono::seconds(2)) return;
       last = now;

@@ -51,6 +51,9 @@ Action add_fly_command(CLI::App& app) {
       ->expected(3)
       ->check(number_check([](double v) { return std::abs(v) < 1e6; },
                            "three finite numbers (hm nm, pitch urad, roll urad)", "finite"));
+  cmd->add_flag("--vtk", opt->vtk,
+                "also write fieldsNN.vtr per run for ParaView (pressure, spacing, recess, shear, contact and "
+                "intermolecular pressure at the nodes, SI) and fields.pvd listing them");
   cmd->add_flag("--direct", *direct, "use Newton with the sparse direct solver instead of multigrid");
   auto* tol = cmd->add_option("--tolerance", opt->solver.tolerance,
                                "relative residual of the Reynolds solve (default: run.dat's akmax)")

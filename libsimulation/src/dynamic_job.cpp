@@ -22,7 +22,9 @@
 #include "hdi/core/grid_io.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
+#include "hdi/simulation/dynamics_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
+#include "hdi/simulation/vtk_files.hpp"
 #include "field_files.hpp"
 
 namespace hdi::simulation {
@@ -314,6 +316,7 @@ std::vector<std::string> DynamicJobOptions::validate() const {
   if (!(end_time >= 0) || !std::isfinite(end_time)) p.push_back("end_time: expected >= 0 s (0: the case's)");
   if (output_every < 1) p.push_back("output_every: expected >= 1");
   if (checkpoint_every < 0) p.push_back("checkpoint_every: expected >= 0");
+  if (vtk_every < 0) p.push_back("vtk_every: expected >= 0");
   if (grid_nodes != 0 && grid_nodes < 5) p.push_back("grid_nodes: expected 0 (the case's grid) or >= 5");
   return p;
 }
@@ -345,8 +348,13 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   if (auto p = opt.validate(); !p.empty()) throw ConfigError("dynamic job: " + p.front());
   DynamicJobResult result;
   const std::string case_path = case_file_of(opt.case_path);
-  const DynamicCaseFile cf = read_dynamic_case(case_path);
+  const DynamicCaseFile cf = opt.case_file ? *opt.case_file : read_dynamic_case(case_path);
   const CaseRef ref{cf, case_path};
+  if (opt.case_file)  // changed in code: checked as the readers check a file
+    check_dynamic_case(cf.dyn, case_path, [&](const std::string& field) {
+      auto k = cf.sources.find(field);
+      return k == cf.sources.end() ? 0 : k->second.second;
+    });
   check_supported(ref);
   const DynamicCase& c = cf.dyn;
   result.warnings = cf.warnings;
@@ -503,6 +511,24 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   for (const auto& p : history.paths()) result.written.push_back(p);
   if (!restart) history.row(0, solver.state(), nullptr);
 
+  // Snapshots for ParaView (vtk_every): a .vtr per snapshot, dynamic.pvd listing them
+  std::vector<std::pair<double, std::string>> snapshots;
+  auto snapshot = [&](long k) {
+    const auto& P = solver.pressure();
+    const auto& a = solver.state().attitude;
+    std::vector<double> p(P.size()), gauge(P.size()), h(P.size());
+    for (std::size_t n = 0; n < P.size(); ++n) p[n] = P[n] * gas.pressure, gauge[n] = p[n] - gas.pressure;
+    for (std::size_t j = 0; j < grid.ny(); ++j)
+      for (std::size_t i = 0; i < grid.nx(); ++i) h[i + grid.nx() * j] = surface.spacing(a, grid.x[i], grid.y[j]);
+    fs::create_directories(out / "vtk");
+    const std::string name = fmt::format("vtk/dynamic{:06d}.vtr", k);
+    write_vtr((out / name).string(), grid.x.nodes(), grid.y.nodes(),
+              {{"pressure_Pa", &p}, {"gauge_pressure_Pa", &gauge}, {"spacing_m", &h}}, solver.state().time);
+    snapshots.emplace_back(solver.state().time, name);
+    write_pvd((out / "dynamic.pvd").string(), snapshots);
+  };
+  if (opt.vtk_every > 0 && !restart) snapshot(step);
+
   const fs::path ck_path = out / "checkpoint.txt";
   auto checkpoint_of = [&](long k) {
     Checkpoint c2;
@@ -510,6 +536,24 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     c2.grid = grid, c2.pressure = solver.pressure();
     return c2;
   };
+
+  auto progress = [&](long k, double wall, long done) {
+    if (!opt.on_progress) return;
+    DynamicProgress pr;
+    pr.start = done == 0;
+    pr.step = k, pr.steps = steps, pr.time = solver.state().time, pr.end_time = static_cast<double>(steps) * dopt.dt;
+    pr.wall_seconds = wall;
+    pr.steps_per_second = wall > 0 ? static_cast<double>(done) / wall : 0;
+    pr.eta_seconds = pr.steps_per_second > 0 ? static_cast<double>(steps - k) / pr.steps_per_second : 0;
+    pr.state = &solver.state();
+    pr.grid = &grid;
+    pr.pressure = &solver.pressure();
+    try {
+      opt.on_progress(pr);
+    } catch (...) {  // the observer's trouble is not the job's
+    }
+  };
+  progress(step, 0.0, 0);  // the start (step 0, or the checkpoint's)
 
   // The time loop
   std::string stopped;
@@ -534,18 +578,8 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     const bool final = step == steps;
     if (step % opt.output_every == 0 || final) history.row(step, solver.state(), &last);
     if (opt.checkpoint_every > 0 && step % opt.checkpoint_every == 0 && !final) write_checkpoint(ck_path, checkpoint_of(step));
-    if (opt.on_progress) {
-      DynamicProgress pr;
-      pr.step = step, pr.steps = steps, pr.time = solver.state().time, pr.end_time = static_cast<double>(steps) * dopt.dt;
-      pr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-      pr.steps_per_second = pr.wall_seconds > 0 ? static_cast<double>(done_here) / pr.wall_seconds : 0;
-      pr.eta_seconds = pr.steps_per_second > 0 ? static_cast<double>(steps - step) / pr.steps_per_second : 0;
-      pr.state = &solver.state();
-      try {
-        opt.on_progress(pr);
-      } catch (...) {  // the observer's trouble is not the job's
-      }
-    }
+    if (opt.vtk_every > 0 && (step % opt.vtk_every == 0 || final)) snapshot(step);
+    progress(step, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), done_here);
   }
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   result.steps = step;
@@ -570,6 +604,10 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     result.message = fmt::format("step {} failed ({}): {}", step + 1, to_string(last.status), last.message);
   }
   if (fs::exists(ck_path) && opt.checkpoint_every > 0) result.written.push_back(ck_path.string());
+  if (!snapshots.empty()) {
+    for (const auto& s2 : snapshots) result.written.push_back((out / s2.second).string());
+    result.written.push_back((out / "dynamic.pvd").string());
+  }
 
   // The last level's pressure: p2.dat (P = p / pa, ny lines of nx values, like pressNN.dat) and its picture
   {

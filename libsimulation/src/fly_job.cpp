@@ -14,6 +14,7 @@
 #include "hdi/core/interrupt.hpp"
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/result_writers.hpp"
+#include "hdi/simulation/vtk_files.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -72,6 +73,52 @@ void write_run_fields(const detail::FlyCase& fc, const detail::SliderRuns& runs,
   }
 }
 
+// The fields of a solved run in SI (FlyJobOptions::on_fields, the VTK files).
+FlyRunFields run_fields(const detail::SliderRuns& runs, const FlyCaseResult& c, const detail::RunOutput& o) {
+  FlyRunFields f;
+  const auto& grid = *o.grid;
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  f.x = grid.x.nodes(), f.y = grid.y.nodes();
+  f.ambient_pressure = o.gas.pressure;
+  f.pressure.resize(nx * ny);
+  for (std::size_t k = 0; k < f.pressure.size(); ++k) f.pressure[k] = o.pressure[k] * o.gas.pressure;
+  f.spacing.resize(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) f.spacing[i + nx * j] = runs.surface().spacing(c.attitude, f.x[i], f.y[j]);
+  f.surface_offset = sample_offset(runs.surface(), grid).values();
+  f.contact_pressure.assign(nx * ny, 0.0), f.imf_pressure.assign(nx * ny, 0.0);
+  if (o.contact) {
+    if (o.contact->contact_pressure.values().size() == nx * ny) f.contact_pressure = o.contact->contact_pressure.values();
+    if (o.contact->imf_pressure.values().size() == nx * ny) f.imf_pressure = o.contact->imf_pressure.values();
+  }
+  if (o.shear) {
+    f.couette_x = o.shear->couette_x, f.poiseuille_x = o.shear->poiseuille_x;
+    f.couette_y = o.shear->couette_y, f.poiseuille_y = o.shear->poiseuille_y;
+  }
+  return f;
+}
+
+// fieldsNN.vtr of a run: the fields at the nodes, SI names.
+void write_run_vtk(const fs::path& out, const FlyCaseResult& c, const FlyRunFields& f, std::vector<std::string>& written) {
+  std::vector<double> gauge(f.pressure);
+  for (double& p : gauge) p -= f.ambient_pressure;
+  std::vector<VtkField> fields{{"pressure_Pa", &f.pressure},
+                               {"gauge_pressure_Pa", &gauge},
+                               {"spacing_m", &f.spacing},
+                               {"surface_offset_m", &f.surface_offset},
+                               {"contact_pressure_Pa", &f.contact_pressure},
+                               {"imf_pressure_Pa", &f.imf_pressure}};
+  std::vector<double> sx, sy;
+  if (!f.couette_x.empty()) {
+    sx = f.node_shear_x(), sy = f.node_shear_y();
+    fields.push_back({"shear_x_Pa", &sx});
+    fields.push_back({"shear_y_Pa", &sy});
+  }
+  const auto name = (out / fmt::format("fields{:02d}.vtr", c.index)).string();
+  write_vtr(name, f.x, f.y, fields, static_cast<double>(c.index));
+  written.push_back(name);
+}
+
 // result.dat's signed identifier of a sensitivity case (its header lists them).
 int sensitivity_id(const SensitivityCase& v) {
   static const std::pair<const char*, int> ids[] = {{"crown", 1},        {"camber", 2},       {"twist", 3},
@@ -116,6 +163,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   core::Grid2D last_grid = fc.initial;
   const SliderGeometry* last_slider = &fc.slider;
   std::unique_ptr<SurfaceModel> last_surface;
+  std::vector<std::pair<double, std::string>> vtk_runs;  // fields.pvd: run number -> fieldsNN.vtr
   for (const auto& variant : fc.variants) {
     detail::SliderRuns runs(fc, variant);
     const SliderGeometry& g = variant.slider;
@@ -133,6 +181,18 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
             detail::RunOutput o;
             if (runs.solve(c, res.warnings, o)) {
               write_run_fields(fc, runs, c, o, res);
+              if (fc.keep_fields) {
+                const FlyRunFields f = run_fields(runs, c, o);
+                if (opt.vtk) {
+                  write_run_vtk(out, c, f, res.written);
+                  vtk_runs.emplace_back(static_cast<double>(c.index), fs::path(res.written.back()).filename().string());
+                  write_pvd((out / "fields.pvd").string(), vtk_runs);
+                }
+                if (opt.on_fields) try {
+                    opt.on_fields(c, f);
+                  } catch (const std::exception&) {  // the observer's trouble is not the job's
+                  }
+              }
               last_grid = *o.grid;
             }
             res.cases.push_back(c);
@@ -174,6 +234,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started) {
   reporter.finish(res);
   detail::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   for (const auto& f : files) res.written.push_back(f);
+  if (!vtk_runs.empty()) res.written.push_back((out / "fields.pvd").string());
   return res;
 }
 }  // namespace
@@ -190,6 +251,38 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
                      "out of memory (the case needs more memory than this machine gives)", started);
     throw;
   }
+}
+
+namespace {
+// A face field of (nx - 1) x ny (along = true: faces between nodes i and i + 1 of a row) or nx x (ny - 1) averaged to
+// the nodes; an edge node takes its one face.
+std::vector<double> faces_to_nodes(const std::vector<double>& a, const std::vector<double>& b, std::size_t nx,
+                                   std::size_t ny, bool along_x) {
+  std::vector<double> n(nx * ny, 0.0);
+  if (a.empty() || nx < 2 || ny < 2) return n;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      double sum = 0;
+      int count = 0;
+      auto add = [&](std::size_t k) { sum += a[k] + b[k], ++count; };
+      if (along_x) {
+        if (i > 0) add(i - 1 + (nx - 1) * j);
+        if (i + 1 < nx) add(i + (nx - 1) * j);
+      } else {
+        if (j > 0) add(i + nx * (j - 1));
+        if (j + 1 < ny) add(i + nx * j);
+      }
+      n[i + nx * j] = sum / count;
+    }
+  return n;
+}
+}  // namespace
+
+std::vector<double> FlyRunFields::node_shear_x() const {
+  return faces_to_nodes(couette_x, poiseuille_x, x.size(), y.size(), true);
+}
+std::vector<double> FlyRunFields::node_shear_y() const {
+  return faces_to_nodes(couette_y, poiseuille_y, x.size(), y.size(), false);
 }
 
 std::string FlyJobResult::report() const {

@@ -87,12 +87,13 @@ void SliderRuns::spacing_min(FlyCaseResult& c, const Attitude& a) const {
   for (const auto& p : slider_.points_of_interest) c.poi_fh.push_back(surface_->spacing(a, p.x, p.y));
 }
 
-// The contact and surface-force loads of a finished run at its attitude (with their maps under isave).
+// The contact and surface-force loads of a finished run at its attitude (with their maps under isave or when the
+// job hands out its fields).
 void SliderRuns::contact_results(FlyCaseResult& c, const ContactLoads* contact, const Attitude& a,
                                  RunOutput& output) const {
   if (!contact) return;
   const double xl = slider_.length / 2 + fc_.run.xf0, yl = slider_.width / 2 + fc_.run.yf0;
-  const auto& e = output.contact.emplace(contact->evaluate(a, xl, yl, fc_.run.isave != 0));
+  const auto& e = output.contact.emplace(contact->evaluate(a, xl, yl, fc_.run.isave != 0 || fc_.keep_fields));
   c.has_contact = fc_.contact.asperity, c.has_imf = fc_.contact.surface_forces;
   c.contact_force = e.loads.contact_force, c.contact_pitch_torque = e.loads.contact_moment_x;
   c.contact_roll_torque = e.loads.contact_moment_y;

@@ -145,7 +145,15 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fs::path folder(opt.folder);
   CaseFile cf;
   std::string run_path;
-  if (!opt.run_path.empty()) {  // instead of <folder>/run.dat: a run.dat's rail is still <folder>/rail.dat
+  if (opt.case_file) {  // read (and perhaps changed) by the caller
+    cf = *opt.case_file;
+    if (fs::is_regular_file(folder)) folder = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
+    run_path = !opt.run_path.empty() ? opt.run_path : (folder / "run.dat").string();
+    check_run_values(cf.run, run_path, [&](const std::string& field) {
+      auto k = cf.run.sources.find(field);
+      return k == cf.run.sources.end() ? 0 : k->second.second;
+    });
+  } else if (!opt.run_path.empty()) {  // instead of <folder>/run.dat: a run.dat's rail is still <folder>/rail.dat
     run_path = opt.run_path;
     cf = read_case(run_path);
     if (!is_toml_name(run_path)) cf.rail_path = (folder / "rail.dat").string();
@@ -191,6 +199,7 @@ FlyCase set_up_fly_case(const FlyJobOptions& opt, std::vector<std::string>& warn
   fc.adapt_passes = opt.adapt_passes;
   fc.accuracy = opt.accuracy > 0 ? opt.accuracy : run.accuracy;
   fc.accuracy_max_nodes = opt.accuracy_max_nodes;
+  fc.keep_fields = opt.vtk || static_cast<bool>(opt.on_fields);
   fc.adapt_options = adaptive_options_for(run);
   if (fc.adaptive) {
     auto problems = fc.adapt_options.validate(rail.geometry.length, rail.geometry.width);

@@ -50,6 +50,7 @@ struct FlyCase {
   /// this (FlyJobOptions::accuracy, TOML [solution] accuracy); 0: solve on the case's grid only.
   double accuracy = 0;
   std::size_t accuracy_max_nodes = 2049;  ///< the largest side the refinement goes to
+  bool keep_fields = false;           ///< the job hands out each run's fields (FlyJobOptions::on_fields, vtk)
 };
 
 /// Where a job writes, known before any input is read: --out, else the case folder (a case file's folder).

@@ -18,10 +18,13 @@
 /// cost of the replayed steps (one thread, or any fixed number, keeps the reductions reproducible).
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hdi/airbearing/steady.hpp"
+#include "hdi/core/grid.hpp"
+#include "hdi/simulation/dynamic_case.hpp"
 #include "hdi/simulation/dynamic_solver.hpp"
 
 namespace hdi::simulation {
@@ -29,16 +32,22 @@ namespace hdi::simulation {
 /// Progress after a step, for the caller's eyes.
 struct DynamicProgress {
   long step = 0, steps = 0;      ///< steps done (counting those before a restart), steps of the whole run
+  bool start = false;            ///< the call at the start, before this job's first step
   double time = 0, end_time = 0; ///< simulated time now and at the end [s]
   double wall_seconds = 0;       ///< since this job started stepping
   double steps_per_second = 0;   ///< of this job
   double eta_seconds = 0;        ///< wall time still needed at that rate
   const DynamicState* state = nullptr;
+  const core::Grid2D* grid = nullptr;              ///< the run's grid [m]
+  const std::vector<double>* pressure = nullptr;   ///< p / pa at its nodes now (node (i, j) at i + nx j)
 };
 
 struct DynamicJobOptions {
   std::string case_path = ".";   ///< a folder holding dynamics.def + rail.dat, a dynamics.def, or a .toml case
   std::string output_dir;        ///< where outputs go (default: the case's folder); created
+  /// The case already read (and perhaps changed in code, as the Python module does): case_path is not read, it
+  /// names the case in messages and in the checkpoint's identity; the case's folder and rail_path are used.
+  std::optional<DynamicCaseFile> case_file;
   /// Overrides for quick looks and tests: a uniform n x n grid instead of the case's (and no adaptation), the time
   /// step and end time [s]; 0 keeps the case's.
   std::size_t grid_nodes = 0;
@@ -48,7 +57,11 @@ struct DynamicJobOptions {
   int checkpoint_every = 0;      ///< steps between checkpoints (0: none), see the file comment
   std::string restart;           ///< a checkpoint.txt to continue from (same case and options)
   int threads = 0;               ///< Reynolds solve threads (0: OpenMP's default)
-  std::function<void(const DynamicProgress&)> on_progress;  ///< after every step
+  /// Steps between snapshots of the fields for ParaView (0: none): vtk/dynamicNNNNNN.vtr (pressure_Pa,
+  /// gauge_pressure_Pa, spacing_m at the nodes, the step's time inside) at step 0, every this many steps and at the
+  /// last, listed in dynamic.pvd, which is rewritten at every snapshot (an interrupted run's series is whole).
+  int vtk_every = 0;
+  std::function<void(const DynamicProgress&)> on_progress;  ///< at the start and after every step
   std::function<void(const std::string&)> on_warning;
   std::vector<std::string> validate() const;
 };

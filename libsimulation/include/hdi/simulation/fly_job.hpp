@@ -4,11 +4,13 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hdi/airbearing/reynolds.hpp"
 #include "hdi/airbearing/surface.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/model_choices.hpp"
 #include "hdi/simulation/run_file.hpp"
 
@@ -16,6 +18,7 @@ namespace hdi::simulation {
 
 /// What to run.
 struct FlyCaseResult;
+struct FlyRunFields;
 
 struct FlyJobOptions {
   std::string folder = ".";        ///< case folder (reads rail.dat and run.dat there), or a case file: a TOML
@@ -24,6 +27,10 @@ struct FlyJobOptions {
   std::string run_path;            ///< overrides folder/run.dat (a run.dat's rail stays folder/rail.dat unless
                                    ///< rail_path says otherwise; a TOML case names its own)
   std::string output_dir;          ///< where outputs go (default: the folder, as the reference does)
+  /// The case already read (and perhaps changed in code, as the Python module does): no case file is read, its
+  /// rail_path names the rail (unless rail_path above says otherwise); folder is still the case's folder (x.dat /
+  /// y.dat with ioldg, the default output), and run_path, when given, names the case in messages.
+  std::optional<CaseFile> case_file;
   bool force_fixed_attitude = false;  ///< treat isolv as 0 (fixed attitude) whatever the file says
   bool fly_height = false;         ///< solve for the attitude (isolv = 1) whatever the file says
   bool override_attitude = false;  ///< use `attitude` instead of run.dat's initial attitude
@@ -44,6 +51,34 @@ struct FlyJobOptions {
   /// Called at once with a warning the caller should see before the job runs (a grid that needs gigabytes); it is
   /// also kept in the result's warnings, as all others are.
   std::function<void(const std::string&)> on_warning;
+  /// Called after each solved run with its fields (the Python module keeps them); asking for them also computes the
+  /// contact and intermolecular pressure maps without isave.
+  std::function<void(const FlyCaseResult&, const FlyRunFields&)> on_fields;
+  /// Also write fieldsNN.vtr per solved run (VTK rectilinear grid for ParaView: the FlyRunFields at the nodes,
+  /// vtk_files.hpp) and fields.pvd listing them.
+  bool vtk = false;
+};
+
+/// The fields of a solved run on its grid, node (i, j) at i + nx j (east faces at i + (nx - 1) j, north faces at
+/// i + nx j), SI units.
+struct FlyRunFields {
+  std::vector<double> x, y;            ///< the grid's nodes [m]
+  double ambient_pressure = 0;         ///< pa [Pa]
+  std::vector<double> pressure;        ///< absolute pressure at the nodes [Pa]
+  std::vector<double> spacing;         ///< slider to mean disk spacing at the nodes (exact geometry) [m]
+  /// The surface offset g at the nodes: the slider surface's height above its reference plane, negated (recesses are
+  /// positive; geom.dat holds -g) [m].
+  std::vector<double> surface_offset;
+  /// Control-volume mean asperity contact and intermolecular (+ electrostatic) pressure at the nodes [Pa], positive
+  /// pushing the slider away (zeros when that model is off).
+  std::vector<double> contact_pressure, imf_pressure;
+  /// The film's stress on the slider [Pa]: Couette and Poiseuille parts along +x on the (nx - 1) x ny east faces
+  /// and along +y on the nx x (ny - 1) north faces (the C/PShearX/YNN.dat fields in Pa; empty if not computed).
+  std::vector<double> couette_x, poiseuille_x, couette_y, poiseuille_y;
+  /// The total shear stress (Couette + Poiseuille) averaged from the faces to the nodes (a node on the edge takes
+  /// its one face) [Pa]: the form the VTK files hold.
+  std::vector<double> node_shear_x() const;
+  std::vector<double> node_shear_y() const;
 };
 
 /// One run (a radius/skew pair at one rpm and altitude).
