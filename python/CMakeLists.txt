@@ -1,0 +1,40 @@
+# The hdisim Python module: the compiled part hdisim._core (pybind11) and the pure-Python package (python/hdisim),
+# laid out in ${PROJECT_BINARY_DIR}/python so that PYTHONPATH=build/release/python imports it from the build tree,
+# and installed to ${HDI_PYTHON_INSTALL_DIR} (relative to the prefix).
+set(HDI_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where `cmake --install` puts the hdisim package, relative to the prefix (Debian's layout)")
+set(hdi_python_dir ${PROJECT_BINARY_DIR}/python)
+
+pybind11_add_module(hdi_python_core MODULE NO_EXTRAS src/module.cpp)  # NO_EXTRAS: no LTO (minutes of linking)
+set_target_properties(hdi_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${hdi_python_dir}/hdisim)
+target_link_libraries(hdi_python_core PRIVATE hdi::simulation hdi_warnings)
+
+# The package's Python files, copied beside the module at every build (so the build tree is importable).
+file(GLOB_RECURSE hdi_python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/hdisim
+     ${CMAKE_CURRENT_SOURCE_DIR}/hdisim/*.py)
+set(hdi_python_copies)
+foreach(f ${hdi_python_sources})
+  add_custom_command(OUTPUT ${hdi_python_dir}/hdisim/${f}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/hdisim/${f} ${hdi_python_dir}/hdisim/${f}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hdisim/${f})
+  list(APPEND hdi_python_copies ${hdi_python_dir}/hdisim/${f})
+endforeach()
+add_custom_target(hdi_python ALL DEPENDS ${hdi_python_copies} hdi_python_core)
+
+if(HDI_INSTALL)
+  install(TARGETS hdi_python_core LIBRARY DESTINATION ${HDI_PYTHON_INSTALL_DIR}/hdisim)
+  install(DIRECTORY hdisim/ DESTINATION ${HDI_PYTHON_INSTALL_DIR}/hdisim FILES_MATCHING PATTERN "*.py"
+          PATTERN "__pycache__" EXCLUDE)
+endif()
+
+# pytest from ctest: one ctest test per file, so that ctest -j runs them side by side.
+if(HDI_BUILD_TESTS)
+  file(GLOB hdi_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(t ${hdi_python_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${hdi_python_dir};HDI_EXE=$<TARGET_FILE:hdi>;HDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};HDI_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;HDI_TEST_TMP=${PROJECT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
+  endforeach()
+endif()
