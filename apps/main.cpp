@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   auto fly = hdi::app::add_fly_command(app);
   auto convert = hdi::app::add_convert_command(app);
   auto dynamic = hdi::app::add_dynamic_command(app);
+  auto plot = hdi::app::add_plot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("fly")) return fly();
     if (app.got_subcommand("convert")) return convert();
     if (app.got_subcommand("dynamic")) return dynamic();
+    if (app.got_subcommand("plot")) return plot();
   } catch (const hdi::core::Interrupted& e) {  // a requested stop (Ctrl-C): the job said where, in its files too
     fmt::print(stderr, "hdi: {}\n", e.what());
     hdi::core::end_by_signal(e.signal());  // killed by the signal, as a shell expects (a script's loop stops too)

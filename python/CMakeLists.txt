@@ -1,8 +1,6 @@
 # The hdisim Python module: the compiled part hdisim._core (pybind11) and the pure-Python package (python/hdisim),
 # laid out in ${PROJECT_BINARY_DIR}/python so that PYTHONPATH=build/release/python imports it from the build tree,
 # and installed to ${HDI_PYTHON_INSTALL_DIR} (relative to the prefix).
-set(HDI_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where `cmake --install` puts the hdisim package, relative to the prefix (Debian's layout)")
 set(hdi_python_dir ${PROJECT_BINARY_DIR}/python)
 
 pybind11_add_module(hdi_python_core MODULE NO_EXTRAS src/module.cpp)  # NO_EXTRAS: no LTO (minutes of linking)
@@ -35,6 +33,6 @@ if(HDI_BUILD_TESTS)
     add_test(NAME python.${name}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 600
-      ENVIRONMENT "PYTHONPATH=${hdi_python_dir};HDI_EXE=$<TARGET_FILE:hdi>;HDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};HDI_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;HDI_TEST_TMP=${PROJECT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
+      ENVIRONMENT "PYTHONPATH=${hdi_python_dir};HDI_EXE=$<TARGET_FILE:hdi>;HDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};HDI_TEST_TMP=${PROJECT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
   endforeach()
 endif()

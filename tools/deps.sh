@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages hdisim needs, if any is missing (uses sudo when not root).
 set -euo pipefail
-pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev catch2 libfmt-dev libcli11-dev libtomlplusplus-dev)
+# the Python module, its tests and plots: pybind11 and Debian's python3 packages
+pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev catch2 libfmt-dev libcli11-dev libtomlplusplus-dev
+      pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

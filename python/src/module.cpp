@@ -251,7 +251,21 @@ py::dict geometry(const std::string& rail, const std::string& out, std::size_t n
   py::dict d;
   d["length_m"] = g.length, d["width_m"] = g.width, d["thickness_m"] = g.thickness;
   d["base_recess_m"] = g.base_recess, d["crown_m"] = g.crown, d["camber_m"] = g.camber, d["twist_m"] = g.twist;
-  d["rails"] = g.rails.size();
+  py::list rails;
+  for (const auto& r_ : g.rails) {
+    py::dict e;
+    py::array_t<double> v({static_cast<py::ssize_t>(r_.vertices.size()), py::ssize_t{2}});
+    auto w = v.mutable_unchecked<2>();
+    for (std::size_t k = 0; k < r_.vertices.size(); ++k)
+      w(static_cast<py::ssize_t>(k), 0) = r_.vertices[k].x, w(static_cast<py::ssize_t>(k), 1) = r_.vertices[k].y;
+    e["vertices_m"] = v;
+    e["ramp"] = r_.kind != airbearing::RailKind::Step;
+    e["recess_m"] = std::vector<double>(r_.recess.begin(), r_.recess.end());
+    e["walls"] = r_.wall;
+    rails.append(e);
+  }
+  d["rails"] = rails;
+  d["wall_profiles"] = g.wall_profiles.size();
   py::list levels;
   for (const auto& l : r.levels) {
     py::dict e;
@@ -454,6 +468,7 @@ py::dict dynamic(const DynamicCaseFile& cf, const std::string& case_path, const 
   d["interrupted"] = interrupted.empty() ? py::object(py::none()) : py::object(py::str(interrupted));
   d["history"] = history.dict();
   d["x_m"] = array1(grid_x), d["y_m"] = array1(grid_y);
+  d["ambient_pressure_Pa"] = cf.dyn.has_air ? cf.dyn.p0 : airbearing::GasParams{}.pressure;
   py::list sl;
   for (const auto& s : snaps) {
     py::dict e;
