@@ -35,4 +35,22 @@ if(HDI_BUILD_TESTS)
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${hdi_python_dir};HDI_EXE=$<TARGET_FILE:hdi>;HDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};HDI_TEST_TMP=${PROJECT_BINARY_DIR}/python-tests;MPLBACKEND=Agg")
   endforeach()
+  # The installed package (the "packaging: install" test's prefix): it imports from there, and the installed hdi
+  # finds it for hdi plot.
+  set(prefix ${PROJECT_BINARY_DIR}/tests/pkg_prefix)
+  set(shared ${PROJECT_SOURCE_DIR}/../shared)
+  if(NOT EXISTS ${shared})  # a git worktree one level deeper
+    set(shared ${PROJECT_SOURCE_DIR}/../../shared)
+  endif()
+  add_test(NAME "packaging: the installed Python package imports from the prefix"
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${HDI_PYTHON_INSTALL_DIR}
+                   ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/installed_import.py ${prefix})
+  add_test(NAME "packaging: the installed hdi plot finds the installed package"
+           COMMAND ${prefix}/bin/hdi plot stiffness ${shared}/cases/tfc3/reference-output/single
+                   --out ${PROJECT_BINARY_DIR}/python-tests/installed-plot)
+  set_tests_properties("packaging: the installed Python package imports from the prefix"
+                       "packaging: the installed hdi plot finds the installed package" PROPERTIES
+                       FIXTURES_REQUIRED hdi_installed)
+  set_tests_properties("packaging: the installed hdi plot finds the installed package" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "wrote [^\n]*installed-plot/stiffness.png")
 endif()

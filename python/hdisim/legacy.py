@@ -89,9 +89,13 @@ def run_grid(folder: str, run: int = 1) -> tuple[np.ndarray, np.ndarray]:
 
 
 def read_pressure(folder: str, run: int = 1) -> dict:
-    """pressNN.dat with its grid: {"x_over_L", "y_over_L", "gauge_over_pa"} ((p - pa) / pa, (ny, nx))."""
+    """pressNN.dat with its grid: {"x_over_L", "y_over_L", "gauge_over_pa"} ((p - pa) / pa, (ny, nx)); the grid is
+    None when neither xNN.dat / yNN.dat nor x.dat / y.dat is there."""
     p = read_matrix(need(folder, f"press{run:02d}.dat"))
-    x, y = run_grid(folder, run)
+    try:
+        x, y = run_grid(folder, run)
+    except FileNotFoundError:  # a folder of pressure files only: the caller decides (node numbers)
+        return {"x_over_L": None, "y_over_L": None, "gauge_over_pa": p}
     if p.shape != (len(y), len(x)):
         raise ValueError(f"press{run:02d}.dat is {p.shape}, its grid {len(y)} x {len(x)}")
     return {"x_over_L": x, "y_over_L": y, "gauge_over_pa": p}

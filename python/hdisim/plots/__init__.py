@@ -40,10 +40,13 @@ class PlotError(Exception):
     """A plot that cannot be made from the folder's files (a file missing, a bad size)."""
 
 
+_dpi = 110  # of the PNG files (plot(..., dpi=))
+
+
 def _save(fig, out: str, name: str) -> list[str]:
     os.makedirs(out, exist_ok=True)
     paths = [os.path.join(out, f"{name}.{ext}") for ext in ("png", "pdf")]
-    fig.savefig(paths[0], dpi=110)
+    fig.savefig(paths[0], dpi=_dpi)
     fig.savefig(paths[1])
     plt.close(fig)
     return paths
@@ -109,12 +112,15 @@ def plot_grid(folder: str, out: str, run: int = 1, length: Optional[float] = Non
 def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] = None, **_) -> list[str]:
     d = legacy.read_pressure(folder, run)
     s, unit = _length(folder, length)
+    if d["x_over_L"] is None:  # no grid file beside it (the reference's multi/): node numbers
+        s, unit = 1.0, "node number"
+        d["x_over_L"], d["y_over_L"] = np.arange(d["gauge_over_pa"].shape[1]), np.arange(d["gauge_over_pa"].shape[0])
     X, Y = np.meshgrid(d["x_over_L"] * s, d["y_over_L"] * s)
     P = d["gauge_over_pa"]
     fig = plt.figure(figsize=(12, 5.2))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    stride = max(1, len(d["x_over_L"]) // 96)
-    ax.plot_surface(X, Y, P, cmap="viridis", rstride=stride, cstride=stride, linewidth=0, antialiased=False)
+    stride = max(1, round(len(d["x_over_L"]) / 64))  # a 64 x 64 surface reads as well and draws fast
+    ax.plot_surface(X, Y, P, cmap="viridis", rstride=stride, cstride=stride, linewidth=0, antialiased=False, rasterized=True)
     ax.set_xlabel(f"x [{unit}]")
     ax.set_ylabel(f"y [{unit}]")
     ax.zaxis.set_rotate_label(False)
@@ -125,7 +131,7 @@ def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] =
     # blue below ambient, red above; logarithmic beyond +-0.1 (suction of -0.9 beside peaks of 30 stay visible)
     lim = max(abs(P.min()), P.max(), 1e-6)
     norm = colors.SymLogNorm(linthresh=0.1, linscale=0.5, vmin=-lim, vmax=lim)
-    m = ax2.pcolormesh(X, Y, P, cmap="RdBu_r", norm=norm, shading="auto")
+    m = ax2.pcolormesh(X, Y, P, cmap="RdBu_r", norm=norm, shading="auto", rasterized=True)
     ticks = [t for t in (-30, -10, -3, -1, -0.3, -0.1, 0, 0.1, 0.3, 1, 3, 10, 30, 100) if abs(t) <= lim]
     cb = fig.colorbar(m, ax=ax2, ticks=ticks)
     cb.ax.set_yticklabels([f"{t:g}" for t in ticks])
@@ -133,7 +139,7 @@ def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] =
     i = np.unravel_index(np.argmax(P), P.shape)
     ax2.plot(X[i], Y[i], "k+", ms=10)
     ax2.annotate(f"max {P.max():.2f}", (X[i], Y[i]), textcoords="offset points", xytext=(-70, 8))
-    ax2.set_aspect("equal")
+    ax2.set_aspect("equal" if unit != "node number" else "auto")
     ax2.set_xlabel(f"x, from the leading edge [{unit}]")
     ax2.set_ylabel(f"y, from the inner edge [{unit}]")
     ax2.set_title(f"pressure map, run {run}: min {P.min():.3f}, max {P.max():.2f}")
@@ -150,7 +156,7 @@ def plot_spacing(folder: str, out: str, run: int = 1, length: Optional[float] = 
     H = d["spacing_nm"]
     fig, ax = plt.subplots(figsize=(8, 6))
     m = ax.pcolormesh(X, Y, H, cmap="magma", norm=colors.LogNorm(vmin=max(H.min(), 1e-3), vmax=H.max()),
-                      shading="auto")
+                      shading="auto", rasterized=True)
     cb = fig.colorbar(m, ax=ax)
     cb.set_label("spacing [nm] (log scale)")
     i = np.unravel_index(np.argmin(H), H.shape)
@@ -197,7 +203,7 @@ def plot_rail2d(folder: str, out: str, length: Optional[float] = None, **_) -> l
         norm = colors.BoundaryNorm(bounds, 256)
     else:
         norm = None
-    m = ax.pcolormesh(X, Y, H, cmap="terrain", norm=norm, shading="auto")
+    m = ax.pcolormesh(X, Y, H, cmap="terrain", norm=norm, shading="auto", rasterized=True)
     cb = fig.colorbar(m, ax=ax)
     cb.set_label("surface height above the reference plane [um] (recesses negative)")
     outlined = unit == "mm" and _rail_outlines(ax, folder, 1e3)
@@ -216,8 +222,8 @@ def plot_rail3d(folder: str, out: str, length: Optional[float] = None, **_) -> l
     H = d["height_m"] * 1e6
     fig = plt.figure(figsize=(9, 6.5))
     ax = fig.add_subplot(projection="3d")
-    stride = max(1, len(d["x_over_L"]) // 120)
-    ax.plot_surface(X, Y, H, cmap="viridis", rstride=stride, cstride=stride, linewidth=0, antialiased=False)
+    stride = max(1, round(len(d["x_over_L"]) / 96))
+    ax.plot_surface(X, Y, H, cmap="viridis", rstride=stride, cstride=stride, linewidth=0, antialiased=False, rasterized=True)
     ax.set_xlabel(f"x, from the leading edge [{unit}]")
     ax.set_ylabel(f"y [{unit}]")
     ax.zaxis.set_rotate_label(False)
@@ -335,7 +341,7 @@ PLOTS: dict[str, Callable[..., list[str]]] = {
 }
 
 # the files each plot reads (for "all": the plots a folder has the files of)
-NEEDS = {"grid": ["x.dat"], "pressure": ["press01.dat"], "spacing": ["FHSpacingGrid01.dat"], "rail2d": ["geom.dat"],
+NEEDS = {"grid": ["x.dat", "y.dat"], "pressure": ["press01.dat"], "spacing": ["FHSpacingGrid01.dat"], "rail2d": ["geom.dat"],
          "rail3d": ["geom.dat"], "stiffness": ["result.dat"], "history": ["hpoint.dat"],
          "fly4p": ["hpoint.dat", "fhhist.dat"], "force1g": ["load.dat"], "force1n": ["load.dat"]}
 
@@ -351,9 +357,13 @@ def available(folder: str) -> list[str]:
     return names
 
 
-def plot(what: str, folder: str, out: Optional[str] = None, **options) -> list[str]:
+def plot(what: str, folder: str, out: Optional[str] = None, dpi: int = 110, **options) -> list[str]:
     """Makes plot ``what`` ("all": every plot the folder's files allow) from the files in ``folder``; writes
-    <what>.png and .pdf into ``out`` (default: folder/plots). Returns the files written."""
+    <what>.png (at ``dpi``) and .pdf into ``out`` (default: folder/plots). Options: run (the NN of the steady
+    files), point (history's point of interest), length (slider length [m] when the files do not give it).
+    Returns the files written."""
+    global _dpi
+    _dpi = dpi
     what = ALIASES.get(what, what)
     out = out or os.path.join(folder, "plots")
     if what == "all":

@@ -17,9 +17,10 @@ def main(argv=None) -> int:
     ap.add_argument("--run", type=int, default=1, help="run number NN of the steady files (default 1)")
     ap.add_argument("--point", type=int, default=1, help="point of interest of `history` (default 1)")
     ap.add_argument("--length", type=float, help="slider length [mm] when result.dat and rail.dat are not there")
+    ap.add_argument("--dpi", type=int, default=110, help="resolution of the PNG files (default 110)")
     a = ap.parse_args(argv)
     try:
-        files = plot(a.what, a.folder, a.out, run=a.run, point=a.point,
+        files = plot(a.what, a.folder, a.out, dpi=a.dpi, run=a.run, point=a.point,
                      length=a.length * 1e-3 if a.length else None)
     except (PlotError, ValueError, OSError) as e:
         print(f"hdi plot: error: {e}", file=sys.stderr)
