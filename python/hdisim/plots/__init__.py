@@ -138,7 +138,8 @@ def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] =
     cb.set_label("(p - pa) / pa  (logarithmic beyond +-0.1)")
     i = np.unravel_index(np.argmax(P), P.shape)
     ax2.plot(X[i], Y[i], "k+", ms=10)
-    ax2.annotate(f"max {P.max():.2f}", (X[i], Y[i]), textcoords="offset points", xytext=(-70, 8))
+    ax2.annotate(f"max {P.max():.2f}", (X[i], Y[i]), textcoords="offset points", xytext=(-90, 30),
+                 bbox=dict(boxstyle="round", fc="w", alpha=0.85), arrowprops=dict(arrowstyle="->"))
     ax2.set_aspect("equal" if unit != "node number" else "auto")
     ax2.set_xlabel(f"x, from the leading edge [{unit}]")
     ax2.set_ylabel(f"y, from the inner edge [{unit}]")
@@ -161,8 +162,8 @@ def plot_spacing(folder: str, out: str, run: int = 1, length: Optional[float] = 
     cb.set_label("spacing [nm] (log scale)")
     i = np.unravel_index(np.argmin(H), H.shape)
     ax.plot(X[i[1]], Y[i[0]], "c*", ms=12)
-    ax.annotate(f"min {H.min():.3f} nm", (X[i[1]], Y[i[0]]), color="c", textcoords="offset points",
-                xytext=(-110, -14))
+    ax.annotate(f"min {H.min():.3f} nm", (X[i[1]], Y[i[0]]), textcoords="offset points", xytext=(-120, -30),
+                bbox=dict(boxstyle="round", fc="w", alpha=0.85), arrowprops=dict(arrowstyle="->"))
     ax.set_aspect("equal" if unit == "mm" else "auto")
     ax.set_xlabel(f"x, from the leading edge [{unit}]")
     ax.set_ylabel("y, from the inner edge [mm]")
