@@ -43,7 +43,7 @@ std::string package_folder() {
 Action add_plot_command(CLI::App& app) {
   struct Args {
     std::string what, folder, out;
-    int run = 1, point = 1;
+    int run = 1, point = 1, dpi = 110;
     double length = 0;
   };
   auto a = std::make_shared<Args>();
@@ -66,6 +66,7 @@ Action add_plot_command(CLI::App& app) {
   cmd->add_option("--point", a->point, "point of interest for history")->check(CLI::Range(1, 1000));
   cmd->add_option("--length", a->length, "slider length [mm] when neither result.dat nor rail.dat says it")
       ->check(CLI::Range(1e-3, 1e3));
+  cmd->add_option("--dpi", a->dpi, "resolution of the PNG files (default 110)")->check(CLI::Range(10, 1200));
   return [a]() {
     const std::string pkg = package_folder();
     if (pkg.empty()) {
@@ -81,7 +82,8 @@ Action add_plot_command(CLI::App& app) {
     if (!std::getenv("MPLBACKEND")) setenv("MPLBACKEND", "Agg", 1);
     std::vector<std::string> args{python, "-m", "hdisim.plots", a->what, a->folder};
     if (!a->out.empty()) args.insert(args.end(), {"--out", a->out});
-    args.insert(args.end(), {"--run", std::to_string(a->run), "--point", std::to_string(a->point)});
+    args.insert(args.end(), {"--run", std::to_string(a->run), "--point", std::to_string(a->point), "--dpi",
+                             std::to_string(a->dpi)});
     if (a->length > 0) args.insert(args.end(), {"--length", fmt::format("{:.17g}", a->length)});
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());

@@ -25,8 +25,8 @@ if(HDI_INSTALL)
           PATTERN "__pycache__" EXCLUDE)
 endif()
 
-# pytest from ctest: one ctest test per file, so that ctest -j runs them side by side.
-if(HDI_BUILD_TESTS)
+# pytest from ctest: one ctest test per file, so that ctest -j runs them side by side (they run hdi too).
+if(HDI_BUILD_TESTS AND TARGET hdi)
   file(GLOB hdi_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${hdi_python_tests})
     get_filename_component(name ${t} NAME_WE)

@@ -12,13 +12,16 @@ import hdisim
 from hdisim import legacy, plots
 
 
+DPI = 40  # small pictures: what is tested is that each plot is made, not its looks (docs/plots.md)
+
+
 def check_pictures(files, names):
     """A PNG and a PDF per plot, the PNG a real picture (not blank), the PDF a PDF."""
     assert sorted(os.path.basename(f) for f in files) == sorted(f"{n}.{e}" for n in names for e in ("png", "pdf"))
     for f in files:
         if f.endswith(".png"):
             img = matplotlib.image.imread(f)
-            assert img.shape[0] >= 400 and img.shape[1] >= 500, f
+            assert img.shape[0] >= 160 and img.shape[1] >= 200, f
             assert img[..., :3].std() > 0.05, f  # something drawn
         else:
             with open(f, "rb") as fh:
@@ -58,33 +61,30 @@ def test_the_legacy_readers_read_the_reference_files():
 
 @pytest.mark.parametrize("name", plots.STEADY)
 def test_each_steady_plot_draws_the_reference_files(name, scratch):
-    check_pictures(plots.plot(name, os.path.join(REFERENCE, "single"), scratch), [name])
+    check_pictures(plots.plot(name, os.path.join(REFERENCE, "single"), scratch, dpi=DPI), [name])
 
 
-@pytest.mark.parametrize("name", plots.STEADY)
-def test_each_steady_plot_draws_our_files(name, ours, scratch):
-    check_pictures(plots.plot(name, ours[0], scratch), [name])
+def test_hdi_plot_all_draws_every_steady_plot_from_our_files(ours, scratch):
+    p = hdi("plot", "all", ours[0], "--out", scratch, "--dpi", str(DPI))
+    assert plots.available(ours[0]) == plots.STEADY
+    check_pictures([os.path.join(scratch, f) for f in os.listdir(scratch)], plots.STEADY)
+    assert p.stdout.count("wrote ") == 2 * len(plots.STEADY)
 
 
 @pytest.mark.parametrize("name", plots.DYNAMIC)
 def test_each_dynamic_plot_draws_our_files(name, ours, scratch):
-    check_pictures(plots.plot(name, ours[1], scratch, point=2), [name])
+    check_pictures(plots.plot(name, ours[1], scratch, dpi=DPI, point=2), [name])
 
 
 def test_the_multi_run_reference_draws_both_stiffness_matrices_and_the_second_pressure(scratch):
     multi = os.path.join(REFERENCE, "multi")  # result.dat, press01.dat, press02.dat only
     assert plots.available(multi) == ["pressure", "stiffness"]
-    check_pictures(plots.plot("stiffness", multi, scratch), ["stiffness"])
+    check_pictures(plots.plot("stiffness", multi, scratch, dpi=DPI), ["stiffness"])
     # no grid file there: the pressure map is drawn over node numbers
-    check_pictures(plots.plot("pressure", multi, scratch, run=2), ["pressure"])
+    check_pictures(plots.plot("pressure", multi, scratch, dpi=DPI, run=2), ["pressure"])
 
 
-def test_hdi_plot_runs_the_scripts_and_refuses_an_unknown_plot(ours, scratch):
-    p = hdi("plot", "all", ours[1], "--out", scratch)
-    names = plots.available(ours[1])
-    assert set(names) >= set(plots.DYNAMIC)
-    check_pictures([os.path.join(scratch, f) for f in os.listdir(scratch)], names)
-    assert p.stdout.count("wrote ") == 2 * len(names)
+def test_hdi_plot_refuses_an_unknown_plot_and_a_folder_without_its_files(ours, scratch):
     bad = hdi("plot", "p4d", ours[1], check=False)
     assert bad.returncode == 1 and "unknown plot 'p4d'" in bad.stderr
     missing = hdi("plot", "history", os.path.join(REFERENCE, "single"), "--out", scratch, check=False)
