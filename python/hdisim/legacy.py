@@ -191,3 +191,13 @@ def read_load(folder: str) -> dict:
     a = read_columns(need(folder, "load.dat"))
     return {"time_s": a[:, 0], "force_N": a[:, 1] * KGF, "xf_over_L": a[:, 2], "yf_over_L": a[:, 3],
             "force_pos_N": a[:, 4] * KGF, "force_neg_N": a[:, 5] * KGF}
+
+
+def read_dynamic_pressure(folder: str) -> dict:
+    """p2.dat (the dynamic run's last pressure, P = p / pa) on x.dat x y.dat: {"x_over_L", "y_over_L",
+    "gauge_over_pa"} ((p - pa) / pa, (ny, nx))."""
+    P = read_matrix(need(folder, "p2.dat"))
+    x, y = read_grid(need(folder, "x.dat")), read_grid(need(folder, "y.dat"))
+    if P.shape != (len(y), len(x)):
+        raise ValueError(f"p2.dat is {P.shape}, x.dat / y.dat {len(y)} x {len(x)}")
+    return {"x_over_L": x, "y_over_L": y, "gauge_over_pa": P - 1.0}

@@ -14,6 +14,7 @@ Dynamic simulator (a folder of `hdi dynamic` / CML Dyn 4.21 output):
   fly4p     the spacing at points 1-4, pitch and roll (hpoint.dat, fhhist.dat)
   force1g   the air bearing force and its positive and negative parts in grams (load.dat)
   force1n   the same in newtons
+  pressur1  the pressure at the end of the run (p2.dat) as a surface and a map
 
 Use: python3 -m hdisim.plots <what> <folder> [--out DIR] [--run N] [--point N], or hdi plot <what> <folder>.
 """
@@ -32,7 +33,7 @@ from matplotlib import colors  # noqa: E402
 from .. import legacy  # noqa: E402
 
 STEADY = ["grid", "pressure", "spacing", "rail2d", "rail3d", "stiffness"]
-DYNAMIC = ["history", "fly4p", "force1g", "force1n"]
+DYNAMIC = ["history", "fly4p", "force1g", "force1n", "pressur1"]
 ALIASES = {"p3d": "pressure"}
 
 
@@ -63,10 +64,21 @@ def _length(folder: str, length: Optional[float]) -> tuple[float, str]:
                 L = hdisim.geometry(rail, nx=3, ny=3)["length_m"]
             except Exception:  # no compiled module, or a rail.dat it cannot read: stay normalized
                 L = None
-    return (L * 1e3, "mm") if L else (1.0, "x / L")
+    return (L * 1e3, "mm") if L else (1.0, "slider lengths")
 
 
 def _rail_file(folder: str) -> Optional[str]:
+    """rail.dat in the folder or the two above it, or the one dynamic.json names."""
+    j = os.path.join(folder, "dynamic.json")
+    if os.path.isfile(j):
+        import json
+        try:
+            with open(j) as f:
+                rail = json.load(f).get("rail")
+            if rail and os.path.isfile(rail):
+                return rail
+        except (OSError, ValueError):
+            pass
     here = os.path.abspath(folder)
     for f in (here, os.path.dirname(here), os.path.dirname(os.path.dirname(here))):
         p = os.path.join(f, "rail.dat")
@@ -95,7 +107,7 @@ def plot_grid(folder: str, out: str, run: int = 1, length: Optional[float] = Non
     ax.set_title(f"grid of run {run}: {len(x)} x {len(y)} nodes")
     ax2 = fig.add_subplot(1, 2, 2)
     k = 1e3 if unit == "mm" else 1.0
-    du = "um" if unit == "mm" else "of L"
+    du = "um" if unit == "mm" else "slider lengths"
     ax2.plot(0.5 * (X[1:] + X[:-1]), np.diff(X) * k, ".-", ms=2, lw=0.8, label="along x")
     ax2.plot(0.5 * (Y[1:] + Y[:-1]), np.diff(Y) * k, ".-", ms=2, lw=0.8, label="along y")
     ax2.set_yscale("log")
@@ -110,7 +122,19 @@ def plot_grid(folder: str, out: str, run: int = 1, length: Optional[float] = Non
 
 
 def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] = None, **_) -> list[str]:
-    d = legacy.read_pressure(folder, run)
+    return _plot_pressure(folder, out, legacy.read_pressure(folder, run), f"run {run}", "pressure", length)
+
+
+def plot_pressur1(folder: str, out: str, length: Optional[float] = None, **_) -> list[str]:
+    d = legacy.read_dynamic_pressure(folder)
+    t = ""
+    h = legacy.find(folder, "fhhist.dat")
+    if h:
+        t = f" at t = {legacy.read_fhhist(folder)['time_s'][-1] * 1e3:.4g} ms"
+    return _plot_pressure(folder, out, d, "the end of the dynamic run" + t, "pressur1", length)
+
+
+def _plot_pressure(folder: str, out: str, d: dict, what: str, name: str, length: Optional[float]) -> list[str]:
     s, unit = _length(folder, length)
     if d["x_over_L"] is None:  # no grid file beside it (the reference's multi/): node numbers
         s, unit = 1.0, "node number"
@@ -143,10 +167,10 @@ def plot_pressure(folder: str, out: str, run: int = 1, length: Optional[float] =
     ax2.set_aspect("equal" if unit != "node number" else "auto")
     ax2.set_xlabel(f"x, from the leading edge [{unit}]")
     ax2.set_ylabel(f"y, from the inner edge [{unit}]")
-    ax2.set_title(f"pressure map, run {run}: min {P.min():.3f}, max {P.max():.2f}")
-    fig.suptitle(_title(folder, "pressure"))
+    ax2.set_title(f"pressure map, {what}:\nmin {P.min():.3f}, max {P.max():.2f}")
+    fig.suptitle(_title(folder, name))
     fig.tight_layout()
-    return _save(fig, out, "pressure")
+    return _save(fig, out, name)
 
 
 def plot_spacing(folder: str, out: str, run: int = 1, length: Optional[float] = None, **_) -> list[str]:
@@ -338,13 +362,14 @@ def plot_force1n(folder: str, out: str, **_) -> list[str]:
 PLOTS: dict[str, Callable[..., list[str]]] = {
     "grid": plot_grid, "pressure": plot_pressure, "spacing": plot_spacing, "rail2d": plot_rail2d,
     "rail3d": plot_rail3d, "stiffness": plot_stiffness, "history": plot_history, "fly4p": plot_fly4p,
-    "force1g": plot_force1g, "force1n": plot_force1n,
+    "force1g": plot_force1g, "force1n": plot_force1n, "pressur1": plot_pressur1,
 }
 
 # the files each plot reads (for "all": the plots a folder has the files of)
 NEEDS = {"grid": ["x.dat", "y.dat"], "pressure": ["press01.dat"], "spacing": ["FHSpacingGrid01.dat"], "rail2d": ["geom.dat"],
          "rail3d": ["geom.dat"], "stiffness": ["result.dat"], "history": ["hpoint.dat"],
-         "fly4p": ["hpoint.dat", "fhhist.dat"], "force1g": ["load.dat"], "force1n": ["load.dat"]}
+         "fly4p": ["hpoint.dat", "fhhist.dat"], "force1g": ["load.dat"], "force1n": ["load.dat"],
+         "pressur1": ["p2.dat", "x.dat", "y.dat"]}
 
 
 def available(folder: str) -> list[str]:
