@@ -412,3 +412,61 @@ TEST_CASE("Invalid disk parameters are refused naming the field", "[disk][fedisk
   CHECK(problems[2].find("newmark_beta") != std::string::npos);
   CHECK_THROWS_AS(FeDisk(p), hdi::ConfigError);
 }
+
+namespace {
+// Relative displacement of q'' + 2 zeta w q' + w^2 q = -A sin(pi t / T) on [0, T], free afterwards, from rest
+// (particular solution plus the damped homogeneous one fitted to q(0) = q'(0) = 0).
+double half_sine_response(double w, double zeta, double A, double T, double t) {
+  const double om = pi / T, wd = w * std::sqrt(1 - zeta * zeta), s = zeta * w;
+  const double det = (w * w - om * om) * (w * w - om * om) + 4 * s * s * om * om;
+  const double P = -A * (w * w - om * om) / det, Q = A * 2 * s * om / det;
+  const double c1 = -Q, c2 = (s * c1 - om * P) / wd;
+  auto forced = [&](double tt, double& x, double& v) {
+    const double e = std::exp(-s * tt), c = std::cos(wd * tt), sn = std::sin(wd * tt);
+    x = e * (c1 * c + c2 * sn) + P * std::sin(om * tt) + Q * std::cos(om * tt);
+    v = e * ((-s * c1 + wd * c2) * c + (-s * c2 - wd * c1) * sn) + om * P * std::cos(om * tt) -
+        om * Q * std::sin(om * tt);
+  };
+  double x, v;
+  if (t <= T) {
+    forced(t, x, v);
+    return x;
+  }
+  forced(T, x, v);
+  const double u = t - T;
+  return std::exp(-s * u) * (x * std::cos(wd * u) + (v + s * x) / wd * std::sin(wd * u));
+}
+}  // namespace
+
+TEST_CASE("The disk rim under a half-sine base pulse follows the modal closed form", "[disk][fedisk][shock]") {
+  // all modes of a coarse mesh (2 x 6: 48 DOFs), spinning, damped: w(t) = sum phi_k q_k with
+  // q_k'' + 2 zeta_k w_k q_k' + w_k^2 q_k = -(phi_k' M e) a(t), zeta_k = alpha / 2 w_k + beta w_k / 2
+  FeDiskParams p = cml_disk(2, 6, 2 * pi * 7200 / 60);
+  p.rayleigh_alpha = 25, p.rayleigh_beta = 1e-7;  // the CML Air sample's disk_M_damp, disk_K_damp
+  FeDisk disk(p);
+  const DiskModalResult all = disk.modes(disk.dof_count(), p.angular_speed);
+  REQUIRE(all.converged);
+  const Eigen::VectorXd gam = all.shapes.transpose() * disk.inertia_per_acceleration();
+  const double T = 0.5e-3, A = 300 * 9.80665, dt = 1e-7;
+  Eigen::VectorXd rim(all.shapes.cols());
+  for (Eigen::Index k = 0; k < rim.size(); ++k) rim[k] = disk.sample(all.shapes.col(k), nullptr, p.outer_radius, 0.3).w;
+  disk.set_state(0, Eigen::VectorXd::Zero(disk.dof_count()), Eigen::VectorXd::Zero(disk.dof_count()), {}, 0);
+  double err = 0, big = 0;
+  for (int k = 1; k <= 15000; ++k) {
+    const double t = k * dt;
+    REQUIRE(disk.step(dt, {}, t <= T ? A * std::sin(pi * t / T) : 0.0).ok);
+    if (k % 50) continue;
+    double ref = 0;
+    for (Eigen::Index j = 0; j < rim.size(); ++j) {
+      const double w = 2 * pi * all.modes[j].frequency;
+      ref += rim[j] * half_sine_response(w, p.rayleigh_alpha / (2 * w) + p.rayleigh_beta * w / 2, gam[j] * A, T, t);
+    }
+    err = std::max(err, std::abs(disk.sample(p.outer_radius, 0.3).w - ref));
+    big = std::max(big, std::abs(ref));
+  }
+  INFO("peak rim displacement " << big << " m, max error " << err << " m");
+  // the axisymmetric modes carry the load (1.04 kHz and up): w dt <= 1e-3 for the first, Newmark phase error
+  // (w dt)^2 / 12 per radian; the highest modes (w dt ~ 0.1) carry little of the load (seen 3e-7 of the peak)
+  CHECK(err < 1e-5 * big);
+  CHECK(big > 9.8e-5);  // above the static 300 G deflection (3 x 32.6 um): a dynamic amplification
+}

@@ -83,6 +83,12 @@ FeSuspension::FeSuspension(FeSuspensionParams params) : p_(checked(std::move(par
   u_ = v_ = a_ = Eigen::VectorXd::Zero(n);
   closed_.resize(p_.contacts.size());
   for (std::size_t i = 0; i < closed_.size(); ++i) closed_[i] = p_.contacts[i].initially_closed;
+  if (static_cast<Eigen::Index>(p_.dof_types.size()) == n) {
+    // rigid translation along z: 1 on the z-translation DOFs, 0 on the others (rotations and x, y stay 0)
+    Eigen::VectorXd ez = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < n; ++i) ez(i) = p_.dof_types[static_cast<std::size_t>(i)] == 3 ? 1.0 : 0.0;
+    base_inertia_ = p_.mass * ez;
+  }
 }
 
 ContactElementState FeSuspension::element_state(std::size_t i, const Eigen::VectorXd& u) const {
@@ -135,6 +141,12 @@ Eigen::VectorXd FeSuspension::force_vector(const SliderLoads& loads) const {
   for (std::size_t k = 0; k < 6; ++k)
     if (p_.slider_dofs[k] >= 0) f(p_.slider_dofs[k]) += loads.slider[k];
   if (p_.tab_dof >= 0) f(p_.tab_dof) += loads.tab_force;
+  if (loads.base_acceleration != 0.0) {
+    if (base_inertia_.size() == 0)
+      throw ConfigError("FeSuspension: a base acceleration needs the DOF types (coords file) to form the rigid "
+                        "translation along z");
+    f -= loads.base_acceleration * base_inertia_;
+  }
   return f;
 }
 

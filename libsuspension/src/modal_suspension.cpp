@@ -65,6 +65,9 @@ ModalSuspension::ModalSuspension(ModalSuspensionParams params)
 }
 
 Eigen::VectorXd ModalSuspension::modal_force(const SliderLoads& loads) const {
+  if (loads.base_acceleration != 0.0)
+    throw ConfigError("ModalSuspension: a base acceleration is not modelled (the modes' participation factors "
+                      "phi' M e_z are not part of the modal data); use the FE or spring-damper suspension");
   Eigen::VectorXd f(7);
   for (std::size_t k = 0; k < 6; ++k) f(static_cast<Eigen::Index>(k)) = loads.slider[k];
   f(idx(SliderDof::Z)) -= p_.preload;

@@ -155,7 +155,9 @@ void MultiStateSuspension::advance(const Eigen::Vector3d& f_ext, double dt) {
 
 StepReport MultiStateSuspension::step(const SliderLoads& loads, double dt) {
   if (!(dt > 0.0)) throw ConfigError(fmt::format("MultiStateSuspension::step: dt = {} must be > 0", dt));
-  const Eigen::Vector3d f(loads.slider[idx(SliderDof::Z)], loads.slider[idx(SliderDof::Pitch)],
+  // base acceleration: inertia -m a on the rigid slider (the suspension is massless, the ramp moves with the base)
+  const Eigen::Vector3d f(loads.slider[idx(SliderDof::Z)] - p_.mass * loads.base_acceleration,
+                          loads.slider[idx(SliderDof::Pitch)],
                           loads.slider[idx(SliderDof::Roll)]);
   StepReport rep;
   rep.substeps = 0;

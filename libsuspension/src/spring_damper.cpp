@@ -52,7 +52,9 @@ SpringDamperSuspension::SpringDamperSuspension(SpringDamperParams params)
 }
 
 Eigen::VectorXd SpringDamperSuspension::external(const SliderLoads& loads) const {
-  return Eigen::Vector3d(loads.slider[idx(SliderDof::Z)] - p_.preload, loads.slider[idx(SliderDof::Pitch)],
+  // base acceleration: inertia -m a on the rigid slider at its centre of mass (no moment)
+  return Eigen::Vector3d(loads.slider[idx(SliderDof::Z)] - p_.preload - p_.mass * loads.base_acceleration,
+                         loads.slider[idx(SliderDof::Pitch)],
                          loads.slider[idx(SliderDof::Roll)]);
 }
 

@@ -80,7 +80,8 @@ class FeSuspension final : public Suspension {
   void set_state(const Eigen::VectorXd& u, const Eigen::VectorXd& v, const Eigen::VectorXd& force);
   /// Static equilibrium under a full force vector (contacts by active set, starting from initial states).
   StaticSolution static_solve(const Eigen::VectorXd& force) const;
-  /// Full force vector of slider and tab loads.
+  /// Full force vector of slider and tab loads and of the base acceleration (-M e_z a, which needs dof_types;
+  /// throws ConfigError without them). The reduced matrices are those of the free DOFs: the mount is the base.
   Eigen::VectorXd force_vector(const SliderLoads& loads) const;
   /// Stiffness with the given contact elements closed (as bilateral springs) [SI].
   Eigen::MatrixXd stiffness_with(const std::vector<bool>& closed) const;
@@ -105,6 +106,7 @@ class FeSuspension final : public Suspension {
   FeSuspensionParams p_;
   Eigen::MatrixXd c_;
   Eigen::VectorXd u_, v_, a_;
+  Eigen::VectorXd base_inertia_;  // M e_z (empty without dof_types)
   std::vector<bool> closed_;
   double t_ = 0.0;
   std::map<std::pair<double, std::vector<bool>>, Eigen::PartialPivLU<Eigen::MatrixXd>> lu_cache_;

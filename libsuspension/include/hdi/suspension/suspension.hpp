@@ -20,6 +20,10 @@ constexpr std::size_t idx(SliderDof d) { return static_cast<std::size_t>(d); }
 struct SliderLoads {
   std::array<double, 6> slider{};  ///< forces [N] along x, y, z and moments [N m] about x, y, z on the slider
   double tab_force = 0.0;          ///< vertical force on the L/UL tab [N], +z (models with a prescribed tab ignore it)
+  /// Shock: acceleration of the drive base along +z [m/s^2]. Every model moves in relative coordinates (its
+  /// displacements are measured from the base, which carries the mount and the ramp), so the base acceleration
+  /// acts as the inertia load -M e_z a on the structure (e_z the rigid translation along z).
+  double base_acceleration = 0.0;
 };
 
 /// Motion of the slider and of the L/UL tab.
