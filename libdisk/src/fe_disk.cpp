@@ -124,6 +124,7 @@ struct FeDisk::Impl {
   double hr = 0, ht = 0, flex = 0;
   double stress_a = 0, stress_b = 0;  // sigma_r = (A - B / r^2 - (3 + nu) rho r^2 / 8) omega^2, per omega^2
   SpMat m, kb, ks, k;
+  SpMat mt, gy;  // rho h int N_t N_t' dA and rho h int N N_t' dA: the Eulerian (stationary-frame) terms
   Eigen::VectorXd me;  // M e of the full mesh (clamped ring included) on the free DOFs: int rho h N dA
   // time integration
   double t = 0, phi = 0;
@@ -173,13 +174,14 @@ void FeDisk::Impl::assemble() {
   std::vector<double> xr, wr, xt, wt;
   gauss_legendre(6, xr, wr);  // radial integrands: degree 7 polynomials times 1, 1/r, 1/r^2, 1/r^3
   gauss_legendre(4, xt, wt);  // angular integrands: polynomials of degree <= 6, exact
-  std::vector<Eigen::Triplet<double>> tm, tk, ts;
+  std::vector<Eigen::Triplet<double>> tm, tk, ts, tmt, tg;
   me = Eigen::VectorXd::Zero(ndof);
   tm.reserve(static_cast<std::size_t>(nr) * nt * 256);
   tk.reserve(tm.capacity()), ts.reserve(tm.capacity());
   for (int ie = 0; ie < nr; ++ie) {
     // every element of a ring has the same matrices
-    Mat16 me16 = Mat16::Zero(), ke16 = Mat16::Zero(), ks16 = Mat16::Zero();
+    Mat16 me16 = Mat16::Zero(), ke16 = Mat16::Zero(), ks16 = Mat16::Zero(), mt16 = Mat16::Zero(),
+          g16 = Mat16::Zero();
     Vec16 fe16 = Vec16::Zero();
     for (std::size_t qi = 0; qi < xr.size(); ++qi) {
       const double r = ri + (ie + xr[qi]) * hr;
@@ -198,6 +200,8 @@ void FeDisk::Impl::assemble() {
         ke16.noalias() += (flex * da) * bm.transpose() * dm * bm;
         me16.noalias() += (p.density * h * da) * s.n * s.n.transpose();
         fe16 += (p.density * h * da) * s.n;
+        mt16.noalias() += (p.density * h * da) * s.nt * s.nt.transpose();
+        g16.noalias() += (p.density * h * da) * s.n * s.nt.transpose();
         ks16.noalias() += (h * da) * (sg.radial * s.nr * s.nr.transpose() +
                                       sg.circumferential / (r * r) * s.nt * s.nt.transpose());
       }
@@ -212,6 +216,8 @@ void FeDisk::Impl::assemble() {
           tm.emplace_back(g[i], g[j], me16(i, j));
           tk.emplace_back(g[i], g[j], ke16(i, j));
           ts.emplace_back(g[i], g[j], ks16(i, j));
+          tmt.emplace_back(g[i], g[j], mt16(i, j));
+          tg.emplace_back(g[i], g[j], g16(i, j));
         }
       }
     }
@@ -220,6 +226,9 @@ void FeDisk::Impl::assemble() {
   m.setFromTriplets(tm.begin(), tm.end());
   kb.setFromTriplets(tk.begin(), tk.end());
   ks.setFromTriplets(ts.begin(), ts.end());
+  mt.resize(ndof, ndof), gy.resize(ndof, ndof);
+  mt.setFromTriplets(tmt.begin(), tmt.end());
+  gy.setFromTriplets(tg.begin(), tg.end());
   k = kb + (p.angular_speed * p.angular_speed) * ks;
 }
 
@@ -376,6 +385,27 @@ Eigen::VectorXd FeDisk::static_response(const std::vector<DiskLoad>& loads, doub
   Eigen::SimplicialLDLT<SpMat> ldlt(d_->k);
   if (ldlt.info() != Eigen::Success) throw NumericalError("FeDisk::static_response: singular stiffness");
   return ldlt.solve(f);
+}
+
+DiskSteadyState FeDisk::steady_state(const std::vector<DiskLoad>& loads, double base_acceleration) const {
+  const Impl& d = *d_;
+  const double w = d.p.angular_speed;
+  DiskSteadyState st;
+  Eigen::VectorXd f = -base_acceleration * d.me;
+  add_loads(loads, f);
+  const SpMat a = d.k - (w * w) * d.mt;
+  Eigen::SimplicialLDLT<SpMat> ldlt(a);
+  if (ldlt.info() != Eigen::Success) {
+    st.message = "the stationary-frame operator K - Omega^2 M_theta is not positive definite (at or above the "
+                 "lowest critical speed)";
+    return st;
+  }
+  st.u = ldlt.solve(f);
+  // rotating-frame rate of the stationary pattern: Omega dw/dtheta, projected on the element space
+  Eigen::SimplicialLDLT<SpMat> mass(d.m);
+  st.v = w * mass.solve(d.gy * st.u);
+  st.ok = true;
+  return st;
 }
 
 void FeDisk::set_state(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v,

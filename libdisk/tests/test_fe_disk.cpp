@@ -470,3 +470,39 @@ TEST_CASE("The disk rim under a half-sine base pulse follows the modal closed fo
   CHECK(err < 1e-5 * big);
   CHECK(big > 9.8e-5);  // above the static 300 G deflection (3 x 32.6 um): a dynamic amplification
 }
+
+TEST_CASE("The stationary-frame steady state under a fixed slider load stays put when the disk turns",
+          "[disk][fedisk]") {
+  // a 25 mN slider load at r = 22 mm held fixed in space while the mesh turns under it (Lagrangian time march
+  // of the rotating-frame model): started from steady_state() the deflection under the load stays constant;
+  // started from the quasi-static K^-1 f it rings
+  FeDiskParams p = cml_disk(6, 30);
+  const double crit = FeDisk(p).critical_speed(3);
+  p.angular_speed = 0.5 * crit;
+  FeDisk disk(p);
+  const double r = 22e-3, force = -25e-3;
+  auto load_at = [&](double phi) { return std::vector<DiskLoad>{DiskLoad{r, -phi, force}}; };
+  const DiskSteadyState st = disk.steady_state(load_at(0), 0);
+  REQUIRE(st.ok);
+  const double w_steady = disk.sample(st.u, nullptr, r, 0).w;
+  const double w_quasi = disk.sample(disk.static_response(load_at(0), 0), nullptr, r, 0).w;
+  const double dt = 2 * pi / p.angular_speed / 2000;
+  auto max_drift = [&](const Eigen::VectorXd& u0, const Eigen::VectorXd& v0) {
+    disk.set_state(0, u0, v0, load_at(0), 0);
+    double drift = 0;
+    for (int k = 1; k <= 1000; ++k) {  // half a revolution
+      REQUIRE(disk.step(dt, load_at(disk.rotation_angle() + p.angular_speed * dt), 0).ok);
+      drift = std::max(drift, std::abs(disk.sample_stationary(r, 0).w - w_steady));
+    }
+    return drift;
+  };
+  const double drift_steady = max_drift(st.u, st.v);
+  const double drift_quasi = max_drift(disk.static_response(load_at(0), 0), Eigen::VectorXd::Zero(disk.dof_count()));
+  INFO("steady " << w_steady << " m, quasi-static " << w_quasi << " m, drift from steady " << drift_steady
+                 << " m, from quasi-static " << drift_quasi << " m");
+  // the spinning softens the stationary-frame response (the backward waves approach zero frequency)
+  CHECK(std::abs(w_steady) > std::abs(w_quasi));
+  // the mesh is invariant only under turns by whole elements: ripples at the element passing rate (seen 0.18 %)
+  CHECK(drift_steady < 0.005 * std::abs(w_steady));
+  CHECK(drift_quasi > 50 * drift_steady);  // seen 25 % of the deflection, 137 times the steady start's
+}

@@ -29,7 +29,7 @@ struct FeDiskParams {
   double angular_speed = 0.0;        ///< Omega [rad/s], >= 0, constant (rpm * units::rpm)
   /// Rayleigh damping C = alpha M + beta K (K at the speed). A mode of angular frequency w = 2 pi f [rad/s]
   /// gets the damping ratio alpha / (2 w) + beta w / 2: alpha [1/s] and beta [s] are used as given, the
-  /// frequency in the formula is angular (CML's disk_M_damp 25, disk_K_damp 1e-7 give 0.41 % at 1 kHz).
+  /// frequency in the formula is angular (CML's disk_M_damp 25, disk_K_damp 1e-7 give 0.23 % at 1 kHz).
   double rayleigh_alpha = 0.0;       ///< mass coefficient [1/s], >= 0
   double rayleigh_beta = 0.0;        ///< stiffness coefficient [s], >= 0
   /// Newmark parameters in the standard form (CML Air's disk_nb_1 = gamma, disk_nb_2 = 2 beta).
@@ -78,6 +78,15 @@ struct DiskPointMotion {
   double w_dot = 0.0;     ///< its rate in the disk-fixed frame [m/s]
   double slope_r = 0.0;   ///< dw/dr [-] (outward)
   double slope_t = 0.0;   ///< (1/r) dw/dtheta [-] (along the rotation direction)
+};
+
+/// The steady response to loads fixed in the stationary frame, in the disk-fixed frame at the instant the
+/// loads' disk angles are given for.
+struct DiskSteadyState {
+  bool ok = false;
+  std::string message;   ///< why not (at or above the lowest critical speed)
+  Eigen::VectorXd u;     ///< displacement
+  Eigen::VectorXd v;     ///< its rate in the disk-fixed frame, Omega dw/dtheta (projected on the elements)
 };
 
 /// Outcome of a time step.
@@ -132,6 +141,12 @@ class FeDisk {
   /// Static displacement K u = f - M e a for loads and a steady base acceleration a [m/s^2].
   Eigen::VectorXd static_response(const std::vector<DiskLoad>& loads, double base_acceleration) const;
 
+  /// Steady response to loads fixed in the stationary frame (their disk angles at the present instant) and a
+  /// steady base acceleration, undamped: in the stationary frame the disk is at rest, so with w(theta_d, t) =
+  /// w_s(theta_d + Omega t) the rotating-frame equation becomes (K(Omega) - Omega^2 M_theta) u = f,
+  /// M_theta = rho h int (dN/dtheta)(dN/dtheta)' dA (the Eulerian Omega^2 d2w/dtheta2 term). The start of a
+  /// flying disk: a quasi-static K^-1 f start would ring at the mode frequencies.
+  DiskSteadyState steady_state(const std::vector<DiskLoad>& loads, double base_acceleration) const;
   /// Sets time, displacement and velocity (zero vectors by default); the acceleration follows from
   /// equilibrium with the given loads and base acceleration. Also resets the rotation angle to 0.
   void set_state(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v, const std::vector<DiskLoad>& loads,
