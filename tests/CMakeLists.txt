@@ -50,6 +50,11 @@ if(TARGET hdi)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/app_dynamic)
   set_tests_properties("app: hdi dynamic runs tfc3-dynamic on a coarse grid and writes the 4.21 history files" PROPERTIES
     PASS_REGULAR_EXPRESSION "completed after 20 steps \\(33 x 33 grid.*wrote [^\n]*fhhist.dat.*wrote [^\n]*dynamic.json")
+  add_test(NAME "app: hdi shock runs tfc3-shock with the FE disk on a coarse grid and writes shock.dat"
+           COMMAND hdi shock ${PROJECT_SOURCE_DIR}/examples/tfc3-shock --grid 33 --end-time 3e-6 --threads 1
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/app_shock)
+  set_tests_properties("app: hdi shock runs tfc3-shock with the FE disk on a coarse grid and writes shock.dat" PROPERTIES
+    PASS_REGULAR_EXPRESSION "completed after 30 steps \\(33 x 33 grid.*wrote [^\n]*shock.dat.*wrote [^\n]*shock.json.*minimum clearance")
   add_test(NAME "app: hdi dynamic stopped by a signal keeps its steps, and its restart equals an uninterrupted run"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dynamic_interrupt.sh $<TARGET_FILE:hdi>
                    ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic ${CMAKE_CURRENT_BINARY_DIR})

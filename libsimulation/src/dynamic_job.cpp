@@ -469,6 +469,9 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   sp.reference_spacing = to_load_point(start, slider, sp.x, sp.y)[0];
 
   DynamicSolver solver(*geometry, slider, motion, gas, flow, scheme, sp, dopt);
+  if (restart && (opt.prepare || opt.on_step))
+    throw ConfigError("dynamic job: a restart cannot replay the state of the prepare / on_step extensions");
+  if (opt.prepare) opt.prepare(solver, slider, motion, sp);
   long step = 0;
   solver.start(start, rates0, 0.0, P0);
   if (restart) {
@@ -502,6 +505,7 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   History history(out, restart, surface, slider);
   for (const auto& p : history.paths()) result.written.push_back(p);
   if (!restart) history.row(0, solver.state(), nullptr);
+  if (opt.on_step) opt.on_step(0, solver);
 
   const fs::path ck_path = out / "checkpoint.txt";
   auto checkpoint_of = [&](long k) {
@@ -531,6 +535,7 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
     }
     if (!last.ok()) break;
     ++step, ++done_here;
+    if (opt.on_step) opt.on_step(step, solver);
     const bool final = step == steps;
     if (step % opt.output_every == 0 || final) history.row(step, solver.state(), &last);
     if (opt.checkpoint_every > 0 && step % opt.checkpoint_every == 0 && !final) write_checkpoint(ck_path, checkpoint_of(step));

@@ -204,6 +204,8 @@ struct DynamicSolver::Impl {
   airbearing::ExtraLoadModel extra;
   airbearing::ExtraLoadSettings extra_settings;
   DiskHeight disk;
+  std::function<double(double)> base;  // base (shock) acceleration a(t) along +z [m/s^2]
+  double base_acc = 0;                 // a at the level being solved
   ReynoldsProblem problem;
   double sigma = 0;
   bool started = false;
@@ -246,10 +248,12 @@ struct DynamicSolver::Impl {
   Attitude attitude_of(const Eigen::Vector3d& x) const {
     return from_load_point({x[0], x[1], x[2]}, slider, susp.x, susp.y);
   }
-  // Suspension's generalized forces at (x, xv): preload, springs, static torques, dampers.
+  // Suspension's generalized forces at (x, xv): preload, springs, static torques, dampers; and the inertia of
+  // a base acceleration in relative coordinates, -m a on z (the mass centre is at the load point: no moment).
   Eigen::Vector3d suspension_force(const Eigen::Vector3d& x, const Eigen::Vector3d& xv) const {
     return {
-        -susp.preload - susp.vertical_stiffness * (x[0] - z_ref) - susp.vertical_damping * xv[0],
+        -susp.preload - susp.vertical_stiffness * (x[0] - z_ref) - susp.vertical_damping * xv[0] -
+            susp.mass * base_acc,
         susp.pitch_torque + susp.pitch_stiffness * (susp.static_pitch - x[1]) - susp.pitch_damping * xv[1],
         susp.roll_torque + susp.roll_stiffness * (susp.static_roll - x[2]) - susp.roll_damping * xv[2]};
   }
@@ -357,6 +361,7 @@ struct DynamicSolver::Impl {
     v = Eigen::Vector3d(rates[0], rates[1], rates[2]);
     z_ref = std::isnan(susp.reference_spacing) ? q[0] : susp.reference_spacing;
     const Eigen::Vector3d F = generalized(b);
+    base_acc = base ? base(t0) : 0.0;
     a = M.ldlt().solve(F + suspension_force(q, v));
     mass_n.resize(n);
     for (std::size_t k = 0; k < n; ++k) mass_n[k] = problem.film.cell[k] * P[k];
@@ -409,6 +414,7 @@ struct DynamicSolver::Impl {
       return rep;
     }
     const double t1 = st.time + opt.dt;
+    base_acc = base ? base(t1) : 0.0;
     const bool bdf2 = opt.film_scheme == airbearing::TimeScheme::Bdf2 && level >= 1;
     set_transient(bdf2);
     // Predictor: the structure stepped with the bearing forces extrapolated from the last levels; the
@@ -574,6 +580,9 @@ void DynamicSolver::set_extra_loads(airbearing::ExtraLoadModel model,
 }
 void DynamicSolver::set_disk_height(DiskHeight height) {
   impl_->disk = std::move(height);
+}
+void DynamicSolver::set_base_acceleration(std::function<double(double)> acceleration) {
+  impl_->base = std::move(acceleration);
 }
 
 void DynamicSolver::start(const Attitude& attitude, std::array<double, 3> rates, double t0,

@@ -50,6 +50,13 @@ struct DynamicJobOptions {
   int threads = 0;               ///< Reynolds solve threads (0: OpenMP's default)
   std::function<void(const DynamicProgress&)> on_progress;  ///< after every step
   std::function<void(const std::string&)> on_warning;
+  /// Extensions (hdi shock, shock_job.hpp): `prepare` is called once with the solver, the slider, the disk
+  /// motion and the suspension before the start; `on_step` after the start (step 0) and after every accepted
+  /// step, before the next one. Their state is not in a checkpoint, so a job with either refuses `restart`.
+  std::function<void(DynamicSolver&, const airbearing::SliderGeometry&, const airbearing::DiskMotion&,
+                     const DynamicSuspensionParams&)>
+      prepare;
+  std::function<void(long step, const DynamicSolver&)> on_step;
   std::vector<std::string> validate() const;
 };
 

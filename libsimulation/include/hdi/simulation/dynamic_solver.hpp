@@ -162,6 +162,10 @@ class DynamicSolver {
   void set_extra_loads(airbearing::ExtraLoadModel model, airbearing::ExtraLoadSettings settings = {});
   /// The disk's height under the slider (empty: a smooth disk).
   void set_disk_height(DiskHeight height);
+  /// Shock: the drive's base acceleration a(t) along +z, away from the disk [m/s^2] (empty: none). The slider's
+  /// q is relative to the base (which carries the suspension's mount), so the z equation gains -m a(t); the
+  /// disk height given by set_disk_height must then be relative to the base as well.
+  void set_base_acceleration(std::function<double(double)> acceleration);
 
   /// Starts at time t0 from an attitude and the rates (vz of the load point [m/s], pitch and roll rates
   /// [rad/s]); the film starts in equilibrium with that attitude (the steady Reynolds pressure there, cold or
