@@ -324,7 +324,11 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   }
   if (dat) std::fclose(dat);
   if (csv) std::fclose(csv);
-  if (!result.dynamic.ok() && result.dynamic.message.find("disk") != std::string::npos && !sum.struck)
+  // a step that failed because the film closed somewhere (a face or cell spacing <= 0: "film.east_h[..] = -..."),
+  // or with the slider in the disk, is the strike: no contact model carries the slider through it yet
+  const std::string& why = result.dynamic.message;
+  if (result.dynamic.status == DynamicJobResult::Status::Failed && !sum.struck &&
+      (why.find("film.") != std::string::npos || why.find("disk") != std::string::npos))
     sum.struck = true, sum.strike_time = result.dynamic.final_state.time + dt;
   result.dynamic.written.push_back((out / "shock.dat").string());
   result.dynamic.written.push_back((out / "shock.csv").string());

@@ -44,11 +44,11 @@ struct ShockSummary {
   double initial_spacing = 0;     ///< nominal spacing (hm over the disk) at the trailing-edge centre at the start [m]
   double max_spacing_loss = 0;    ///< largest drop of that spacing below its start value [m]
   double max_spacing_loss_time = 0;
-  double min_clearance = 0;       ///< least spacing at the points of interest over the run [m]
+  double min_clearance = 0;       ///< least spacing at the points of interest (and hm) over the run [m]
   double min_clearance_time = 0;
   bool lifted_off = false;        ///< the air bearing's net force reached zero (the film no longer carries load)
   double lift_off_time = 0, lift_off_g = 0;  ///< when, and the base acceleration then [G]
-  bool struck = false;            ///< a clearance reached zero (or the step failed with the slider in the disk)
+  bool struck = false;            ///< a clearance reached zero, or a step failed as the film closed somewhere
   double strike_time = 0;
   double max_disk_displacement = 0;  ///< largest |disk z| under the slider [m]
   double max_acceleration_g = 0;     ///< largest |a| [G]
