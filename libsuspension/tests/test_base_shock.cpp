@@ -9,6 +9,7 @@
 #include "hdi/core/error.hpp"
 #include "hdi/suspension/fe_suspension.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
+#include "hdi/suspension/multistate.hpp"
 #include "hdi/suspension/spring_damper.hpp"
 
 using namespace hdi::suspension;
@@ -130,4 +131,35 @@ TEST_CASE("Suspensions without the data for a base acceleration refuse it", "[su
   CHECK_THROWS_AS(modal.step(l, 1e-6), hdi::ConfigError);
   l.base_acceleration = 0;
   CHECK(modal.step(l, 1e-6).status == StepStatus::Ok);
+}
+
+TEST_CASE("The free four-DOF slider under a half-sine base pulse follows the closed-form response",
+          "[suspension][shock]") {
+  // no ramp: the free state, the slider on skz and scz (the 421.40 defaults: 1.62 mg, 13.82 N/m, 4.73e-5 N s/m)
+  MultiStateParams p;
+  p.ramp = RampMotion::None;
+  ContactStateParams st;  // one ramp state (unused without a ramp): the manual's state 1 block
+  st.upper_force = 1.0, st.lower_force = -1.0;
+  st.stiffness << 4.7059e+02, -6.4629e+02, -5.1956e-03, 5.3608e-03, -6.4629e+02, 9.0224e+02, 1.4907e-02,
+      -7.3546e-03, -5.1956e-03, 1.4907e-02, 7.3044e-05, -4.3056e-08, 5.3608e-03, -7.3546e-03, -4.3056e-08, 7.0547e-05;
+  p.states = {st};
+  MultiStateSuspension ms(p);
+  const double w = std::sqrt(p.vertical_stiffness / p.mass);
+  const double zeta = p.vertical_damping / (2 * std::sqrt(p.vertical_stiffness * p.mass));
+  const double T = 1e-3, A = 200 * 9.80665, dt = 1e-6;
+  double err = 0, big = 0;
+  for (int k = 1; k <= 3000; ++k) {
+    const double t = k * dt;
+    SliderLoads l;
+    l.base_acceleration = t <= T ? A * std::sin(pi * t / T) : 0.0;
+    REQUIRE(ms.step(l, dt).status == StepStatus::Ok);
+    const double ref = half_sine_response(w, zeta, A, T, t);
+    err = std::max(err, std::abs(ms.motion().displacement[idx(SliderDof::Z)] - ref));
+    big = std::max(big, std::abs(ref));
+  }
+  INFO("peak " << big << " m, max error " << err << " m");
+  CHECK(ms.state() == 1);
+  // Newmark's phase error (w dt)^2 / 12 = 6e-7 per radian over ~9 radians (seen 5e-6 of the peak)
+  CHECK(err < 1e-5 * big);
+  CHECK(big > 0);
 }
