@@ -227,7 +227,7 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   std::unique_ptr<airbearing::SurfaceModel> surface;
   const airbearing::SliderGeometry* slider = nullptr;
   DiskPlane plane, plane0;  // the disk under the slider now (film level) and at the start
-  double dt = 0;
+  double dt = 0, prev_force = 0, prev_time = 0;
   FILE* dat = nullptr;
   FILE* csv = nullptr;
   const fs::path out = opt.dynamic.output_dir.empty() ? case_dir : fs::path(opt.dynamic.output_dir);
@@ -296,8 +296,13 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
     if (sum.initial_spacing - spacing_te > sum.max_spacing_loss)
       sum.max_spacing_loss = sum.initial_spacing - spacing_te, sum.max_spacing_loss_time = st.time;
     if (clearance < sum.min_clearance) sum.min_clearance = clearance, sum.min_clearance_time = st.time;
-    if (!sum.lifted_off && st.loads.force <= 0)
-      sum.lifted_off = true, sum.lift_off_time = st.time, sum.lift_off_g = a / g0;
+    if (!sum.lifted_off && st.loads.force <= 0) {
+      // the zero of the force, linear between this level and the one before
+      double t0 = st.time;
+      if (step > 0 && prev_force > 0) t0 = prev_time + (st.time - prev_time) * prev_force / (prev_force - st.loads.force);
+      sum.lifted_off = true, sum.lift_off_time = t0, sum.lift_off_g = shock.acceleration(t0) / g0;
+    }
+    prev_force = st.loads.force, prev_time = st.time;
     if (!sum.struck && clearance <= 0) sum.struck = true, sum.strike_time = st.time;
     sum.max_disk_displacement = std::max(sum.max_disk_displacement, std::abs(d.z));
     sum.max_acceleration_g = std::max(sum.max_acceleration_g, std::abs(a) / g0);

@@ -177,3 +177,29 @@ TEST_CASE("A slow half-sine shock on a rigid disk moves tfc3 as the steady solut
   CHECK(dp_dyn == Approx(dp_steady).epsilon(0.005));
   CHECK(res.summary.max_spacing_loss == Approx(-dh_steady).epsilon(0.01));
 }
+
+TEST_CASE("tfc3 on a rigid disk lifts off when the inertia of the shock outweighs the preload", "[simulation][shock]") {
+  // base toward the disk (negative G): the slider's inertia m |a| pulls it off the film, whose force must carry
+  // the preload F0 less m |a|; the film lets go (net force 0) at |a| = F0 / m = 7.848 mN / 0.57477 mg = 1392 G
+  const fs::path dir = hdi::test::temp_folder("hdisim_shock_liftoff");
+  fs::copy_file(src("examples/tfc3-shock/rail.dat"), dir / "rail.dat");
+  fs::copy_file(src("examples/tfc3-shock/dynamics.def"), dir / "dynamics.def");
+  std::ofstream(dir / "DynLULS.def") << sections("1     1e-5       2e-4      -2000         0.002", "0 0 0");
+  ShockJobOptions opt;
+  opt.dynamic.case_path = dir.string();
+  opt.dynamic.output_dir = (dir / "out").string();
+  opt.dynamic.grid_nodes = 33;
+  opt.dynamic.end_time = 1.2e-4;
+  opt.dynamic.from_steady = true;
+  opt.dynamic.threads = 1;
+  const ShockJobResult res = run_shock_job(opt);
+  REQUIRE(res.ok());
+  const double quasi_static_g = -8e-4 * 9.81 / 5.7477e-7 / 9.80665;
+  INFO("lift-off at " << res.summary.lift_off_time << " s, " << res.summary.lift_off_g << " G; F0 / m = "
+                      << quasi_static_g << " G");
+  REQUIRE(res.summary.lifted_off);
+  // the film's lag (~60 us against the pulse's 200 us) delays it a little (seen 0.1-0.5 % on grids 33-129 and
+  // steps 0.05-0.2 us)
+  CHECK(res.summary.lift_off_g == Approx(quasi_static_g).epsilon(0.01));
+  CHECK_FALSE(res.summary.struck);
+}

@@ -47,7 +47,7 @@ struct ShockSummary {
   double min_clearance = 0;       ///< least spacing at the points of interest (and hm) over the run [m]
   double min_clearance_time = 0;
   bool lifted_off = false;        ///< the air bearing's net force reached zero (the film no longer carries load)
-  double lift_off_time = 0, lift_off_g = 0;  ///< when, and the base acceleration then [G]
+  double lift_off_time = 0, lift_off_g = 0;  ///< when (the force's zero, linear between steps), the G then
   bool struck = false;            ///< a clearance reached zero, or a step failed as the film closed somewhere
   double strike_time = 0;
   double max_disk_displacement = 0;  ///< largest |disk z| under the slider [m]
