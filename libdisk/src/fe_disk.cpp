@@ -19,6 +19,7 @@
 namespace hdi::disk {
 namespace {
 constexpr double kPi = std::numbers::pi;
+constexpr double kMaxElements = 250000;  // 1e6 DOFs: a sparse LDL' of a few GB
 using SpMat = Eigen::SparseMatrix<double>;
 using Mat16 = Eigen::Matrix<double, 16, 16>;
 using Vec16 = Eigen::Matrix<double, 16, 1>;
@@ -101,6 +102,11 @@ std::vector<std::string> FeDiskParams::validate() const {
   if (radial_elements < 1) p.push_back(fmt::format("disk: radial_elements = {} (allowed: >= 1)", radial_elements));
   if (angular_elements < 3)
     p.push_back(fmt::format("disk: angular_elements = {} (allowed: >= 3)", angular_elements));
+  if (radial_elements >= 1 && angular_elements >= 3 &&
+      static_cast<double>(radial_elements) * angular_elements > kMaxElements)
+    p.push_back(fmt::format("disk: radial_elements x angular_elements = {} x {} (allowed: at most {:g} elements, "
+                            "{:g} DOFs; 10 x 36 resolves 5 nodal diameters to 0.04 %)",
+                            radial_elements, angular_elements, kMaxElements, 4 * kMaxElements));
   if (!(std::isfinite(angular_speed) && angular_speed >= 0))
     p.push_back(fmt::format("disk: angular_speed = {:g} rad/s (allowed: finite, >= 0)", angular_speed));
   if (!(std::isfinite(rayleigh_alpha) && rayleigh_alpha >= 0))

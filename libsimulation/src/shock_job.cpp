@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -115,11 +116,21 @@ std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17
 }  // namespace
 
 ShockSections read_shock_sections(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the DynLULS.def (the Shock Menu and Disk Modeling sections)");
+  return parse_shock_sections(path, {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+}
+
+ShockSections parse_shock_sections(const std::string& path, const std::string& text) {
   Lines l;
   l.path = path;
-  for (std::string s; std::getline(in, s);) l.text.push_back(s);
+  {
+    std::istringstream in(text);
+    for (std::string s; std::getline(in, s);) {
+      if (!s.empty() && s.back() == '\r') s.pop_back();
+      l.text.push_back(s);
+    }
+  }
   ShockSections r;
   const int shock = l.find("Shock Menu");
   if (shock < 0) throw InputError(path, 0, "Shock Menu", "expected the banner line of the Shock Menu section");

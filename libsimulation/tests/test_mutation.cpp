@@ -8,6 +8,7 @@
 #include "case_folder.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/run_file.hpp"
+#include "hdi/simulation/shock_job.hpp"
 #include "mutation.hpp"
 
 using namespace hdi::simulation;
@@ -56,6 +57,20 @@ TEST_CASE("corrupted TOML case variants parse to a usable case or name file and 
                                               check_run(c.run);
                                               CHECK_FALSE(c.rail_path.empty());
                                             });
+  INFO("parsed " << tally.parsed << ", refused " << tally.refused);
+  CHECK(tally.refused > 0);
+}
+
+TEST_CASE("corrupted DynLULS.def shock and disk sections parse to a usable shock and disk or name file and line",
+          "[simulation][shock][mutation]") {
+  const std::string name = hdi::test::src("examples/tfc3-shock/variant.def");
+  const auto tally = hdi::test::run_mutants(
+      slurp(hdi::test::src("examples/tfc3-shock/DynLULS.def")), 300, 5107, name, [&](const std::string& v) {
+        const ShockSections s = parse_shock_sections(name, v);
+        CHECK(s.shock.validate().empty());
+        if (s.disk_model) CHECK(s.disk.validate().empty());
+        CHECK(s.ramp_option == 0);
+      });
   INFO("parsed " << tally.parsed << ", refused " << tally.refused);
   CHECK(tally.refused > 0);
 }

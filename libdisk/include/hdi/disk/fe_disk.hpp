@@ -25,7 +25,7 @@ struct FeDiskParams {
   double poisson_ratio = 0.3;        ///< nu_disk [-], in (-1, 0.5)
   double density = 2710.0;           ///< den_disk [kg/m^3], > 0
   int radial_elements = 10;          ///< rad_elem: elements along the radius (uniform), >= 1
-  int angular_elements = 36;         ///< ang_elem: elements around (uniform), >= 3
+  int angular_elements = 36;         ///< ang_elem: elements around (uniform), >= 3; at most 250000 elements
   double angular_speed = 0.0;        ///< Omega [rad/s], >= 0, constant (rpm * units::rpm)
   /// Rayleigh damping C = alpha M + beta K (K at the speed). A mode of angular frequency w = 2 pi f [rad/s]
   /// gets the damping ratio alpha / (2 w) + beta w / 2: alpha [1/s] and beta [s] are used as given, the

@@ -33,6 +33,8 @@ struct ShockSections {
 /// Reads the two sections of a DynLULS.def (found by their banners "Shock Menu" and "Disk Modeling"); reads
 /// shock_data.dat beside it for shmod 5. Throws InputError naming file, line and field.
 ShockSections read_shock_sections(const std::string& path);
+/// The same from the file's text; `path` names it in messages and locates shock_data.dat.
+ShockSections parse_shock_sections(const std::string& path, const std::string& text);
 
 struct ShockJobOptions {
   DynamicJobOptions dynamic;  ///< the slider's case and the run's grid, dt, end time, outputs (no restart)
