@@ -21,8 +21,9 @@ Action add_shock_command(CLI::App& app) {
       "of its Disk Modeling section (disk_opt 1; ri ro th, E nu den, rad_elem ang_elem, Newmark, Rayleigh) coupled\n"
       "both ways, or a rigid disk (disk_opt 0). Writes the files of hdi dynamic and shock.dat (5.1's columns: time,\n"
       "acceleration [G], disk z [mm], disk roll and pitch [rad] under the slider), shock.csv (SI) and shock.json\n"
-      "(peak spacing loss, minimum clearance and when, lift-off and strike). Not yet: FE / modal suspensions, contact,\n"
-      "disk-ramp contact (ramp_opt), the disk history (data_opt), restart.\n"
+      "(peak spacing loss, minimum clearance and when, lift-off and strike); with data_opt 1 the whole disk at every\n"
+      "output step, disk_history/disk_NNNNNNN.vtk and disk.vtk.series for ParaView. Not yet: FE / modal suspensions,\n"
+      "contact, disk-ramp contact (ramp_opt), restart.\n"
       "Example: hdi shock examples/tfc3-shock --grid 49 --end-time 2e-4 --out out/shock");
   cmd->add_option("case", opt->dynamic.case_path, "case folder holding dynamics.def, rail.dat and DynLULS.def")
       ->capture_default_str();

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -487,6 +488,43 @@ DiskPointMotion FeDisk::sample(const Eigen::VectorXd& u, const Eigen::VectorXd* 
   }
   m.slope_t = wt / rr;
   return m;
+}
+
+void FeDisk::write_vtk(const std::string& path) const {
+  const Impl& d = *d_;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw Error("cannot write " + path);
+  const int rings = d.nr + 1, npts = rings * d.nt;
+  std::fprintf(f, "# vtk DataFile Version 3.0\nhdisim FE disk, t = %.9g s\nASCII\nDATASET UNSTRUCTURED_GRID\n", d.t);
+  std::fprintf(f, "FIELD FieldData 1\nTIME 1 1 double\n%.17g\n", d.t);
+  std::fprintf(f, "POINTS %d double\n", npts);
+  auto value = [&](const Eigen::VectorXd& x, int i, int j) {
+    const int k = d.node_index(i, j);
+    return k < 0 ? 0.0 : x[4 * k];
+  };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < d.nt; ++j) {
+      const double r = d.p.inner_radius + i * d.hr, th = j * d.ht + d.phi;
+      std::fprintf(f, "%.9g %.9g %.9g\n", r * std::cos(th), r * std::sin(th), value(d.u, i, j));
+    }
+  const int cells = d.nr * d.nt;
+  std::fprintf(f, "CELLS %d %d\n", cells, 5 * cells);
+  for (int i = 0; i < d.nr; ++i)
+    for (int j = 0; j < d.nt; ++j) {
+      const int j1 = (j + 1) % d.nt;
+      std::fprintf(f, "4 %d %d %d %d\n", i * d.nt + j, (i + 1) * d.nt + j, (i + 1) * d.nt + j1, i * d.nt + j1);
+    }
+  std::fprintf(f, "CELL_TYPES %d\n", cells);
+  for (int c = 0; c < cells; ++c) std::fprintf(f, "9\n");  // VTK_QUAD
+  std::fprintf(f, "POINT_DATA %d\nSCALARS w double 1\nLOOKUP_TABLE default\n", npts);
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < d.nt; ++j) std::fprintf(f, "%.9g\n", value(d.u, i, j));
+  std::fprintf(f, "SCALARS w_dot double 1\nLOOKUP_TABLE default\n");
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < d.nt; ++j) std::fprintf(f, "%.9g\n", value(d.v, i, j));
+  const bool ok = std::fflush(f) == 0;
+  std::fclose(f);
+  if (!ok) throw Error("cannot write " + path);
 }
 
 DiskPointMotion FeDisk::sample(double r, double angle) const { return sample(d_->u, &d_->v, r, angle); }

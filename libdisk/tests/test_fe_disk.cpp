@@ -7,6 +7,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <numbers>
 #include <vector>
 
@@ -505,4 +509,39 @@ TEST_CASE("The stationary-frame steady state under a fixed slider load stays put
   // the mesh is invariant only under turns by whole elements: ripples at the element passing rate (seen 0.18 %)
   CHECK(drift_steady < 0.005 * std::abs(w_steady));
   CHECK(drift_quasi > 50 * drift_steady);  // seen 25 % of the deflection, 137 times the steady start's
+}
+
+TEST_CASE("The VTK snapshot holds every node with its displacement and the quads of the mesh", "[disk][fedisk]") {
+  FeDiskParams p = cml_disk(2, 6, 100.0);
+  FeDisk disk(p);
+  const Eigen::VectorXd u = disk.static_response({DiskLoad{0.03, 0.4, -0.01}}, 0);
+  disk.set_state(0, u, Eigen::VectorXd::Zero(disk.dof_count()), {DiskLoad{0.03, 0.4, -0.01}}, 0);
+  REQUIRE(disk.step(1e-6, {DiskLoad{0.03, 0.4, -0.01}}, 0).ok);
+  const std::string path = (std::filesystem::temp_directory_path() / "hdisim_fedisk_snapshot.vtk").string();
+  disk.write_vtk(path);
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  auto at = [&](const std::string& head) {
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (lines[i].rfind(head, 0) == 0) return i;
+    FAIL("no line " << head);
+    return std::size_t{0};
+  };
+  const std::size_t pts = at("POINTS");
+  CHECK(lines[pts] == "POINTS 18 double");  // 3 rings (the clamp included) x 6
+  CHECK(lines[at("CELLS")] == "CELLS 12 60");
+  // every point: radius and stationary angle of its node, z = the displacement there
+  for (int k = 0; k < 18; ++k) {
+    std::istringstream ls(lines[pts + 1 + static_cast<std::size_t>(k)]);
+    double x, y, z;
+    ls >> x >> y >> z;
+    const int i = k / 6, j = k % 6;
+    const double r = p.inner_radius + i * (p.outer_radius - p.inner_radius) / 2;
+    const double th = j * pi / 3 + disk.rotation_angle();
+    CHECK(std::hypot(x, y) == Approx(r).epsilon(1e-8));  // printed to 9 digits
+    CHECK(std::atan2(y, x) == Approx(std::remainder(th, 2 * pi)).margin(1e-7));
+    CHECK(z == Approx(disk.sample(r, j * pi / 3).w).epsilon(1e-8).margin(1e-20));
+  }
+  std::filesystem::remove(path);
 }

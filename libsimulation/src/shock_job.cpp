@@ -207,8 +207,8 @@ ShockSections parse_shock_sections(const std::string& path, const std::string& t
   }
   if (r.ramp_option != 0)
     throw InputError(path, options_line, "ramp_opt", "not yet supported by hdi shock: disk-ramp contact (give 0)");
-  if (r.disk_history)
-    throw InputError(path, options_line, "data_opt", "not yet supported by hdi shock: the full disk history (give 0)");
+  if (r.disk_history && !r.disk_model)
+    throw InputError(path, options_line, "data_opt", "the disk history (data_opt = 1) needs the disk model (disk_opt = 1)");
   return r;
 }
 
@@ -242,6 +242,8 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   FILE* dat = nullptr;
   FILE* csv = nullptr;
   const fs::path out = opt.dynamic.output_dir.empty() ? case_dir : fs::path(opt.dynamic.output_dir);
+  const fs::path history_dir = out / "disk_history";
+  std::vector<std::string> series;
 
   DynamicJobOptions dyn = opt.dynamic;
   dyn.prepare = [&](DynamicSolver& solver, const airbearing::SliderGeometry& s, const airbearing::DiskMotion& motion,
@@ -266,6 +268,7 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
       });
     }
     fs::create_directories(out);
+    if (sec.disk_history) fs::create_directories(history_dir);
     dat = std::fopen((out / "shock.dat").string().c_str(), "w");
     csv = std::fopen((out / "shock.csv").string().c_str(), "w");
     if (!dat || !csv) throw Error("cannot write shock.dat / shock.csv in " + out.string());
@@ -317,6 +320,16 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
     if (!sum.struck && clearance <= 0) sum.struck = true, sum.strike_time = st.time;
     sum.max_disk_displacement = std::max(sum.max_disk_displacement, std::abs(d.z));
     sum.max_acceleration_g = std::max(sum.max_acceleration_g, std::abs(a) / g0);
+    if (fe && sec.disk_history && step % opt.dynamic.output_every == 0) {
+      // data_opt = 1: the whole disk at every output step, VTK for ParaView, with a .series file of the times
+      const std::string name = fmt::format("disk_{:07d}.vtk", step);
+      fe->write_vtk((history_dir / name).string());
+      series.push_back(fmt::format("    {{\"name\": \"{}\", \"time\": {}}}", name, json_number(st.time)));
+      std::ofstream sj(history_dir / "disk.vtk.series");
+      sj << "{\n  \"file-series-version\": \"1.0\",\n  \"files\": [\n";
+      for (std::size_t i = 0; i < series.size(); ++i) sj << series[i] << (i + 1 < series.size() ? ",\n" : "\n");
+      sj << "  ]\n}\n";
+    }
     if (step % opt.dynamic.output_every == 0) {
       // 5.1 shock.dat: time [s], acceleration [G], disk z [mm], disk roll and pitch [rad] (4.21's roll sign)
       std::fprintf(dat, "%17.9E %17.9E %17.9E %17.9E %17.9E\n", st.time, a / g0, d.z / units::mm, -roll, pitch);
@@ -348,6 +361,9 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
     sum.struck = true, sum.strike_time = result.dynamic.final_state.time + dt;
   result.dynamic.written.push_back((out / "shock.dat").string());
   result.dynamic.written.push_back((out / "shock.csv").string());
+  if (!series.empty())
+    result.dynamic.written.push_back(fmt::format("{} ({} VTK files and disk.vtk.series)", history_dir.string(),
+                                                 series.size()));
   {
     const fs::path jp = out / "shock.json";
     std::ofstream j(jp);

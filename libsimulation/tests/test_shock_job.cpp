@@ -111,7 +111,7 @@ TEST_CASE("Bad or unsupported shock and disk sections are refused naming file, l
   refused(sections("1     0.0005       0.0      200         0.002"), 3, "pulsewid");
   refused(sections("1     0.0005       0.002      2OO         0.002"), 3, "magnitude");
   refused(sections("1 0 0.002 200 0.002", "1 1 0"), 9, "ramp_opt");
-  refused(sections("1 0 0.002 200 0.002", "1 0 1"), 9, "data_opt");
+  refused(sections("1 0 0.002 200 0.002", "0 0 1"), 9, "data_opt");  // a history without the disk model
   refused(sections("1 0 0.002 200 0.002", "1 0 0", "7.500E+010 0.7 2.710E+003"), 13, "nu_disk");
   refused(sections("1 0 0.002 200 0.002", "1 0 0", "7.500E+010 0.3"), 13, "den_disk");
   refused("no sections\n", 0, "Shock Menu");

@@ -169,6 +169,11 @@ class FeDisk {
   DiskPointMotion sample_stationary(double r, double stationary_angle) const;
   /// Motion of a given displacement vector (and optional velocity) at disk-fixed (r, theta).
   DiskPointMotion sample(const Eigen::VectorXd& u, const Eigen::VectorXd* v, double r, double angle) const;
+  /// Writes the current state as a legacy VTK unstructured grid (ASCII) for ParaView: the nodes (the clamped
+  /// ring included) at (r cos t, r sin t, w) [m] with t the stationary angle (disk angle + phi: the slider's frame
+  /// stays put), the elements as quads, point data w [m] and w_dot [m/s], field TIME. Throws hdi::Error if the
+  /// file cannot be written.
+  void write_vtk(const std::string& path) const;
   /// Nodal vector interpolating a field given by its value and derivatives at every node: fills w,
   /// dw/dr, dw/dtheta, d2w/dr dtheta from f(r, theta) -> {w, w_r, w_t, w_rt}.
   template <class F>

@@ -24,7 +24,7 @@ struct ShockSections {
   disk::ShockParams shock;          ///< shmod sttime pulsewid magnitude(G -> m/s^2) tconst; shmod 5: shock_data.dat
   bool disk_model = false;          ///< disk_opt = 1
   int ramp_option = 0;              ///< ramp_opt: 0 none, 1 single side, 2 double side
-  bool disk_history = false;        ///< data_opt = 1
+  bool disk_history = false;        ///< data_opt = 1: disk_history/disk_NNNNNNN.vtk every output step
   disk::FeDiskParams disk;          ///< ri ro th, E nu density, rad_elem ang_elem, Newmark, Rayleigh
   double ramp_x = 0, ramp_angle = 0, ramp_clearance = 0;  ///< x_ramp [m], ramp_ang [rad], ramp_clr [m]
   int shock_line = 0, disk_line = 0;  ///< lines of the two banners (1-based)
@@ -63,8 +63,8 @@ struct ShockJobResult {
   std::string report() const;
 };
 
-/// Runs a shock case. Throws InputError for bad or unsupported input (disk-ramp contact, data_opt, no disk
-/// model) before anything runs.
+/// Runs a shock case. Throws InputError for bad or unsupported input (disk-ramp contact; data_opt without the
+/// disk model) before anything runs.
 ShockJobResult run_shock_job(const ShockJobOptions& options);
 
 }  // namespace hdi::simulation
