@@ -203,3 +203,43 @@ TEST_CASE("tfc3 on a rigid disk lifts off when the inertia of the shock outweigh
   CHECK(res.summary.lift_off_g == Approx(quasi_static_g).epsilon(0.01));
   CHECK_FALSE(res.summary.struck);
 }
+
+TEST_CASE("Without a shock tfc3 flies steadily over the spinning FE disk", "[simulation][shock]") {
+  // the disk starts in its stationary-frame steady state under the slider's load and the slider at its steady
+  // attitude: nothing should move but the steady state's own discretization ripple
+  const fs::path dir = hdi::test::temp_folder("hdisim_shock_calm");
+  fs::copy_file(src("examples/tfc3-shock/rail.dat"), dir / "rail.dat");
+  fs::copy_file(src("examples/tfc3-shock/dynamics.def"), dir / "dynamics.def");
+  std::ifstream in(src("examples/tfc3-shock/DynLULS.def"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string half_sine = "1     0.00002";
+  REQUIRE(text.find(half_sine) != std::string::npos);
+  text.replace(text.find(half_sine), half_sine.size(), "0     0.00002");  // shmod 0
+  std::ofstream(dir / "DynLULS.def") << text;
+  ShockJobOptions opt;
+  opt.dynamic.case_path = dir.string();
+  opt.dynamic.output_dir = (dir / "out").string();
+  opt.dynamic.grid_nodes = 33;
+  opt.dynamic.end_time = 2e-4;
+  opt.dynamic.from_steady = true;
+  opt.dynamic.threads = 1;
+  const ShockJobResult res = run_shock_job(opt);
+  REQUIRE(res.ok());
+  const auto rows = read_csv(dir / "out" / "shock.csv");
+  REQUIRE(rows.size() == 2001);
+  double spacing = 0, disk = 0;
+  for (const auto& r : rows) {
+    spacing = std::max(spacing, std::abs(r[6] - rows.front()[6]));
+    disk = std::max(disk, std::abs(r[3]));
+  }
+  INFO("largest change of the spacing over the disk " << spacing << " m, of the disk under the slider " << disk
+                                                       << " m");
+  // the disk's steady state ripples by ~0.2 % as the mesh turns (test_fe_disk), tens of pm of its ~10 nm
+  // deflection under 7.8 mN; the slider follows it (seen 0.3 pm of spacing change, 25 pm of disk motion)
+  CHECK(spacing < 1e-12);
+  CHECK(disk < 1e-10);
+  CHECK_FALSE(res.summary.lifted_off);
+  CHECK_FALSE(res.summary.struck);
+}
