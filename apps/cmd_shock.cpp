@@ -51,6 +51,7 @@ Action add_shock_command(CLI::App& app) {
                  p.state ? p.state->attitude.hm * 1e9 : 0.0);
     };
     opt->dynamic.on_warning = [](const std::string& w) { fmt::print(stderr, "hdi: warning: {}\n", w); };
+    opt->dynamic.command_line = command_line();
     core::install_interrupt_handlers();
     auto result = simulation::run_shock_job(*opt);
     fmt::print("{}", result.report());

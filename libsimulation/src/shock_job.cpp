@@ -18,6 +18,7 @@
 #include "hdi/airbearing/surface.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/units.hpp"
+#include "json_io.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -111,7 +112,6 @@ struct DiskMap {
   }
 };
 
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
 
 }  // namespace
 
@@ -243,7 +243,11 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   FILE* csv = nullptr;
   const fs::path out = opt.dynamic.output_dir.empty() ? case_dir : fs::path(opt.dynamic.output_dir);
   const fs::path history_dir = out / "disk_history";
-  std::vector<std::string> series;
+  detail::Json series = detail::Json::array();  // disk.vtk.series: ParaView's list of the snapshots and times
+  auto write_series = [&] {
+    if (!series.empty())
+      detail::write_json_file(history_dir / "disk.vtk.series", {{"file-series-version", "1.0"}, {"files", series}});
+  };
 
   DynamicJobOptions dyn = opt.dynamic;
   dyn.prepare = [&](DynamicSolver& solver, const airbearing::SliderGeometry& s, const airbearing::DiskMotion& motion,
@@ -324,11 +328,7 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
       // data_opt = 1: the whole disk at every output step, VTK for ParaView, with a .series file of the times
       const std::string name = fmt::format("disk_{:07d}.vtk", step);
       fe->write_vtk((history_dir / name).string());
-      series.push_back(fmt::format("    {{\"name\": \"{}\", \"time\": {}}}", name, json_number(st.time)));
-      std::ofstream sj(history_dir / "disk.vtk.series");
-      sj << "{\n  \"file-series-version\": \"1.0\",\n  \"files\": [\n";
-      for (std::size_t i = 0; i < series.size(); ++i) sj << series[i] << (i + 1 < series.size() ? ",\n" : "\n");
-      sj << "  ]\n}\n";
+      series.push_back({{"name", name}, {"time", st.time}});
     }
     if (step % opt.dynamic.output_every == 0) {
       // 5.1 shock.dat: time [s], acceleration [G], disk z [mm], disk roll and pitch [rad] (4.21's roll sign)
@@ -349,8 +349,10 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   } catch (...) {
     if (dat) std::fclose(dat);
     if (csv) std::fclose(csv);
+    write_series();  // an interrupted run keeps the snapshots it wrote
     throw;
   }
+  write_series();
   if (dat) std::fclose(dat);
   if (csv) std::fclose(csv);
   // a step that failed because the film closed somewhere (a face or cell spacing <= 0: "film.east_h[..] = -..."),
@@ -362,32 +364,49 @@ ShockJobResult run_shock_job(const ShockJobOptions& opt) {
   result.dynamic.written.push_back((out / "shock.dat").string());
   result.dynamic.written.push_back((out / "shock.csv").string());
   if (!series.empty())
-    result.dynamic.written.push_back(fmt::format("{} ({} VTK files and disk.vtk.series)", history_dir.string(),
-                                                 series.size()));
+    result.dynamic.written.push_back((history_dir / "disk.vtk.series").string());  // it lists the snapshots
   {
+    using detail::Json, detail::number_or_null;
     const fs::path jp = out / "shock.json";
-    std::ofstream j(jp);
-    j << "{\n  \"program\": \"hdisim 0.1.0\",\n  \"status\": \"" << to_string(result.dynamic.status) << "\",\n";
-    j << "  \"shock\": {\"mode\": \"" << disk::to_string(sec.shock.mode) << "\", \"start_s\": "
-      << json_number(sec.shock.start_time) << ", \"pulse_width_s\": " << json_number(sec.shock.pulse_width)
-      << ", \"magnitude_G\": " << json_number(sec.shock.magnitude / g0) << "},\n";
-    j << "  \"disk\": " << (sec.disk_model ? "\"finite elements\"" : "\"rigid\"");
+    auto& prov = result.dynamic.provenance;
+    Json j = Json::object();
+    j["program"] = prov.program;
+    j["status"] = to_string(result.dynamic.status);
+    j["message"] = result.dynamic.message;
+    j["shock"] = {{"file", shock_path},
+                  {"mode", disk::to_string(sec.shock.mode)},
+                  {"start_s", number_or_null(sec.shock.start_time)},
+                  {"pulse_width_s", number_or_null(sec.shock.pulse_width)},
+                  {"magnitude_G", number_or_null(sec.shock.magnitude / g0)},
+                  {"time_constant_s", number_or_null(sec.shock.time_constant)}};
     if (sec.disk_model)
-      j << ", \"disk_mesh\": [" << sec.disk.radial_elements << ", " << sec.disk.angular_elements << "]";
-    j << ",\n  \"initial_spacing_m\": " << json_number(sum.initial_spacing)
-      << ",\n  \"max_spacing_loss_m\": " << json_number(sum.max_spacing_loss)
-      << ", \"max_spacing_loss_time_s\": " << json_number(sum.max_spacing_loss_time)
-      << ",\n  \"min_clearance_m\": " << json_number(sum.min_clearance)
-      << ", \"min_clearance_time_s\": " << json_number(sum.min_clearance_time)
-      << ",\n  \"lifted_off\": " << (sum.lifted_off ? "true" : "false")
-      << ", \"lift_off_time_s\": " << (sum.lifted_off ? json_number(sum.lift_off_time) : "null")
-      << ", \"lift_off_G\": " << (sum.lifted_off ? json_number(sum.lift_off_g) : "null")
-      << ",\n  \"struck\": " << (sum.struck ? "true" : "false")
-      << ", \"strike_time_s\": " << (sum.struck ? json_number(sum.strike_time) : "null")
-      << ",\n  \"peak_contact_pressure_Pa\": null"
-      << ",\n  \"max_disk_displacement_m\": " << json_number(sum.max_disk_displacement)
-      << ",\n  \"max_acceleration_G\": " << json_number(sum.max_acceleration_g) << "\n}\n";
+      j["disk"] = {{"model", "finite elements (bicubic Hermite Kirchhoff plate)"},
+                   {"radial_elements", sec.disk.radial_elements},
+                   {"angular_elements", sec.disk.angular_elements},
+                   {"coupling", "staggered: the disk first, with the bearing force of the step before"}};
+    else
+      j["disk"] = {{"model", "rigid"}};
+    auto when = [&](bool happened, double v) { return happened ? number_or_null(v) : Json(nullptr); };
+    j["initial_spacing_m"] = number_or_null(sum.initial_spacing);
+    j["max_spacing_loss_m"] = number_or_null(sum.max_spacing_loss);
+    j["max_spacing_loss_time_s"] = number_or_null(sum.max_spacing_loss_time);
+    j["min_clearance_m"] = number_or_null(sum.min_clearance);
+    j["min_clearance_time_s"] = number_or_null(sum.min_clearance_time);
+    j["lifted_off"] = sum.lifted_off;
+    j["lift_off_time_s"] = when(sum.lifted_off, sum.lift_off_time);
+    j["lift_off_G"] = when(sum.lifted_off, sum.lift_off_g);
+    j["struck"] = sum.struck;
+    j["strike_time_s"] = when(sum.struck, sum.strike_time);
+    j["peak_contact_pressure_Pa"] = nullptr;  // no contact model yet
+    j["max_disk_displacement_m"] = number_or_null(sum.max_disk_displacement);
+    j["max_acceleration_G"] = number_or_null(sum.max_acceleration_g);
+    j["provenance"] = detail::provenance_json(prov, false);
+    detail::write_json_file(jp, j);
     result.dynamic.written.push_back(jp.string());
+    // provenance.json again, with the shock's input and files
+    prov.add_input("shock and disk sections (DynLULS.def)", shock_path);
+    prov.outputs = result.dynamic.written;
+    write_provenance(out, prov);
   }
   return result;
 }

@@ -23,6 +23,7 @@
 
 #include "hdi/airbearing/steady.hpp"
 #include "hdi/simulation/dynamic_solver.hpp"
+#include "hdi/simulation/provenance.hpp"
 
 namespace hdi::simulation {
 
@@ -57,6 +58,8 @@ struct DynamicJobOptions {
                      const DynamicSuspensionParams&)>
       prepare;
   std::function<void(long step, const DynamicSolver&)> on_step;
+  /// The process's command line, argv[0] first, for the provenance of the result files (empty: a library call).
+  std::vector<std::string> command_line;
   std::vector<std::string> validate() const;
 };
 
@@ -73,6 +76,8 @@ struct DynamicJobResult {
   airbearing::Attitude steady;     ///< the steady attitude when one was solved (adaptive grid or from_steady)
   bool has_steady = false;
   std::vector<std::string> written, warnings;
+  /// Where the results came from, as dynamic.json and provenance.json record it.
+  Provenance provenance;
   bool ok() const { return status == Status::Completed; }
   /// A few lines for stdout: status, steps, final attitude, files.
   std::string report() const;
