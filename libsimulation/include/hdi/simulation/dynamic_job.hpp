@@ -64,6 +64,13 @@ struct DynamicJobOptions {
   int vtk_every = 0;
   std::function<void(const DynamicProgress&)> on_progress;  ///< at the start and after every step
   std::function<void(const std::string&)> on_warning;
+  /// Extensions (hdi shock, shock_job.hpp): `prepare` is called once with the solver, the slider, the disk
+  /// motion and the suspension before the start; `on_step` after the start (step 0) and after every accepted
+  /// step, before the next one. Their state is not in a checkpoint, so a job with either refuses `restart`.
+  std::function<void(DynamicSolver&, const airbearing::SliderGeometry&, const airbearing::DiskMotion&,
+                     const DynamicSuspensionParams&)>
+      prepare;
+  std::function<void(long step, const DynamicSolver&)> on_step;
   /// The process's command line, argv[0] first, for the provenance of the result files (empty: a library call).
   std::vector<std::string> command_line;
   std::vector<std::string> validate() const;
