@@ -340,8 +340,9 @@ std::string FlyJobResult::report() const {
     s += fmt::format("  attitude hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad: {}\n", c.attitude.hm * 1e9,
                      c.attitude.pitch * 1e6, c.attitude.roll * 1e6, c.status);
     if (!c.ok) continue;
+    const double gram = c.models.gravity * 1e-3;  // N per g: the case's gravity, as result.dat
     s += fmt::format("  air bearing force {:.5f} g (positive {:.5f} g, suction {:.5f} g), centre ({:.4f}, {:.4f}) mm\n",
-                     c.force / units::gram_force, c.force_pos / units::gram_force, c.force_neg / units::gram_force,
+                     c.force / gram, c.force_pos / gram, c.force_neg / gram,
                      c.xc * 1e3, c.yc * 1e3);
     s += fmt::format("  torques about the load point: pitch {:.5f} uN m, roll {:.5f} uN m; peak pressure {:.3f} atm\n",
                      c.pitch_torque / units::uNm, c.roll_torque / units::uNm, c.p_max / 101325.0);
@@ -352,15 +353,15 @@ std::string FlyJobResult::report() const {
     if (c.has_contact)
       s += fmt::format("  asperity contact force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m), friction {:.5f} g, "
                        "real area {:.4f} um2, peak contact pressure {:.4g} atm\n",
-                       c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
-                       c.contact_roll_torque / units::uNm, c.friction_force / units::gram_force,
+                       c.contact_force / gram, c.contact_pitch_torque / units::uNm,
+                       c.contact_roll_torque / units::uNm, c.friction_force / gram,
                        c.real_contact_area * 1e12, c.contact_p_max / 101325.0);
     if (c.has_imf)
       s += fmt::format("  intermolecular force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m)\n",
-                       c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
+                       c.imf_force / gram, c.imf_pitch_torque / units::uNm,
                        c.imf_roll_torque / units::uNm);
     if (c.has_contact || c.has_imf)
-      s += fmt::format("  total force (air + contact + intermolecular) {:.5f} g\n", c.total_force() / units::gram_force);
+      s += fmt::format("  total force (air + contact + intermolecular) {:.5f} g\n", c.total_force() / gram);
     s += "  fly height at the points of interest:";
     for (double h : c.poi_fh) s += fmt::format(" {:.3f}", h * 1e9);
     s += fmt::format(" nm; minimum {:.3f} nm at ({:.4f}, {:.4f}) mm\n", c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);

@@ -199,9 +199,14 @@ class LegacyWriter final : public ResultWriter {
     if (c.has_stiffness) {
       static const char* rows[3] = {"        LOAD(G)", " P-TORQUE(uN-M)", " R-TORQUE(uN-M)"};
       dat.print("\n STIFFNESS MATRIX\n");
+      // FlyCaseResult::stiffness holds its load row in standard grams; the block, like its forces, in the case's
+      // (the reference's 9.81 for run.dat cases).
+      const double to_case_grams = units::gram_force / (c.models.gravity * 1e-3);
       for (int i = 0; i < 3; ++i) {
         const auto& r = c.stiffness[static_cast<std::size_t>(i)];
-        dat.print("{}{}{}{}\n", rows[i], fortran_e(r[0], 15, 6), fortran_e(r[1], 15, 6), fortran_e(r[2], 15, 6));
+        const double f = i == 0 ? to_case_grams : 1.0;
+        dat.print("{}{}{}{}\n", rows[i], fortran_e(f * r[0], 15, 6), fortran_e(f * r[1], 15, 6),
+                  fortran_e(f * r[2], 15, 6));
       }
       dat.print("                    HEIGHT(NM)    PITCH(uRAD)     ROLL(uRAD)\n");
     }
