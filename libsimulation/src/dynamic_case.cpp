@@ -19,6 +19,15 @@
 namespace hdi::simulation {
 namespace fs = std::filesystem;
 
+const char* to_string(LulMode m) {
+  switch (m) {
+    case LulMode::Settle: return "settle";
+    case LulMode::Load: return "load";
+    case LulMode::Unload: break;
+  }
+  return "unload";
+}
+
 const char* to_string(DynamicsLayout layout) {
   return layout == DynamicsLayout::Dyn421 ? "4.21" : "4.039";
 }
@@ -230,6 +239,49 @@ std::vector<Problem> problems_of(const DynamicCase& c) {
     need(fin(c.mean_free_path) && c.mean_free_path > 0 && c.mean_free_path <= 1e-3, "al",
          "a mean free path in (0, 1 mm]", c.mean_free_path);
     need(fin(c.viscosity) && c.viscosity > 0 && c.viscosity <= 1, "vis", "a viscosity in (0, 1] Pa s", c.viscosity);
+  }
+  if (c.load_unload) {
+    const auto& l = *c.load_unload;
+    need(fin(l.tab_stiffness) && l.tab_stiffness >= 0, "kz1", "a stiffness >= 0 N/m", l.tab_stiffness);
+    need(fin(l.acceleration) && l.acceleration >= 0, "AccL/UL", "an acceleration >= 0 m/s^2", l.acceleration);
+    // (10 m/s is a hundred times the manual's 100 mm/s: a unit slip, not a drive)
+    need(fin(l.speed) && (l.mode == LulMode::Settle ? l.speed >= 0 : l.speed > 0) && l.speed <= 10, "v",
+         l.mode == LulMode::Settle ? "a speed in [0, 10] m/s" : "an L/UL speed in (0, 10] m/s", l.speed);
+    need(l.parameters == 4, "N_Par", "4 (the manual fixes it)", l.parameters);
+    const int nsta = static_cast<int>(l.states.size()) + 1;
+    need(nsta >= 2 && nsta <= 5, "N_Sta", "2 <= N_Sta <= 5", nsta);
+    for (std::size_t i = 0; i < 4; ++i)
+      need(fin(l.pressure_times[i]) && l.pressure_times[i] >= 0, fmt::format("p@t{}", i + 1), "a time >= 0",
+           l.pressure_times[i] * 1e3);
+    need(fin(l.impact_modulus) && l.impact_modulus >= 0, "I_ey", "a modulus >= 0 Pa", l.impact_modulus);
+    need(fin(l.impact_yield) && l.impact_yield >= 0, "I_ydst", "a yield strength >= 0 Pa", l.impact_yield);
+    need(fin(l.impact_radius) && l.impact_radius >= 0 && l.impact_radius <= 1e-2, "I_rad",
+         "a radius in [0, 1 cm]", l.impact_radius);
+    constexpr double g = ModelChoices::reference_gravity * 1e-3;  // the file's gram
+    for (std::size_t i = 0; i < l.states.size(); ++i) {
+      const auto& st = l.states[i];
+      const std::size_t k = i + 2;
+      const std::string tag = fmt::format("State_{}", k);
+      need(fin(st.upper_force) && fin(st.lower_force) && st.lower_force < st.upper_force,
+           fmt::format("{} f{}2", tag, k), fmt::format("f{}2 below f{}1 = {:g} g", k, k, st.upper_force / g),
+           st.lower_force / g);
+      if (i > 0) {
+        const double a = l.states[i - 1].lower_force, b = st.upper_force;
+        need(std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)), fmt::format("{} f{}1", tag, k),
+             fmt::format("f{}1 equal to f{}2 = {:g} g of the previous state (the states are contiguous)", k, k - 1,
+                         a / g),
+             b / g);
+      }
+      const auto& K = st.stiffness;
+      const double scale = K.cwiseAbs().maxCoeff();
+      const bool symmetric = K.allFinite() && (K - K.transpose()).cwiseAbs().maxCoeff() <= 1e-3 * scale;
+      need(symmetric, tag + " stiffness", "a finite symmetric matrix (largest asymmetry / entry)",
+           K.allFinite() && scale > 0 ? (K - K.transpose()).cwiseAbs().maxCoeff() / scale : K(0, 0));
+      if (symmetric)
+        need(K(0, 0) > 0 && Eigen::LDLT<Eigen::Matrix3d>(K.bottomRightCorner<3, 3>()).isPositive() &&
+                 Eigen::LDLT<Eigen::Matrix3d>(K.bottomRightCorner<3, 3>()).info() == Eigen::Success,
+             tag + " stiffness", "K(1,1) > 0 and a positive definite slider block (rows 2-4)", K(0, 0));
+    }
   }
   return out;
 }

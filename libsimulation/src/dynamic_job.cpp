@@ -23,99 +23,20 @@
 #include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
+#include "dynamic_setup.hpp"
 #include "field_files.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
 using namespace airbearing;
 
+using detail::CaseRef;
+using detail::History;
+using detail::json_number;
+using detail::json_string;
+
 namespace {
 
-constexpr double kGravity = ModelChoices::reference_gravity;  // the 4.21 files' kilogram-force [N / kg], as read
-
-// The case file a path names: a folder's dynamics.def, or the path itself.
-std::string case_file_of(const std::string& path) {
-  if (fs::is_directory(path)) return (fs::path(path) / "dynamics.def").string();
-  return path;
-}
-
-struct CaseRef {
-  const DynamicCaseFile& cf;
-  std::string path;
-  InputError error(const std::string& field, const std::string& problem) const {
-    auto k = cf.sources.find(field);
-    const std::string name = k == cf.sources.end() ? field : k->second.first;
-    const int line = k == cf.sources.end() ? 0 : k->second.second;
-    return InputError(path, line, name, problem);
-  }
-  void unsupported(bool used, const std::string& field, const std::string& what) const {
-    if (used)
-      throw error(field, "not yet supported by hdi dynamic: " + what +
-                             " (supported: the spring-damper suspension isusp = 0 on a smooth disk at constant "
-                             "speed, radius and skew; docs/formats.md \"Dynamic outputs\")");
-  }
-};
-
-// Refuses what the job cannot run yet, each at its line.
-void check_supported(const CaseRef& r) {
-  const DynamicCase& c = r.cf.dyn;
-  r.unsupported(c.suspension != SuspensionModel::SpringDamper, "isusp",
-                fmt::format("suspension model isusp = {} (modal or finite element)", static_cast<int>(c.suspension)));
-  r.unsupported(!c.disk_waves.empty(), "nwave", "disk waviness");
-  r.unsupported(!c.zones.empty(), "nzone", "radial zone profiles");
-  r.unsupported(!c.disk_asperities.empty(), "nasper", "disk asperities");
-  r.unsupported(!c.slider_waves.empty(), "nswave", "slider waviness");
-  r.unsupported(!c.slider_asperities.empty(), "nsasper", "slider asperities");
-  r.unsupported(c.track_profile, "ims", "a point-by-point track profile");
-  r.unsupported(!c.seek_times.empty(), "seek profile", "track seeking");
-  r.unsupported(!c.speed_times.empty(), "speed profile", "a time-dependent disk speed");
-  r.unsupported(c.flutter, "iflut", "disk flutter");
-  r.unsupported(c.arm_velocity != 0, "vact", "an actuator velocity (the slider moving across the disk)");
-  r.unsupported(!c.contact_zones.empty(), "ncz", "asperity contact zones");
-  r.unsupported(c.intermolecular, "imfmode", "intermolecular forces");
-  r.unsupported(c.shock != 0, "useshock", "a shock load");
-  r.unsupported(c.symmetric_grid, "isymmetry", "a symmetric grid");
-  r.unsupported(c.x0 != 0 || c.y0 != 0 || c.yaw0 != 0 || c.vx0 != 0 || c.vy0 != 0 || c.yaw_rate0 != 0,
-                "init_disp_x", "in-plane (x, y, yaw) motion");
-  r.unsupported(!c.has_air && c.altitude != 0, "halt", "an altitude (give p0, al, vis)");
-}
-
-FlowFactor flow_of(SlipModel s) {
-  switch (s) {
-    case SlipModel::Continuum: return FlowFactor(FlowModel::Continuum);
-    case SlipModel::FirstOrder: return FlowFactor(FlowModel::FirstOrderSlip);
-    case SlipModel::SecondOrder: return FlowFactor(FlowModel::SecondOrderSlip);
-    case SlipModel::FukuiKaneko: break;
-  }
-  return FlowFactor(FlowModel::FukuiKaneko);
-}
-
-ConvectionScheme scheme_of(const CaseRef& r) {
-  switch (r.cf.dyn.convection_scheme) {
-    case 1: return ConvectionScheme::PowerLaw;
-    case 2: return ConvectionScheme::Central;
-    case 3: return ConvectionScheme::Upwind;
-    case 4: return ConvectionScheme::Hybrid;
-    default: break;
-  }
-  throw r.error("idisc", fmt::format("expected 1, 2, 3 or 4, found {}", r.cf.dyn.convection_scheme));
-}
-
-core::Grid1D series(const CaseRef& r, const std::string& field, std::size_t n, double length,
-                    const std::vector<double>& cp, const std::vector<long>& ci, const std::vector<double>& ratios) {
-  core::GeometricSeriesSpec spec;
-  spec.total_points = n;
-  spec.control_points = cp;
-  for (long v : ci) spec.control_index.push_back(static_cast<std::size_t>(std::max(0L, v)));
-  spec.ratios = ratios;
-  auto problems = spec.validate(0.0, length);
-  if (!problems.empty()) throw r.error(field, problems.front());
-  try {
-    return core::make_geometric_series_grid(0.0, length, spec);
-  } catch (const ConfigError& e) {
-    throw r.error(field, e.what());
-  }
-}
 
 // ---- text helpers: hexadecimal doubles for the checkpoint (exact round trip) ----
 std::string hex(double v) { return fmt::format("{:a}", v); }
@@ -244,68 +165,6 @@ void truncate_lines(const fs::path& path, std::size_t rows) {
   for (const auto& l : lines) o << l << '\n';
 }
 
-// The history files, a row per output step, flushed as they are written.
-class History {
- public:
-  History(const fs::path& out, bool append, const SurfaceModel& surface, const SliderGeometry& slider)
-      : surface_(surface), slider_(slider) {
-    const auto mode = append ? "a" : "w";
-    for (const char* name : {"fhhist.dat", "hpoint.dat", "load.dat", "dynamic.csv"}) {
-      const fs::path p = out / name;
-      FILE* f = std::fopen(p.string().c_str(), mode);
-      if (!f) throw Error("cannot write " + p.string());
-      files_.push_back(f);
-      paths_.push_back(p.string());
-    }
-    if (!append)
-      std::fprintf(files_[3],
-                   "step,time_s,hm_m,pitch_rad,roll_rad,z_m,vz_m_per_s,pitch_rate_rad_per_s,roll_rate_rad_per_s,"
-                   "force_N,force_pos_N,force_neg_N,xc_m,yc_m,coupling_iterations,cycles\n");
-  }
-  ~History() {
-    for (FILE* f : files_) std::fclose(f);
-  }
-  History(const History&) = delete;
-  History& operator=(const History&) = delete;
-  static std::vector<std::string> names() { return {"fhhist.dat", "hpoint.dat", "load.dat", "dynamic.csv"}; }
-  static std::size_t header_lines(std::size_t file) { return file == 3 ? 1 : 0; }
-
-  void row(long step, const DynamicState& s, const DynamicStepReport* rep) {
-    const auto& a = s.attitude;
-    const double L = slider_.length;
-    // 4.21's roll: + when the outer rail flies higher, the opposite of ours (docs/formats.md "dynamics.def")
-    std::fprintf(files_[0], "%17.9E %17.9E %17.9E %17.9E %17.9E\n", s.time, a.hm, a.pitch, -a.roll, 0.0);
-    std::fprintf(files_[1], "%17.9E", s.time);
-    for (const auto& p : slider_.points_of_interest) std::fprintf(files_[1], " %17.9E", surface_.spacing(a, p.x, p.y));
-    std::fprintf(files_[1], "\n");
-    const auto& l = s.loads;
-    std::fprintf(files_[2], "%17.9E %17.9E %17.9E %17.9E %17.9E %17.9E\n", s.time, l.force / kGravity, l.xc / L,
-                 l.yc / L, l.force_pos / kGravity, l.force_neg / kGravity);
-    std::fprintf(files_[3], "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n",
-                 step, s.time, a.hm, a.pitch, a.roll, s.q[0], s.velocity[0], s.velocity[1], s.velocity[2], l.force,
-                 l.force_pos, l.force_neg, l.xc, l.yc, rep ? rep->coupling_iterations : 0, rep ? rep->cycles : 0);
-    for (FILE* f : files_) std::fflush(f);
-  }
-  const std::vector<std::string>& paths() const { return paths_; }
-
- private:
-  const SurfaceModel& surface_;
-  const SliderGeometry& slider_;
-  std::vector<FILE*> files_;
-  std::vector<std::string> paths_;
-};
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\', o += ch;
-    else if (static_cast<unsigned char>(ch) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(ch));
-    else o += ch;
-  }
-  return o + "\"";
-}
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
-
 }  // namespace
 
 std::vector<std::string> DynamicJobOptions::validate() const {
@@ -344,10 +203,10 @@ std::string DynamicJobResult::report() const {
 DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   if (auto p = opt.validate(); !p.empty()) throw ConfigError("dynamic job: " + p.front());
   DynamicJobResult result;
-  const std::string case_path = case_file_of(opt.case_path);
+  const std::string case_path = detail::case_file_of(opt.case_path);
   const DynamicCaseFile cf = read_dynamic_case(case_path);
   const CaseRef ref{cf, case_path};
-  check_supported(ref);
+  detail::check_supported(ref);
   const DynamicCase& c = cf.dyn;
   result.warnings = cf.warnings;
   for (const auto& w : cf.warnings)
@@ -362,8 +221,8 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   const SurfaceModel surface(slider);
   GasParams gas;
   if (c.has_air) gas = {c.p0, c.mean_free_path, c.viscosity};
-  const FlowFactor flow = flow_of(c.slip);
-  const ConvectionScheme scheme = scheme_of(ref);
+  const FlowFactor flow = detail::flow_of(c.slip);
+  const ConvectionScheme scheme = detail::scheme_of(ref);
   const DiskMotion motion{c.disk_speed, c.radius, c.skew, c.cg_x, c.cg_y};
   DynamicSuspensionParams sp;
   sp.mass = c.mass, sp.pitch_inertia = c.pitch_inertia, sp.roll_inertia = c.roll_inertia;
@@ -410,54 +269,14 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
   }
 
   // Grid: the checkpoint's, the override, or the case's (adapted by a steady solve with iadpt = 1)
-  core::Grid2D grid;
-  std::unique_ptr<GridGeometry> geometry;
-  std::vector<double> P0;
   Attitude start = file_attitude;
   const SuspensionLoad load = sp.steady_load();
-  SteadyOptions steady_opt;
-  steady_opt.reynolds.threads = opt.threads;
-  auto solve_steady = [&](const GridGeometry& gg) {
-    SteadySolver s(gg, slider, motion, gas, flow, scheme);
-    auto rep = s.solve(file_attitude, load, steady_opt);
-    if (!rep.converged())
-      throw NumericalError("the steady solve for the start did not converge: " + rep.message);
-    result.steady = rep.attitude, result.has_steady = true;
-    P0 = s.last_pressure();
-  };
-  if (opt.grid_nodes > 0) {
-    grid = {core::make_uniform_grid(0, slider.length, opt.grid_nodes),
-            core::make_uniform_grid(0, slider.width, opt.grid_nodes)};
-    geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid, opt.threads));
-    if (opt.from_steady) solve_steady(*geometry);
-  } else {
-    if (c.old_grid) {
-      grid.x = core::read_grid_file((fs::path(cf.folder) / "x.dat").string(), slider.length);
-      grid.y = core::read_grid_file((fs::path(cf.folder) / "y.dat").string(), slider.length);
-    } else {
-      grid.x = series(ref, "nx", static_cast<std::size_t>(c.nx), slider.length, c.x_sections, c.x_section_nodes,
-                      c.x_ratios);
-      grid.y = series(ref, "ny", static_cast<std::size_t>(c.ny), slider.width, c.y_sections, c.y_section_nodes,
-                      c.y_ratios);
-    }
-    if (c.adaptive_grid) {
-      AdaptiveSteadyOptions ao;
-      ao.grid.difmax_x = ao.grid.difmax_y = c.difmax;
-      ao.grid.decay_x = ao.grid.decay_y = c.decay;
-      ao.grid.ipmax_x = ao.grid.ipmax_y = static_cast<int>(c.gradient_weight);
-      auto ar = solve_steady_adaptive(surface, slider, grid, motion, gas, flow, scheme, file_attitude, load,
-                                      steady_opt, ao);
-      if (!ar.report.converged())
-        throw NumericalError("the steady solve that adapts the grid did not converge: " + ar.report.message);
-      grid = ar.grid();
-      geometry = std::move(ar.geometry);
-      result.steady = ar.report.attitude, result.has_steady = true;
-      P0 = ar.solver->last_pressure();
-    } else {
-      geometry = std::make_unique<GridGeometry>(build_grid_geometry(surface, grid, opt.threads));
-      if (opt.from_steady) solve_steady(*geometry);
-    }
-  }
+  detail::RunGrid rg = detail::set_up_grid(ref, surface, slider, motion, gas, flow, scheme, file_attitude, load,
+                                           opt.grid_nodes, opt.from_steady, opt.threads);
+  const core::Grid2D& grid = rg.grid;
+  std::unique_ptr<GridGeometry>& geometry = rg.geometry;
+  std::vector<double>& P0 = rg.P0;
+  result.steady = rg.steady, result.has_steady = rg.has_steady;
   result.nx = grid.x.size(), result.ny = grid.y.size();
   if (restart && (grid.x.nodes() != ck.grid.x.nodes() || grid.y.nodes() != ck.grid.y.nodes()))
     throw InputError(opt.restart, 0, "grid_x",

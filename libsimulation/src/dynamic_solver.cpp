@@ -204,6 +204,8 @@ struct DynamicSolver::Impl {
   airbearing::ExtraLoadModel extra;
   airbearing::ExtraLoadSettings extra_settings;
   DiskHeight disk;
+  StepStructure* ext = nullptr;  // the structure when not the built-in spring-damper
+  bool euler_next = false;       // the next step's film is backward Euler (after a change of the time step)
   ReynoldsProblem problem;
   double sigma = 0;
   bool started = false;
@@ -358,6 +360,11 @@ struct DynamicSolver::Impl {
     z_ref = std::isnan(susp.reference_spacing) ? q[0] : susp.reference_spacing;
     const Eigen::Vector3d F = generalized(b);
     a = M.ldlt().solve(F + suspension_force(q, v));
+    if (ext) {
+      const auto ev = ext->velocity(), ea = ext->acceleration();
+      v = Eigen::Vector3d(ev[0], ev[1], ev[2]), a = Eigen::Vector3d(ea[0], ea[1], ea[2]);
+    }
+    euler_next = false;
     mass_n.resize(n);
     for (std::size_t k = 0; k < n; ++k) mass_n[k] = problem.film.cell[k] * P[k];
     mass_nm1 = mass_n;
@@ -389,14 +396,24 @@ struct DynamicSolver::Impl {
     xa = (x - q - dt * v - dt * dt * (0.5 - b) * a) / (b * dt * dt);
     xv = v + dt * ((1 - g) * a + g * xa);
   }
+  static std::array<double, 3> arr(const Eigen::Vector3d& x) { return {x[0], x[1], x[2]}; }
+  static Eigen::Vector3d vec(const std::array<double, 3>& x) { return {x[0], x[1], x[2]}; }
   // Residual of the structure's equations at a trial end displacement with the bearing forces F.
   Eigen::Vector3d residual(const Eigen::Vector3d& x, const Eigen::Vector3d& F) const {
+    if (ext) return structure_matrix() * (x - vec(ext->trial(arr(F), opt.dt)));  // S (x - x(F))
     Eigen::Vector3d xa, xv;
     kinematics(x, xa, xv);
     return M * xa - suspension_force(x, xv) - F;
   }
   // d residual / dx without the bearing: M / (beta dt^2) + gamma C / (beta dt) + K.
   Eigen::Matrix3d structure_matrix() const {
+    if (ext) {
+      const auto m = ext->step_matrix(opt.dt);
+      Eigen::Matrix3d S;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) S(i, k) = m[static_cast<std::size_t>(3 * i + k)];
+      return S;
+    }
     const double dt = opt.dt, b = opt.newmark.beta, g = opt.newmark.gamma;
     return M / (b * dt * dt) + C * (g / (b * dt)) + K;
   }
@@ -409,7 +426,7 @@ struct DynamicSolver::Impl {
       return rep;
     }
     const double t1 = st.time + opt.dt;
-    const bool bdf2 = opt.film_scheme == airbearing::TimeScheme::Bdf2 && level >= 1;
+    const bool bdf2 = opt.film_scheme == airbearing::TimeScheme::Bdf2 && level >= 1 && !euler_next;
     set_transient(bdf2);
     // Predictor: the structure stepped with the bearing forces extrapolated from the last levels; the
     // pressure extrapolated likewise (kept > 0).
@@ -527,8 +544,14 @@ struct DynamicSolver::Impl {
         b.force += dF[0], b.moment_x -= dF[1], b.moment_y -= dF[2];
       }
       Eigen::Vector3d xa, xv;
-      kinematics(x, xa, xv);
+      if (ext) {  // the structure takes the step under the accepted forces; x(F) = x to the coupling tolerance
+        ext->commit(arr(F), opt.dt);
+        x = vec(ext->displacement()), xv = vec(ext->velocity()), xa = vec(ext->acceleration());
+      } else {
+        kinematics(x, xa, xv);
+      }
       q = x, v = xv, a = xa;
+      euler_next = false;
       mass_nm1.swap(mass_n);
       mass_n.resize(P.size());
       for (std::size_t k = 0; k < P.size(); ++k) mass_n[k] = film_cell[k] * P[k];
@@ -574,6 +597,19 @@ void DynamicSolver::set_extra_loads(airbearing::ExtraLoadModel model,
 }
 void DynamicSolver::set_disk_height(DiskHeight height) {
   impl_->disk = std::move(height);
+}
+void DynamicSolver::set_structure(StepStructure* structure) {
+  impl_->ext = structure;
+}
+void DynamicSolver::set_time_step(double dt) {
+  auto& m = *impl_;
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw ConfigError(fmt::format("set_time_step: dt = {:g} s must be finite and > 0", dt));
+  if (dt == m.opt.dt) return;
+  m.opt.dt = dt;
+  m.euler_next = true;  // BDF2 needs two equal steps behind it
+  m.hist = 1;           // the predictor's extrapolation assumes equal steps too
+  m.have_K = false;     // the step Jacobian holds the squeeze term sigma / dt
 }
 
 void DynamicSolver::start(const Attitude& attitude, std::array<double, 3> rates, double t0,

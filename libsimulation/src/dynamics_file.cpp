@@ -30,7 +30,7 @@ const std::vector<std::string> kTitles = {
     "grid control",       "point by point",    "disk surface topography",  "slider surface topography",
     "track seeking",      "track accessing",   "disk velocity",            "disk flutter",
     "intermolecular",     "asperity contact",  "shock",                    "additional parameters",
-    "end of input data"};
+    "end of input data",  "load/unload"};
 
 // The sign of roll and skew in a layout relative to ours (docs/formats.md "dynamics.def").
 double roll_sign(DynamicsLayout l) { return l == DynamicsLayout::Dyn421 ? -1.0 : 1.0; }
@@ -50,7 +50,7 @@ class DefReader {
       : rr_(name, text, kTitles), out_(out) {}
   RunReader& rr() { return rr_; }
   TextReader& r() { return rr_.r(); }
-  void section(const std::string& title) { rr_.section(title, out_.warnings); }
+  void section(const std::string& title, bool optional = false) { rr_.section(title, out_.warnings, optional); }
   // A record of reals after its label line; every field's line is noted.
   std::vector<double> record(std::initializer_list<std::string_view> names, const std::string& what,
                              std::initializer_list<std::string_view> label_names = {}) {
@@ -65,6 +65,7 @@ class DefReader {
     return v;
   }
   void note(const std::string& field) { out_.sources[field] = {field, r().line_number()}; }
+  void set_line(const std::string& field, int line) { out_.sources[field] = {field, line}; }
   int line_of(const std::string& field) const {
     auto k = out_.sources.find(field);
     return k == out_.sources.end() ? 0 : k->second.second;
@@ -117,6 +118,43 @@ int profile_of(DefReader& d, double encoded, const std::string& field) {
   return static_cast<int>(encoded);
 }
 
+// The Dynamic Load/Unload section of 421.40 (its manual, section 4.2): three records and the State_i blocks.
+void read_load_unload(DefReader& d, DynamicCase& c, DynamicsLayout conv) {
+  d.section("Load/Unload");
+  LoadUnloadSection l;
+  auto a = d.record({"L/UL", "n/a (L/UL line 2)", "kz1", "n/a (L/UL line 4)", "AccL/UL", "v"}, "L/UL kz1 AccL/UL v",
+                    {"l/ul", "kz1", "accl/ul", "v"});
+  l.mode = static_cast<LulMode>(d.code(a[0], 0, 2, "L/UL"));
+  l.unused[0] = a[1], l.tab_stiffness = a[2], l.unused[1] = a[3], l.acceleration = a[4], l.speed = a[5];
+  auto b = d.record({"N_Sta", "N_Par", "n/a (N_Sta line 3)", "n/a (N_Sta line 4)", "n/a (N_Sta line 5)", "OutPr5",
+                     "p@t1", "p@t2", "p@t3", "p@t4"},
+                    "N_Sta N_Par OutPr5 p@t1..p@t4", {"n_sta", "n_par", "outpr5"});
+  const int nsta = d.code(b[0], 2, 5, "N_Sta");
+  l.parameters = d.code(b[1], 4, 4, "N_Par");
+  l.unused[2] = b[2], l.unused[3] = b[3], l.unused[4] = b[4];
+  l.pressure_output = d.flag(b[5], "OutPr5");
+  for (std::size_t i = 0; i < 4; ++i) l.pressure_times[i] = b[6 + i] * 1e-3;  // ms
+  auto e = d.record({"n/a (S.pitch line 1)", "n/a (S.pitch line 2)", "n/a (S.pitch line 3)", "S.pitch", "S.roll",
+                     "I_ey", "I_ydst", "I_rad", "n/a (S.pitch line 9)", "n/a (S.pitch line 10)"},
+                    "S.pitch S.roll I_ey I_ydst I_rad", {"s.pitch", "s.roll", "i_ey"});
+  l.unused[5] = e[0], l.unused[6] = e[1], l.unused[7] = e[2], l.unused[8] = e[8], l.unused[9] = e[9];
+  c.static_pitch = e[3], c.static_roll = roll_sign(conv) * e[4];
+  d.note("psa"), d.note("rsa");
+  l.impact_modulus = e[5], l.impact_yield = e[6], l.impact_radius = e[7];
+  std::vector<int> lines;
+  l.states = suspension::read_contact_states(d.r(), nsta, ModelChoices::reference_gravity * 1e-3, &lines);
+  // The roll DOF (row and column 4) into our sign; the blocks' lines for the case's checks.
+  const double rs = roll_sign(conv);
+  for (std::size_t i = 0; i < l.states.size(); ++i) {
+    auto& K = l.states[i].stiffness;
+    K.row(3) *= rs, K.col(3) *= rs;
+    const std::string tag = fmt::format("State_{}", i + 2);
+    for (const auto& f : {tag + " stiffness", fmt::format("{} f{}1", tag, i + 2), fmt::format("{} f{}2", tag, i + 2)})
+      d.set_line(f, f == tag + " stiffness" ? lines[i] + 2 : lines[i] + 1);
+  }
+  c.load_unload = l;
+}
+
 }  // namespace
 
 bool looks_like_dynamics_file(const std::string& text) {
@@ -165,6 +203,11 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
     }
   }
   const bool v4039 = c.layout == DynamicsLayout::CmlAir4039;
+  // The L/UL simulator 421.40 writes the 4.21 layout with glide heights on its contact zones and a Dynamic
+  // Load/Unload section after them (its manual, section 4.2).
+  bool lul = false;
+  if (!v4039)
+    for (const auto& l : d.rr().lines()) lul = lul || (detail::is_section(l) && detail::lower(l).find("load/unload") != std::string::npos);
   const DynamicsLayout conv = options.conventions.value_or(c.layout);
   c.coupling_measure = conv == DynamicsLayout::Dyn421 ? CouplingMeasure::AttitudeChange : CouplingMeasure::LoadError;
 
@@ -322,7 +365,8 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
     c.slider_asperities.push_back(a);
   }
 
-  d.section(v4039 ? "Track Accessing" : "Track Seeking");
+  // (421.40's sample titles it "Track Accessing Motion", as CML Air does)
+  d.section(v4039 || d.rr().at_section("Track Accessing") ? "Track Accessing" : "Track Seeking");
   const int nap = d.count(d.record({"nap"}, "nap")[0], 0, "nap");
   d.rr().labels("tac aac", nap > 0, {"tac", "aac"}, true);
   for (int i = 0; i < nap; ++i) {
@@ -362,7 +406,7 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
   for (int i = 0; i < ncz; ++i) {
     const std::string f = fmt::format("contact zone {}", i + 1);
     ContactZoneLine z;
-    if (v4039) {
+    if (v4039 || lul) {
       auto v = d.values({"sikm", "ceta", "rasper", "rcts", "rcte", "glidh"}, f);
       z = {v[0], v[1], v[2], v[3], v[4], v[5]};
     } else {
@@ -397,7 +441,9 @@ DynamicCaseFile parse_dynamics_file(const std::string& name, const std::string& 
     c.damping_a = dm[0], c.frequency_a = dm[1], c.damping_b = dm[2], c.frequency_b = dm[3];
   }
 
-  d.section("End of Input Data");
+  if (lul) read_load_unload(d, c, conv);
+
+  d.section("End of Input Data", lul);  // (421.40's sample ends with its L/UL section)
   if (d.rr().peek() < d.rr().lines().size()) {
     const auto k = d.rr().peek();
     out.warnings.push_back(fmt::format("{}:{}: ignored what follows 'End of Input Data' (the reference stops "
@@ -458,7 +504,8 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
     auto refuse = [](bool bad, const char* what) {
       if (bad) throw ConfigError(fmt::format("dynamics.def 4.21 cannot hold {}; write the CML Air 4.039 layout", what));
     };
-    refuse(c.static_pitch != 0 || c.static_roll != 0, "static attitudes (psa, rsa)");
+    refuse(!c.load_unload && (c.static_pitch != 0 || c.static_roll != 0),
+           "static attitudes (psa, rsa) without the L/UL section of 421.40 (S.pitch, S.roll)");
     refuse(c.x0 != 0 || c.y0 != 0 || c.yaw0 != 0 || c.vx0 != 0 || c.vy0 != 0 || c.yaw_rate0 != 0,
            "initial x, y, yaw displacements or velocities");
     refuse(c.suspension == SuspensionModel::FiniteElement, "the finite element suspension (isusp = 2)");
@@ -467,7 +514,10 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
     refuse(c.track_radial_points != 0, "a 2-D track profile (nfy)");
     refuse(c.coupling_measure != CouplingMeasure::AttitudeChange, "emax as a load error (4.21's is an attitude change)");
     refuse(c.has_air, "air properties (p0, al, vis; 4.21 takes them from the altitude)");
-    for (const auto& z : c.contact_zones) refuse(z.glide_height != 0, "glide heights");
+    for (const auto& z : c.contact_zones)
+      refuse(!c.load_unload && z.glide_height != 0, "glide heights without the L/UL section of 421.40");
+  } else if (c.load_unload) {
+    throw ConfigError("dynamics.def 4.039 cannot hold the Dynamic Load/Unload section (421.40 writes the 4.21 layout)");
   } else if (c.coupling_measure != CouplingMeasure::LoadError) {
     throw ConfigError("dynamics.def 4.039 cannot hold emax as an attitude change (its emax is a load error)");
   }
@@ -586,10 +636,12 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
   s += "icmod          ey             ydst           pratio         frcoe\n";
   s += fmt::format(" {:<15}", c.contact_model) + row({c.elastic_modulus, c.yield_strength, c.poisson_ratio, c.friction});
   s += fmt::format("ncz\n {}\n", c.contact_zones.size());
+  const bool glide = v4039 || c.load_unload.has_value();
   s += v4039 ? "sikm(m)        ceta(/m/m)     rasper(m)      rcts(m)        rcte(m)        glidh(m)\n"
-             : "sikm           ceta           rasper         rcts           rcte\n";
+       : glide ? "sikm(m)        ceta(/m/m)     rasper(m)      rcts(m)        rcte(m)        gldht\n"
+               : "sikm           ceta           rasper         rcts           rcte\n";
   for (const auto& z : c.contact_zones)
-    s += v4039 ? row({z.sigma, z.density, z.summit_radius, z.start_radius, z.end_radius, z.glide_height})
+    s += glide ? row({z.sigma, z.density, z.summit_radius, z.start_radius, z.end_radius, z.glide_height})
                : row({z.sigma, z.density, z.summit_radius, z.start_radius, z.end_radius});
   if (v4039) {
     s += header("Shock");
@@ -605,6 +657,34 @@ std::string format_dynamics_file(const DynamicCase& c, std::optional<DynamicsLay
          fmt::format("  {:<15}{:<15}{}\n", c.suspension_nodes, c.slider_node, c.airflow_lines);
     s += "damping_a      frequency_a    damping_b      frequency_b\n" +
          row({c.damping_a, c.frequency_a, c.damping_b, c.frequency_b});
+  }
+  if (c.load_unload && !v4039) {
+    const auto& l = *c.load_unload;
+    const double g = ModelChoices::reference_gravity * 1e-3;
+    s += header("Dynamic Load/Unload ");
+    s += "L/UL, n/a      kz1            n/a            AccL/UL(m/ss)  v(L/ULspeed,m/s)\n";
+    s += fmt::format(" {:<15}", static_cast<int>(l.mode)) +
+         row({l.unused[0], l.tab_stiffness, l.unused[1], l.acceleration, l.speed});
+    s += "N_Sta, N_Par, n/a, n/a, n/a OutPr5, p@t1(ms), p@t2, p@t3, p@t4\n";
+    s += fmt::format(" {:<6}{:<6}", l.states.size() + 1, l.parameters) + row({l.unused[2], l.unused[3], l.unused[4]}).substr(0, row({l.unused[2], l.unused[3], l.unused[4]}).size() - 1) +
+         fmt::format("  {}", l.pressure_output ? 1 : 0) +
+         row({scaled(l.pressure_times[0], 1e-3), scaled(l.pressure_times[1], 1e-3), scaled(l.pressure_times[2], 1e-3),
+              scaled(l.pressure_times[3], 1e-3)});
+    s += "n/a,  n/a      n/a      S.pitch, S.roll, I_ey  I_ydst I_rad n/a n/a\n";
+    s += row({l.unused[5], l.unused[6], l.unused[7], c.static_pitch, rs * c.static_roll, l.impact_modulus, l.impact_yield,
+              l.impact_radius, l.unused[8], l.unused[9]});
+    for (std::size_t i = 0; i < l.states.size(); ++i) {
+      const auto& st = l.states[i];
+      const std::size_t k = i + 2;
+      s += fmt::format("State_{} f{}1(gram) f{}2      n/a n/a      Stiffness matrix\n", k, k, k);
+      s += row({scaled(st.upper_force, g), scaled(st.lower_force, g), 0.0, 0.0});
+      for (int r = 0; r < 4; ++r) {
+        std::vector<double> v;
+        for (int q = 0; q < 4; ++q) v.push_back((r == 3 ? rs : 1.0) * (q == 3 ? rs : 1.0) * st.stiffness(r, q));
+        s += row(v);
+      }
+    }
+    return s;  // (421.40's sample ends with its L/UL section)
   }
   s += header("End of Input Data");
   return s;

@@ -113,6 +113,20 @@ double MultiStateSuspension::ramp_height() const {
   return ramp0_ + direction(p_.ramp) * ramp_travel(t_, p_.speed, p_.initial_acceleration);
 }
 
+Eigen::Matrix3d MultiStateSuspension::slider_stiffness() const {
+  if (on_ramp_) return p_.states[static_cast<std::size_t>(contact_state_)].stiffness.bottomRightCorner<3, 3>();
+  return Eigen::Vector3d(p_.vertical_stiffness, p_.pitch_stiffness, p_.roll_stiffness).asDiagonal();
+}
+
+Eigen::Matrix3d MultiStateSuspension::step_matrix(double dt) const {
+  const double b = p_.newmark.beta, g = p_.newmark.gamma;
+  const Eigen::Vector3d m(p_.mass, p_.pitch_inertia, p_.roll_inertia);
+  const Eigen::Vector3d c(p_.vertical_damping, p_.pitch_damping, p_.roll_damping);
+  Eigen::Matrix3d s = slider_stiffness();
+  s.diagonal() += m / (b * dt * dt) + c * (g / (b * dt));
+  return s;
+}
+
 void MultiStateSuspension::advance(const Eigen::Vector3d& f_ext, double dt) {
   const Eigen::Matrix4d& k = p_.states[static_cast<std::size_t>(contact_state_)].stiffness;
   Eigen::Matrix3d kss;
@@ -231,7 +245,8 @@ SliderMotion MultiStateSuspension::motion() const {
   return m;
 }
 
-std::vector<ContactStateParams> read_contact_states(core::TextReader& r, int n_states) {
+std::vector<ContactStateParams> read_contact_states(core::TextReader& r, int n_states, double gram,
+                                                    std::vector<int>* header_lines) {
   if (n_states < 2 || n_states > 5)
     throw r.error("N_Sta", fmt::format("expected 2 <= N_Sta <= 5, found {}", n_states));
   std::vector<ContactStateParams> out;
@@ -240,10 +255,11 @@ std::vector<ContactStateParams> read_contact_states(core::TextReader& r, int n_s
     auto tok = r.read_tokens(tag + " header");
     if (tok.empty() || tok[0].substr(0, 6) != "State_")
       throw r.error(tag + " header", fmt::format("expected a line starting with '{}'", tag));
+    if (header_lines) header_lines->push_back(r.line_number());
     ContactStateParams c;
     auto f = r.read_reals({fmt::format("f{}1(gram)", s), fmt::format("f{}2(gram)", s), "n/a", "n/a"});
-    c.upper_force = f[0] * units::gram_force;
-    c.lower_force = f[1] * units::gram_force;
+    c.upper_force = f[0] * gram;
+    c.lower_force = f[1] * gram;
     for (int i = 0; i < 4; ++i) {
       auto row = r.read_reals(4, [&](int j) { return fmt::format("{} stiffness({},{})", tag, i + 1, j + 1); });
       for (int j = 0; j < 4; ++j) c.stiffness(i, j) = row[static_cast<std::size_t>(j)];

@@ -9,7 +9,9 @@
 ///  - loads in newtons, masses in kilograms, times in seconds, speeds in rad/s.
 /// The auxiliary files (wave.def, a#.dat / w#.dat, fmodes.ext / fmesh.inp, x.dat / y.dat, shock_data.dat) are
 /// named, not held: load_dynamic_data() reads them with the libdisk / libsuspension / libcore readers.
+#include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "hdi/disk/disk_surface.hpp"
 #include "hdi/disk/topography.hpp"
 #include "hdi/suspension/modal_suspension.hpp"
+#include "hdi/suspension/multistate.hpp"
 #include "hdi/suspension/spring_damper.hpp"
 
 namespace hdi::simulation {
@@ -94,6 +97,37 @@ struct ContactZoneLine {
   double start_radius = 0, end_radius = 0;  ///< rcts, rcte [m]
   double glide_height = 0;  ///< glidh [m] (4.039); 0: no gating (4.21 has none)
   bool operator==(const ContactZoneLine&) const = default;
+};
+
+/// What a load / unload run does (421.40's L/UL).
+enum class LulMode {
+  Settle = 0,  ///< no L/UL: the steady attitude with the static pitch and roll imposed
+  Load = 1,    ///< the ramp lowers the tab from the parked state until the slider flies
+  Unload = 2,  ///< the ramp lifts the tab from the steady flying state until the slider is off the disk
+};
+const char* to_string(LulMode m);
+
+/// The Dynamic Load/Unload section of the L/UL simulator 421.40's dynamics.def (its manual, section 4.2): SI, our
+/// roll sign (the 4.21 file's roll is turned, in the angles and in the roll row and column of each matrix). The
+/// static pitch and roll (S.pitch, S.roll) are the case's static_pitch / static_roll.
+struct LoadUnloadSection {
+  LulMode mode = LulMode::Unload;  ///< L/UL: 0 settle, 1 load, 2 unload
+  double tab_stiffness = 0;        ///< kz1: estimated vertical stiffness at the slider centre, tab on the ramp [N/m]
+  double acceleration = 0;         ///< AccL/UL: initial vertical acceleration of the tab [m/s^2], >= 0 (0: at once)
+  double speed = 0;                ///< v: the steady vertical L/UL speed of the tab [m/s], > 0 for load / unload
+  int parameters = 4;              ///< N_Par (fixed at 4 by the manual)
+  bool pressure_output = false;    ///< OutPr5: pressure profiles at the four times
+  std::array<double, 4> pressure_times{};  ///< p@t1..p@t4 [s] (the file's ms)
+  double impact_modulus = 0;       ///< I_ey: composite elastic modulus of the impact model [Pa]
+  double impact_yield = 0;         ///< I_ydst: yield strength of the impact model [Pa]
+  double impact_radius = 0;        ///< I_rad: radius of the impact region [m]
+  /// State_2 .. State_N_Sta: f_i1 > F_S >= f_i2 [N] (the file's gram at the reference's g, as f0) and the 4 x 4
+  /// stiffness (tab z, slider z, pitch, roll) in SI; N_Sta = states.size() + 1.
+  std::vector<suspension::ContactStateParams> states;
+  /// The n/a fields as read (kept so that a file written back holds them): line 1's two, line 2's three, line 3's
+  /// first three and last two.
+  std::array<double, 10> unused{};
+  bool operator==(const LoadUnloadSection&) const = default;
 };
 
 /// A dynamic flying case: SI, hdisim's frame and signs (see the file comment).
@@ -219,6 +253,10 @@ struct DynamicCase {
   // Air (4.039 Additional Parameters; 4.21 takes them from halt)
   bool has_air = false;               ///< p0 al vis given
   double p0 = 1.0135e5, mean_free_path = 6.35e-8, viscosity = 1.806e-5;  ///< [Pa], [m], [Pa s]
+
+  /// The L/UL simulator 421.40's Dynamic Load/Unload section (4.21 layout only); its contact zones carry glide
+  /// heights (gldht).
+  std::optional<LoadUnloadSection> load_unload;
 
   bool operator==(const DynamicCase&) const = default;
 

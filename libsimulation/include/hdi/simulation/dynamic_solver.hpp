@@ -105,6 +105,28 @@ struct DynamicOptions {
   std::vector<std::string> validate() const;
 };
 
+/// A structure other than the built-in spring-damper that the film is coupled to (the L/UL job's 4-DOF multi-state
+/// suspension, issue 21), in the generalized coordinates q = (z at the load point, pitch, roll) and forces of the
+/// header. Over one step the coupling needs the structure's end displacement x(F) under end-of-step forces F and
+/// the step matrix S = d(end forces)/d(end displacement); its residual is then r(x, F) = S (x - x(F)), exact for a
+/// structure that is linear within the step (Newmark on a piecewise-linear model in a fixed state), and the
+/// Newton iteration on (S + K_airbearing) dx = -r is unchanged. A structure that switches state within a step
+/// (x(F) piecewise affine) is still iterated with the S of the state it starts the step in.
+class StepStructure {
+ public:
+  virtual ~StepStructure() = default;
+  /// x(F): the end displacement after a step of dt under F, the structure left as it is.
+  virtual std::array<double, 3> trial(const std::array<double, 3>& forces, double dt) const = 0;
+  /// S of a step of dt in the current state (row major).
+  virtual std::array<double, 9> step_matrix(double dt) const = 0;
+  /// Takes the step of dt under F.
+  virtual void commit(const std::array<double, 3>& forces, double dt) = 0;
+  /// Displacement, velocity and acceleration now.
+  virtual std::array<double, 3> displacement() const = 0;
+  virtual std::array<double, 3> velocity() const = 0;
+  virtual std::array<double, 3> acceleration() const = 0;
+};
+
 /// Height of the disk surface toward the slider [m] under the slider-frame point (x, y) [m] at time t [s]:
 /// the hook through which waviness and topography enter (libdisk's DiskSurface composes with it). It is
 /// evaluated at every control-volume centre and face centre per Reynolds solve: the film of a control volume
@@ -162,6 +184,14 @@ class DynamicSolver {
   void set_extra_loads(airbearing::ExtraLoadModel model, airbearing::ExtraLoadSettings settings = {});
   /// The disk's height under the slider (empty: a smooth disk).
   void set_disk_height(DiskHeight height);
+  /// Couples the film to `structure` instead of the spring-damper of the parameters (which then only give the
+  /// load point and pivot height); set it before start(), which takes the structure's displacement and rates as
+  /// the initial state (the attitude given to start() must agree with it). The structure must outlive the solver.
+  void set_structure(StepStructure* structure);
+  /// Changes the time step from the next step on (the step reduction of contact or a state switch, and its
+  /// restoration): the film's next step is backward Euler (BDF2 needs equal steps), the predictor restarts from
+  /// the last level and the step Jacobian is refreshed. No effect when dt equals the current step.
+  void set_time_step(double dt);
 
   /// Starts at time t0 from an attitude and the rates (vz of the load point [m/s], pitch and roll rates
   /// [rad/s]); the film starts in equilibrium with that attitude (the steady Reynolds pressure there, cold or

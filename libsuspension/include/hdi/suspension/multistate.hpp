@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "hdi/core/text_reader.hpp"
+#include "hdi/core/units.hpp"
 #include "hdi/suspension/structural.hpp"
 #include "hdi/suspension/suspension.hpp"
 
@@ -31,6 +32,9 @@ struct ContactStateParams {
   double upper_force = 0.0;  ///< f_i1 [N]: the state holds while F_S <= f_i1
   double lower_force = 0.0;  ///< f_i2 [N]: ... and F_S > f_i2; f_i2 < f_i1
   Eigen::Matrix4d stiffness = Eigen::Matrix4d::Zero();  ///< 4x4 stiffness (tab z, slider z, pitch, roll), SI
+  bool operator==(const ContactStateParams& o) const {
+    return upper_force == o.upper_force && lower_force == o.lower_force && stiffness == o.stiffness;
+  }
 };
 
 /// Motion of the ramp under the tab.
@@ -101,6 +105,13 @@ class MultiStateSuspension final : public Suspension {
   double ramp_force() const { return e_(0); }      ///< F_L [N]
   double slider_force() const { return e_(1); }    ///< F_S [N], positive toward the disk
   double ramp_height() const;                      ///< ramp z under the tab [m]
+  bool tab_on_ramp() const { return on_ramp_; }    ///< the tab rests on the ramp (states 2..N)
+  /// Stiffness of the slider's DOFs (z, pitch, roll) in the current state with the tab held: the slider block of
+  /// the contact state's matrix on the ramp, diag(skz, skp, skr) when free.
+  Eigen::Matrix3d slider_stiffness() const;
+  /// d(end loads)/d(end displacement) of a step of dt in the current state: K + M/(beta dt^2) + gamma C/(beta dt)
+  /// (slider z, pitch, roll), what a coupling iteration needs to linearize the structure.
+  Eigen::Matrix3d step_matrix(double dt) const;
   const MultiStateParams& params() const { return p_; }
 
  private:
@@ -119,7 +130,11 @@ class MultiStateSuspension final : public Suspension {
 
 /// Reads the manual's state blocks (N_Sta - 1 of them) from a dynamics.def of 421.40, starting at the
 /// "State_2 f21(gram) f22 ..." header: per state one header line, one line "f_i1 f_i2 n/a n/a" in gram, then
-/// four rows of the stiffness matrix (SI). Forces are converted from gram-force to N.
-std::vector<ContactStateParams> read_contact_states(core::TextReader& reader, int n_states);
+/// four rows of the stiffness matrix (SI). Forces are converted from gram to N with `gram` [N/g] (default the
+/// standard gram-force; the dynamics.def reader passes the reference's 9.81e-3, as for f0). With `header_lines`,
+/// the line of each block's header is appended to it (for messages about a block's values).
+std::vector<ContactStateParams> read_contact_states(core::TextReader& reader, int n_states,
+                                                    double gram = units::gram_force,
+                                                    std::vector<int>* header_lines = nullptr);
 
 }  // namespace hdi::suspension
