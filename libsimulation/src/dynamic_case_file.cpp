@@ -469,6 +469,9 @@ DynamicCaseFile read_dynamic_case_toml(const std::string& path) {
 
 std::string format_dynamic_case_toml(const DynamicCase& c, const std::string& rail_file) {
   if (auto p = c.validate(); !p.empty()) throw ConfigError(fmt::format("dynamic case: {}", p.front()));
+  if (c.load_unload)
+    throw ConfigError("dynamic case: the TOML dynamic case has no form for 421.40's Dynamic Load/Unload section yet; "
+                      "keep the dynamics.def (docs/lul.md)");
   Writer w;
   w.comment("hdisim dynamic case: the content of a dynamics.def (4.21 or CML Air 4.039) with explicit units");
   w.comment("(docs/formats.md \"TOML dynamic cases\"). Frame: x from the leading edge, y from the inner edge; roll +");

@@ -210,8 +210,11 @@ StepReport MultiStateSuspension::step(const SliderLoads& loads, double dt) {
     }
     // Redo up to the event, then switch.
     q_ = saved_q, v_ = saved_v, a_ = saved_a, e_ = saved_e, t_ = saved_t, tab_v_ = saved_tv;
+    // A part shorter than a thousandth of the step switches at its start instead: Newmark's acceleration is a
+    // difference of displacements over beta h^2, whose round-off grows as 1/h^2 (a part of 1e-12 dt gave 1e13 m/s^2
+    // of spurious acceleration and the next step blew up: the energy test of the contact states in test_lul).
     const double h = frac * remaining;
-    if (h > 1e-12 * dt) {
+    if (h > 1e-3 * dt) {
       advance(f, h);
       ++rep.substeps;
     }
