@@ -64,11 +64,11 @@ int bench_main(int argc, char** argv) {
   fmt::print("bench_lul: tfc3-lul unload, {} x {} uniform grid, dt {:g} s, {} steps to t = {:.4g} ms ({})\n", r.nx,
              r.ny, o.time_step, r.steps, ms, to_string(r.status));
   fmt::print("  wall {:.2f} s in the time loop: {:.1f} ms per step, {:.0f} s per simulated ms (reference ~700)\n",
-             r.wall_seconds, 1e3 * r.wall_seconds / std::max(1L, r.steps), r.wall_seconds / ms);
+             r.wall_seconds, 1e3 * r.wall_seconds / static_cast<double>(std::max(1L, r.steps)), r.wall_seconds / ms);
   fmt::print("  cpu {:.2f} s after the first step: {:.0f} s per simulated ms\n", cpu,
              cpu / std::max(1e-12, ms - o.time_step * 1e3));
   fmt::print("  coupling iterations per step {:.2f}, not converged {}\n",
-             static_cast<double>(r.statistics.coupling_iterations) / std::max(1L, r.statistics.steps),
+             static_cast<double>(r.statistics.coupling_iterations) / static_cast<double>(std::max(1L, r.statistics.steps)),
              r.statistics.not_converged);
   fmt::print("  largest suction so far {1:.4f} g, the tab then at {0:.3f} um\n", r.summary.lift_off_tab * 1e6,
              r.summary.lift_off_force / 9.81e-3);

@@ -294,7 +294,15 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
     const auto F = generalized(probe.state().loads);
     init.slider_force_given = true;
     init.slider_force = F, init.loads = F;
-    init.tab_on_ramp = true, init.ramp_force = c.load;
+    // The ramp's force on the parked tab: f0 K11 / (-K21) of the state the parked slider force selects (K21 the
+    // tab-slider entry), the force at which the tab leaves the ramp (F_L = 0) just as F_S reaches f0 with the
+    // slider's z held, so that the free state takes over at its own preload. (The manual gives no parked force;
+    // f0 itself would hand the free state F_S = f0 (1 - K21 / K11), 1.37 f0 with its sample's matrices.)
+    init.tab_on_ramp = true;
+    {
+      const auto& Kp = msp.states[0].stiffness;  // state 2: the parked F_S is the air bearing's, about 0
+      init.ramp_force = Kp(1, 0) < 0 ? c.load * Kp(0, 0) / -Kp(1, 0) : c.load;
+    }
     init.vz = c.vz, init.vp = c.pitch_rate, init.vr = c.roll_rate;
     P0 = probe.pressure();
   } else {
