@@ -55,6 +55,20 @@ if(TARGET hdi)
                    ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties("app: hdi dynamic stopped by a signal keeps its steps, and its restart equals an uninterrupted run" PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS: stopped at step" FAIL_REGULAR_EXPRESSION "FAIL:")
+  add_test(NAME "app: hdi lul unloads tfc3-lul on a coarse grid and writes 421.40's files"
+           COMMAND hdi lul ${PROJECT_SOURCE_DIR}/examples/tfc3-lul --grid 34 --dt 1e-6 --threads 1
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/app_lul)
+  set_tests_properties("app: hdi lul unloads tfc3-lul on a coarse grid and writes 421.40's files" PROPERTIES
+    PASS_REGULAR_EXPRESSION "completed after [0-9]+ steps.*unload cleared.*wrote [^\n]*nload.dat.*wrote [^\n]*lul.json")
+  add_test(NAME "app: hdi lul refuses a 4.21 dynamics.def without the L/UL section, naming it"
+           COMMAND hdi lul ${PROJECT_SOURCE_DIR}/examples/tfc3-dynamic --grid 25)
+  set_tests_properties("app: hdi lul refuses a 4.21 dynamics.def without the L/UL section, naming it" PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: [^\n]*dynamics.def: field 'Dynamic Load/Unload': expected")
+  add_test(NAME "app: hdi lul stopped by a signal keeps its finished steps and says where it stopped"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lul_interrupt.sh $<TARGET_FILE:hdi>
+                   ${PROJECT_SOURCE_DIR}/examples/tfc3-lul ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties("app: hdi lul stopped by a signal keeps its finished steps and says where it stopped" PROPERTIES
+    PASS_REGULAR_EXPRESSION "PASS: stopped at step" FAIL_REGULAR_EXPRESSION "FAIL:")
   add_test(NAME "app: hdi convert names file line and key of a bad TOML case"
            COMMAND ${CMAKE_COMMAND} -DHDI=$<TARGET_FILE:hdi> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                    -DSRC=${PROJECT_SOURCE_DIR}/examples/tfc3 -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_case.cmake)

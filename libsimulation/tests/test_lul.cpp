@@ -375,7 +375,7 @@ TEST_CASE("hdi lul unloads the tfc3 example off the disk and writes 421.40's fil
   LulJobOptions o;
   o.case_path = src("examples/tfc3-lul");
   o.output_dir = dir.string();
-  o.grid_nodes = 25;
+  o.grid_nodes = 34;  // (at 25^2 tfc3's bearing is too coarse: the slider noses into the disk before it leaves)
   o.time_step = 1e-6;
   o.threads = 1;
   const auto r = run_lul_job(o);
