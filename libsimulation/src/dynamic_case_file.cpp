@@ -121,6 +121,7 @@ const Unit& display_of(const Scalar& s) { return unit(s.display, s.kind); }
 bool is_scalar(const Scalar& s) { return s.si[0] != '\0'; }
 
 const std::vector<std::string_view> kLayout = {"4.21", "4.039"};
+const std::vector<std::string_view> kLulModes = {"settle", "load", "unload"};
 const std::vector<std::string_view> kSuspension = {"spring_damper", "modal", "finite_element"};
 const std::vector<std::string_view> kMeasure = {"attitude_change", "load_error"};
 const std::vector<std::string_view> kWeight = {"maximum", "average"};
@@ -146,9 +147,18 @@ std::string toml_key_of(const std::string& def) {
       {"seek profile", "actuator.seek_profile"}, {"speed profile", "disk.speed_profile"}, {"iflut", "flutter"},
       {"icmod", "contact.model"}, {"useshock", "shock.mode"}, {"xnt", "grid.x_section_ends"},
       {"nxt", "grid.x_section_nodes"}, {"dxr", "grid.x_ratios"}, {"ynt", "grid.y_section_ends"},
-      {"nyt", "grid.y_section_nodes"}, {"dyr", "grid.y_ratios"}};
+      {"nyt", "grid.y_section_nodes"}, {"dyr", "grid.y_ratios"}, {"L/UL", "load_unload.mode"},
+      {"kz1", "load_unload.tab_stiffness"}, {"AccL/UL", "load_unload.acceleration"}, {"v", "load_unload.speed"},
+      {"N_Par", "load_unload.parameters"}, {"N_Sta", "load_unload.states"}, {"I_ey", "load_unload.impact_modulus"},
+      {"I_ydst", "load_unload.impact_yield"}, {"I_rad", "load_unload.impact_radius"}};
   for (auto [d, t] : other)
     if (def == d) return t;
+  if (def.rfind("p@t", 0) == 0) return "load_unload.pressure_times";
+  if (def.rfind("State_", 0) == 0) {  // "State_3 f31" -> load_unload.states[2]
+    const auto sp = def.find(' ');
+    const int k = std::atoi(def.substr(6, sp - 6).c_str());
+    return fmt::format("load_unload.states[{}]", k - 1);
+  }
   for (auto [prefix, table] : {std::pair{"disk wave ", "disk_waves"}, {"zone ", "zones"},
                                {"disk asperity ", "disk_asperities"}, {"slider wave ", "slider_waves"},
                                {"slider asperity ", "slider_asperities"}, {"contact zone ", "contact.zones"}})
@@ -410,6 +420,50 @@ DynamicCaseFile parse_dynamic_case_toml(const std::string& name, const std::stri
     }
   }
   {
+    // 421.40's Dynamic Load/Unload section (docs/lul.md): SI with units; the n/a fields have no place here
+    Section& s = table("load_unload");
+    if (s.present()) {
+      LoadUnloadSection l;
+      int mode = static_cast<int>(l.mode);
+      s.choice("mode", mode, kLulModes, true);
+      l.mode = static_cast<LulMode>(mode);
+      s.quantity("tab_stiffness", "N/m", l.tab_stiffness);
+      s.quantity("acceleration", "m/s^2", l.acceleration);
+      s.quantity("speed", "m/s", l.speed);
+      s.integer("parameters", l.parameters, 4, 4);
+      boolean(s, "pressure_output", l.pressure_output);
+      if (s.get("pressure_times")) {
+        const auto t = s.quantities("pressure_times", "s", false, "");
+        if (t.size() != 4)
+          throw s.error(*s.get("pressure_times"), "pressure_times",
+                        fmt::format("expected the four times p@t1..p@t4, found {}", t.size()));
+        std::copy(t.begin(), t.end(), l.pressure_times.begin());
+      }
+      s.quantity("impact_modulus", "Pa", l.impact_modulus);
+      s.quantity("impact_yield", "Pa", l.impact_yield);
+      s.quantity("impact_radius", "m", l.impact_radius);
+      for_each_table(s, s.array("states"), "states", name, [&](Section& p, const toml::node& n) {
+        suspension::ContactStateParams st;
+        p.quantity("upper_force", "N", st.upper_force);
+        p.quantity("lower_force", "N", st.lower_force);
+        const toml::node* k = p.get("stiffness");
+        const toml::array* rows = k ? k->as_array() : nullptr;
+        const char* what = "expected the 4 x 4 stiffness (tab z, slider z, pitch, roll) as 4 rows of 4 numbers in SI "
+                           "(N/m, N/rad, N*m/m, N*m/rad)";
+        if (!rows || rows->size() != 4) throw p.error(k ? *k : n, "stiffness", what);
+        for (std::size_t i = 0; i < 4; ++i) {
+          const toml::array* row = rows->get(i)->as_array();
+          if (!row || row->size() != 4) throw p.error(*rows->get(i), "stiffness", what);
+          for (std::size_t j = 0; j < 4; ++j)
+            st.stiffness(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+                p.number_of(*row->get(j), fmt::format("stiffness[{}][{}]", i + 1, j + 1));
+        }
+        l.states.push_back(st);
+      });
+      c.load_unload = l;
+    }
+  }
+  {
     Section& s = table("shock");
     s.choice("mode", c.shock, kShock, true);
     s.text("file", c.shock_file);
@@ -469,9 +523,7 @@ DynamicCaseFile read_dynamic_case_toml(const std::string& path) {
 
 std::string format_dynamic_case_toml(const DynamicCase& c, const std::string& rail_file) {
   if (auto p = c.validate(); !p.empty()) throw ConfigError(fmt::format("dynamic case: {}", p.front()));
-  if (c.load_unload)
-    throw ConfigError("dynamic case: the TOML dynamic case has no form for 421.40's Dynamic Load/Unload section yet; "
-                      "keep the dynamics.def (docs/lul.md)");
+
   Writer w;
   w.comment("hdisim dynamic case: the content of a dynamics.def (4.21 or CML Air 4.039) with explicit units");
   w.comment("(docs/formats.md \"TOML dynamic cases\"). Frame: x from the leading edge, y from the inner edge; roll +");
@@ -588,6 +640,36 @@ std::string format_dynamic_case_toml(const DynamicCase& c, const std::string& ra
     w.line("start_radius", len(z.start_radius, "start_radius"), "rcts");
     w.line("end_radius", len(z.end_radius, "end_radius"), "rcte");
     w.line("glide_height", len(z.glide_height, "glide_height"), "glidh");
+  }
+  if (c.load_unload) {
+    const auto& l = *c.load_unload;
+    open("load_unload");
+    w.line("mode", Writer::word(static_cast<int>(l.mode), kLulModes), "L/UL (421.40)");
+    w.line("tab_stiffness", Writer::quantity(l.tab_stiffness, "N/m", "N/m", "tab_stiffness"), "kz1");
+    w.line("acceleration", Writer::quantity(l.acceleration, "m/s^2", "m/s^2", "acceleration"), "AccL/UL");
+    w.line("speed", Writer::quantity(l.speed, "m/s", "mm/s", "speed"), "v");
+    w.line("parameters", std::to_string(l.parameters), "N_Par");
+    w.line("pressure_output", Writer::flag(l.pressure_output ? 1 : 0), "OutPr5");
+    w.line("pressure_times",
+           Writer::quantities(std::vector<double>(l.pressure_times.begin(), l.pressure_times.end()), "s", "s",
+                              "pressure_times"),
+           "p@t1..p@t4");
+    w.line("impact_modulus", Writer::quantity(l.impact_modulus, "Pa", "Pa", "impact_modulus"), "I_ey");
+    w.line("impact_yield", Writer::quantity(l.impact_yield, "Pa", "Pa", "impact_yield"), "I_ydst");
+    w.line("impact_radius", Writer::quantity(l.impact_radius, "m", "m", "impact_radius"), "I_rad");
+    for (std::size_t i = 0; i < l.states.size(); ++i) {
+      const auto& st = l.states[i];
+      w.out += "\n[[load_unload.states]]\n";
+      w.line("upper_force", Writer::quantity(st.upper_force, "N", "N", "upper_force"), fmt::format("f{}1", i + 2));
+      w.line("lower_force", Writer::quantity(st.lower_force, "N", "N", "lower_force"), fmt::format("f{}2", i + 2));
+      std::string m = "[";
+      for (int r = 0; r < 4; ++r) {
+        std::vector<double> row;
+        for (int q = 0; q < 4; ++q) row.push_back(st.stiffness(r, q));
+        m += (r ? ",\n  " : "\n  ") + Writer::numbers(row, "stiffness");
+      }
+      w.line("stiffness", m + "\n]", fmt::format("State_{}: tab z, slider z, pitch, roll; SI", i + 2));
+    }
   }
   auto waves = [&](const std::vector<WaveLine>& v, const char* t, bool disk) {
     for (const auto& x : v) {

@@ -53,7 +53,8 @@ enum class Kind {
   Velocity,
   AngularVelocity,
   AngularAcceleration,
-  Frequency
+  Frequency,
+  Acceleration
 };
 
 // How messages name a kind, and an example value of it (in the order of Kind).
@@ -87,8 +88,9 @@ inline const KindText& kind_text(Kind k) {
       {"an angular velocity", "100 urad/s"},
       {"an angular acceleration", "1000 rad/s^2"},
       {"a frequency", "100 kHz"},
+      {"an acceleration", "1e4 m/s^2"},
   };
-  static_assert(std::size(text) == static_cast<std::size_t>(Kind::Frequency) + 1);
+  static_assert(std::size(text) == static_cast<std::size_t>(Kind::Acceleration) + 1);
   return text[static_cast<std::size_t>(k)];
 }
 inline const char* kind_name(Kind k) {
@@ -150,6 +152,7 @@ inline const Unit kUnits[] = {
     {"urad/s", Kind::AngularVelocity, -6, 1.0}, {"deg/s", Kind::AngularVelocity, 0, units::deg},
     {"rpm", Kind::AngularVelocity, 0, units::rpm},
     {"rad/s^2", Kind::AngularAcceleration, 0, 1.0},
+    {"m/s^2", Kind::Acceleration, 0, 1.0}, {"mm/s^2", Kind::Acceleration, -3, 1.0},
     {"Hz", Kind::Frequency, 0, 1.0}, {"1/s", Kind::Frequency, 0, 1.0}, {"kHz", Kind::Frequency, 3, 1.0}, {"MHz", Kind::Frequency, 6, 1.0},
 };
 // clang-format on

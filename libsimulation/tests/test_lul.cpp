@@ -100,9 +100,28 @@ TEST_CASE("a 421.40 case written back reads as the same case", "[simulation][lul
   const std::string text = format_dynamics_file(c);
   const auto back = parse_dynamics_file("back.def", text).dyn;
   CHECK(back == c);
-  // a 4.039 file cannot hold the section, and the TOML form has none yet: refused, not dropped
+  // a 4.039 file cannot hold the section: refused, not dropped
   CHECK_THROWS_AS(format_dynamics_file(c, DynamicsLayout::CmlAir4039), hdi::ConfigError);
-  CHECK_THROWS_AS(format_dynamic_case_toml(c), hdi::ConfigError);
+  // the TOML form with explicit units holds the same case (the sample's n/a fields are all 0, which the TOML form
+  // does not keep), and back to dynamics.def the same file
+  const std::string toml = format_dynamic_case_toml(c, "rail.dat");
+  INFO(toml);
+  const auto from_toml = parse_dynamic_case_toml("case.toml", toml).dyn;
+  CHECK(from_toml == c);
+  CHECK(format_dynamics_file(from_toml) == text);
+  CHECK(toml.find("speed = \"100 mm/s\"") != std::string::npos);
+}
+
+TEST_CASE("corrupted TOML forms of a 421.40 case parse to a valid case or name file and line or key",
+          "[simulation][lul][toml][mutation]") {
+  const auto c = parse_dynamics_file("sample.def", slurp(src(kSample))).dyn;
+  const std::string toml = format_dynamic_case_toml(c, "rail.dat");
+  const auto tally = hdi::test::run_mutants(toml, 150, 4214, "variant.toml", [](const std::string& v) {
+    const auto f = parse_dynamic_case_toml("variant.toml", v);
+    CHECK(f.dyn.validate().empty());
+  });
+  CHECK(tally.parsed + tally.refused == 150);
+  CHECK(tally.refused > 50);
 }
 
 TEST_CASE("bad values in the L/UL section are refused naming the file, line and field", "[simulation][lul][dynamics]") {
