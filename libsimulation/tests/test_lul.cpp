@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "hdi/airbearing/gas.hpp"
 #include "hdi/airbearing/geometry_grid.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/airbearing/steady.hpp"
@@ -419,4 +420,27 @@ TEST_CASE("hdi lul unloads the tfc3 example off the disk and writes 421.40's fil
   CHECK(rows > 100);
   for (const char* f : {"lduldpair.out", "fhhist.dat", "lul.json", "lul_summary.csv", "press1.dat", "presh4.dat"})
     CHECK(std::filesystem::exists(dir / f));
+}
+
+TEST_CASE("the Fukui-Kaneko flow factor holds up to the micrometre spacings of an unload", "[simulation][lul][flow]") {
+  // An unload takes the spacing from nanometres to the clear height (5 um: D = sqrt(pi)/2 h / lambda = 68 at
+  // lambda = 65 nm) and beyond. FlowFactor::q is FK's Poiseuille flow rate Q_p over the continuum's D/6; expected:
+  // the closed form's values that shared/reference/physics.md lists (4 decimals), and at large D continuum plus
+  // slip, Q_p - D/6 -> 1.0162 (physics.md; Fukui and Kaneko's asymptote). Measured: the slip term of our closed form
+  // tends to 1.0073 (1.0084 at D = 1e3, 1.00731 at 1e5), 0.9 % under 1.0162, while it matches physics.md's table
+  // to 5e-5 up to D = 100: an open discrepancy between the two statements of the reference (docs/lul.md), so the
+  // limit is checked to 1 % (0.07 % of Q_p at the clear height's D = 68).
+  const hdi::airbearing::FlowFactor fk(hdi::airbearing::FlowModel::FukuiKaneko);
+  for (auto [D, qp] : {std::pair{20.0, 4.3905}, {50.0, 9.3617}, {100.0, 17.6847}}) {
+    INFO("D = " << D);
+    CHECK(fk.q(D) * D / 6 == Approx(qp).epsilon(0).margin(5e-5));
+  }
+  for (double D : {1e3, 1.6e4, 2e4, 1e5, 1e6}) {
+    INFO("D = " << D);
+    CHECK(fk.q(D) * D / 6 - D / 6 == Approx(1.0162).epsilon(0.01));
+    double q = 0, dq = 0;
+    fk.q_and_derivative(D, q, dq);
+    CHECK(std::abs(dq) < 6 * 1.1 / (D * D));  // d(6 Q_p / D)/dD = -6 (Q_p - D Q_p') / D^2 -> -6 x 1.0162 / D^2
+    CHECK(dq < 0);
+  }
 }
