@@ -17,6 +17,7 @@
 #include "field_files.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
+#include "hdi/contact/impact.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/simulation/contact_loads.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
@@ -315,15 +316,38 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
   MultiStateStructure structure(suspension::MultiStateSuspension(msp, init), z_ref);
   DynamicSolver solver(*rg.geometry, slider, motion, gas, flow, scheme, sp, dopt);
   solver.set_structure(&structure);
-  if (contact) {
+  // Impact (421.40: "calculated if the flying height is less than zero"): libcontact's elastic-plastic sphere with
+  // I_ey, I_ydst, I_rad at the deepest point of the slider (SurfaceModel::min_spacing), its history (the deepest
+  // interference of the current impact) committed after every accepted step.
+  std::unique_ptr<contact::ImpactModel> impact;
+  contact::ImpactState impact_state;
+  if (lul.impact_modulus > 0 && lul.impact_yield > 0 && lul.impact_radius > 0) {
+    contact::ImpactParams ip;
+    ip.elastic_modulus = lul.impact_modulus, ip.yield_strength = lul.impact_yield, ip.impact_radius = lul.impact_radius;
+    ip.poisson_ratio = c.poisson_ratio, ip.friction_coefficient = c.friction;
+    try {
+      impact = std::make_unique<contact::ImpactModel>(ip);
+    } catch (const ConfigError& e) {
+      throw ref.error("I_ey", e.what());
+    }
+  }
+  if (contact || impact) {
     const ContactLoads* cl = contact.get();
+    const contact::ImpactModel* im = impact.get();
+    const contact::ImpactState* is = &impact_state;
     const SurfaceModel* sm = &surface;
     solver.set_extra_loads(
-        [cl, sm, glide](const Attitude& a, const SuspensionLoad& l) {
-          if (sm->min_spacing(a).h >= glide) return ExtraLoads{};  // above the glide height: no asperity contact
-          return cl->evaluate(a, l.x, l.y).loads;
+        [cl, im, is, sm, glide](const Attitude& a, const SuspensionLoad& l) {
+          ExtraLoads e;
+          const auto ms = sm->min_spacing(a);
+          if (cl && ms.h < glide) e = cl->evaluate(a, l.x, l.y).loads;  // below the glide height only
+          if (im && ms.h < 0) {  // the impact force at the deepest point, into the contact part
+            const double f = im->point(-ms.h, *is).force;
+            e.contact_force += f, e.contact_moment_x += f * (ms.x - l.x), e.contact_moment_y += f * (ms.y - l.y);
+          }
+          return e;
         },
-        contact->settings());
+        contact ? contact->settings() : ExtraLoadSettings{});
   }
   solver.start(start, {}, 0.0, P0);
 
@@ -400,8 +424,14 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
     state = now;
     const bool final_row = solver.state().time + 0.5 * solver.options().dt >= end_time;
     const double h = observe(step, rep.coupling_iterations, switched || final_row || step % opt.output_every == 0);
+    if (impact) {
+      const auto ip = impact->point(std::max(0.0, -h), impact_state);
+      impact_state = ip.state;
+      if (ip.force > S.peak_impact_force) S.peak_impact_force = ip.force, S.peak_impact_time = solver.state().time;
+    }
+    const bool in_impact = h < 0;
     // the step: reduced after a switch, restored after reduced_steps
-    if (switched && opt.reduced_steps > 0) {
+    if ((switched || in_impact) && opt.reduced_steps > 0) {  // (while in impact the step stays reduced)
       reduced_left = opt.reduced_steps;
       solver.set_time_step(dt0 * opt.reduction);
     } else if (reduced_left > 0 && --reduced_left == 0) {
@@ -487,6 +517,8 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
     j << "  \"min_clearance\": {\"clearance_m\": " << json_number(S.min_clearance) << ", \"time_s\": "
       << json_number(S.min_clearance_time) << ", \"x_m\": " << json_number(S.min_clearance_x)
       << ", \"y_m\": " << json_number(S.min_clearance_y) << "},\n";
+    j << "  \"impact_peak\": {\"force_N\": " << json_number(S.peak_impact_force) << ", \"time_s\": "
+      << json_number(S.peak_impact_time) << "},\n";
     j << "  \"contact\": " << (S.contact ? "true" : "false") << ",\n  \"tab_left_ramp\": "
       << (S.tab_left_ramp ? "true" : "false") << ", \"tab_leave_time_s\": " << json_number(S.tab_leave_time) << ",\n";
     j << "  \"switches\": [";

@@ -406,6 +406,14 @@ TEST_CASE("hdi lul unloads the tfc3 example off the disk and writes 421.40's fil
   CHECK(r.summary.lift_off_force > 0);  // the suction the slider had to overcome
   REQUIRE(r.summary.switches.size() >= 2);
   CHECK(r.summary.switches[0].second == 3);  // the dimple separates first, then the limiters engage
+  // the corner that touches meets the impact model: at its deepest point, Hertz's (4/3) E sqrt(R) d^3/2 of the
+  // manual's I_ey = 100 GPa, I_rad = 10 um (elastic: d is far below the yield interference R (pi p_y / 2E)^2 =
+  // 0.66 um), the deepest interference and the largest force being at the same step (1e-9: one formula, two
+  // evaluations)
+  REQUIRE(r.summary.min_clearance < 0);
+  const double d = -r.summary.min_clearance;
+  CHECK(r.summary.peak_impact_force == Approx(4.0 / 3.0 * 100e9 * std::sqrt(10e-6) * d * std::sqrt(d)).epsilon(1e-9));
+  CHECK(r.summary.peak_impact_time == r.summary.min_clearance_time);
   // nload.dat: 13 columns on every row; while the tab is on the ramp its displacement is the ramp's travel
   // (AccL/UL = 1e4 m/s^2 up to v = 0.1 m/s: s = v t - v^2 / (2 a) after 10 us)
   std::ifstream in(dir / "nload.dat");

@@ -57,7 +57,9 @@ struct LulSummary {
   double min_clearance = 0;        ///< smallest clearance over the slider and the run [m]
   double min_clearance_time = 0;   ///< [s]
   double min_clearance_x = 0, min_clearance_y = 0;  ///< where on the slider [m]
-  bool contact = false;            ///< the clearance reached zero (the slider touched the disk)
+  bool contact = false;            ///< the clearance reached zero or asperity contact carried load
+  double peak_impact_force = 0;    ///< the largest impact force (I_ey, I_ydst, I_rad) [N]
+  double peak_impact_time = 0;     ///< [s]
   bool tab_left_ramp = false;      ///< load: the tab left the ramp
   double tab_leave_time = 0;       ///< [s]
   std::vector<std::pair<double, int>> switches;  ///< (time [s], the state entered) of every state switch
