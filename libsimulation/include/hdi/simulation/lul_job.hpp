@@ -50,8 +50,7 @@ struct LulSummary {
   bool lifted_off = false;         ///< unload: the slider left the air bearing (the clearance passed clear_height)
   double lift_off_time = 0;        ///< [s]: the time of the air bearing's largest suction (the force's minimum)
   double lift_off_tab = 0;         ///< tab displacement then [m]
-  double lift_off_force = 0;       ///< air bearing force then [N] (negative: suction)
-  double peak_suction = 0;         ///< the air bearing's most negative force [N] (<= 0)
+  double lift_off_force = 0;       ///< the suction then: minus the air bearing force [N], positive (0: none)
   double peak_ramp_force = 0;      ///< the largest ramp force F_L [N]
   double peak_ramp_time = 0;       ///< [s]
   double min_clearance = 0;        ///< smallest clearance over the slider and the run [m]
