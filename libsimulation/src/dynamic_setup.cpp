@@ -142,16 +142,4 @@ RunGrid set_up_grid(const CaseRef& ref, const SurfaceModel& surface, const Slide
   return rg;
 }
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\', o += ch;
-    else if (static_cast<unsigned char>(ch) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(ch));
-    else o += ch;
-  }
-  return o + "\"";
-}
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : "null"; }
-
-
 }  // namespace hdi::simulation::detail

@@ -107,7 +107,4 @@ class History {
 };
 
 
-std::string json_string(const std::string& s);
-std::string json_number(double v);
-
 }  // namespace hdi::simulation::detail

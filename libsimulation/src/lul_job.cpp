@@ -15,6 +15,7 @@
 
 #include "dynamic_setup.hpp"
 #include "field_files.hpp"
+#include "json_io.hpp"
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/contact/impact.hpp"
@@ -27,8 +28,6 @@
 namespace hdi::simulation {
 namespace fs = std::filesystem;
 using namespace airbearing;
-using detail::json_number;
-using detail::json_string;
 
 namespace {
 constexpr double kGram = ModelChoices::reference_gravity * 1e-3;  // the 421.40 files' gram [N], as its f0
@@ -498,36 +497,41 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
   result.written.push_back((out / "p2.dat").string());
   {
     const fs::path jp = out / "lul.json";
-    std::ofstream j(jp);
-    j << "{\n  \"program\": \"hdisim 0.1.0\",\n  \"case\": " << json_string(case_path) << ",\n";
-    j << "  \"status\": " << json_string(to_string(result.status)) << ",\n  \"stop_reason\": "
-      << json_string(result.stop_reason) << ",\n  \"message\": " << json_string(result.message) << ",\n";
-    j << "  \"mode\": " << json_string(to_string(lul.mode)) << ", \"speed_m_per_s\": " << json_number(lul.speed)
-      << ", \"dt_s\": " << json_number(dt0) << ", \"nx\": " << result.nx << ", \"ny\": " << result.ny << ",\n";
-    j << "  \"steps\": " << result.steps << ", \"time_s\": " << json_number(result.time)
-      << ", \"wall_seconds\": " << json_number(result.wall_seconds) << ",\n";
+    using detail::Json, detail::number_or_null;
+    Json j = Json::object();
+    j["program"] = "hdisim lul";
+    j["case"] = case_path;
+    j["status"] = to_string(result.status);
+    j["stop_reason"] = result.stop_reason;
+    j["message"] = result.message;
+    j["mode"] = to_string(lul.mode);
+    j["speed_m_per_s"] = lul.speed;
+    j["dt_s"] = dt0;
+    j["nx"] = result.nx;
+    j["ny"] = result.ny;
+    j["steps"] = result.steps;
+    j["time_s"] = number_or_null(result.time);
+    j["wall_seconds"] = number_or_null(result.wall_seconds);
     if (result.has_steady)
-      j << "  \"steady_attitude\": {\"hm_m\": " << json_number(result.steady.hm) << ", \"pitch_rad\": "
-        << json_number(result.steady.pitch) << ", \"roll_rad\": " << json_number(result.steady.roll) << "},\n";
-    j << "  \"lifted_off\": " << (S.lifted_off ? "true" : "false") << ",\n";
-    j << "  \"lift_off\": {\"time_s\": " << json_number(S.lift_off_time) << ", \"tab_z_m\": "
-      << json_number(S.lift_off_tab) << ", \"suction_force_N\": " << json_number(S.lift_off_force) << "},\n";
-    j << "  \"peak_ramp_force\": {\"force_N\": " << json_number(S.peak_ramp_force) << ", \"time_s\": "
-      << json_number(S.peak_ramp_time) << "},\n";
-    j << "  \"min_clearance\": {\"clearance_m\": " << json_number(S.min_clearance) << ", \"time_s\": "
-      << json_number(S.min_clearance_time) << ", \"x_m\": " << json_number(S.min_clearance_x)
-      << ", \"y_m\": " << json_number(S.min_clearance_y) << "},\n";
-    j << "  \"impact_peak\": {\"force_N\": " << json_number(S.peak_impact_force) << ", \"time_s\": "
-      << json_number(S.peak_impact_time) << "},\n";
-    j << "  \"contact\": " << (S.contact ? "true" : "false") << ",\n  \"tab_left_ramp\": "
-      << (S.tab_left_ramp ? "true" : "false") << ", \"tab_leave_time_s\": " << json_number(S.tab_leave_time) << ",\n";
-    j << "  \"switches\": [";
-    for (std::size_t i = 0; i < S.switches.size(); ++i)
-      j << (i ? ", " : "") << "{\"time_s\": " << json_number(S.switches[i].first) << ", \"state\": "
-        << S.switches[i].second << "}";
-    j << "],\n  \"statistics\": {\"steps\": " << result.statistics.steps << ", \"coupling_iterations\": "
-      << result.statistics.coupling_iterations << ", \"not_converged\": " << result.statistics.not_converged
-      << ", \"solver_seconds\": " << json_number(result.statistics.seconds) << "}\n}\n";
+      j["steady_attitude"] = {{"hm_m", result.steady.hm}, {"pitch_rad", result.steady.pitch},
+                              {"roll_rad", result.steady.roll}};
+    j["lifted_off"] = S.lifted_off;
+    j["lift_off"] = {{"time_s", S.lift_off_time}, {"tab_z_m", S.lift_off_tab}, {"suction_force_N", S.lift_off_force}};
+    j["peak_ramp_force"] = {{"force_N", S.peak_ramp_force}, {"time_s", S.peak_ramp_time}};
+    j["min_clearance"] = {{"clearance_m", S.min_clearance}, {"time_s", S.min_clearance_time},
+                          {"x_m", S.min_clearance_x}, {"y_m", S.min_clearance_y}};
+    j["impact_peak"] = {{"force_N", S.peak_impact_force}, {"time_s", S.peak_impact_time}};
+    j["contact"] = S.contact;
+    j["tab_left_ramp"] = S.tab_left_ramp;
+    j["tab_leave_time_s"] = S.tab_leave_time;
+    Json sw = Json::array();
+    for (const auto& [t, entered] : S.switches) sw.push_back({{"time_s", t}, {"state", entered}});
+    j["switches"] = sw;
+    j["statistics"] = {{"steps", result.statistics.steps},
+                       {"coupling_iterations", result.statistics.coupling_iterations},
+                       {"not_converged", result.statistics.not_converged},
+                       {"solver_seconds", number_or_null(result.statistics.seconds)}};
+    detail::write_json_file(jp, j);
     result.written.push_back(jp.string());
     const fs::path cp = out / "lul_summary.csv";
     std::ofstream s(cp);
