@@ -52,6 +52,7 @@ Action add_lul_command(CLI::App& app) {
     };
     opt->on_warning = [](const std::string& w) { fmt::print(stderr, "hdi: warning: {}\n", w); };
     core::install_interrupt_handlers();
+    opt->command_line = command_line();
     auto result = simulation::run_lul_job(*opt);
     fmt::print("{}", result.report());
     if (core::interrupt_requested()) {

@@ -20,6 +20,7 @@
 #include "hdi/core/error.hpp"
 #include "hdi/contact/impact.hpp"
 #include "hdi/core/interrupt.hpp"
+#include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/contact_loads.hpp"
 #include "hdi/simulation/dynamic_case_file.hpp"
 #include "hdi/simulation/lul_structure.hpp"
@@ -196,6 +197,7 @@ std::string LulJobResult::report() const {
 LulJobResult run_lul_job(const LulJobOptions& opt) {
   if (auto p = opt.validate(); !p.empty()) throw ConfigError("lul job: " + p.front());
   LulJobResult result;
+  result.provenance = Provenance::start("lul", opt.command_line, opt.threads);
   const std::string case_path = detail::case_file_of(opt.case_path);
   const DynamicCaseFile cf = read_dynamic_case(case_path);
   const detail::CaseRef ref{cf, case_path, "hdi lul"};
@@ -260,6 +262,26 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
                                            sp.steady_load(), opt.grid_nodes, from_steady, opt.threads);
   result.nx = rg.grid.x.size(), result.ny = rg.grid.y.size();
   result.steady = rg.steady, result.has_steady = rg.has_steady;
+  {
+    auto& prov = result.provenance;
+    prov.add_input(is_toml_name(case_path) ? "case" : "dynamics.def", case_path);
+    prov.add_input("rail", cf.rail_path);
+    if (c.old_grid && opt.grid_nodes == 0)
+      for (const char* f : {"x.dat", "y.dat"}) prov.add_input(f, (fs::path(cf.folder) / f).string());
+    prov.nx = result.nx, prov.ny = result.ny;
+    prov.grid = fmt::format("{} x {}{}", result.nx, result.ny,
+                            opt.grid_nodes > 0 ? " (uniform, --grid)"
+                            : c.adaptive_grid  ? " (adapted by the steady solve at the start)"
+                            : c.old_grid       ? " (x.dat / y.dat)"
+                                               : " (the case's series)");
+    prov.add_model("suspension", fmt::format("421.40 4-DOF multi-state, {} states", lul.states.size() + 1));
+    prov.add_model("mode", to_string(lul.mode));
+    prov.add_model("slip", to_string(flow.model()));
+    prov.add_model("convection_scheme", to_string(scheme));
+    prov.add_model("film_time_scheme", "BDF2 (backward Euler after each change of step)");
+    prov.add_model("structure", "Newmark average acceleration");
+    prov.add_model("time_step_s", fmt::format("{}", dt0));
+  }
   if (c.contact_model > 0 && !c.contact_zones.empty()) {
     const auto all = asperity_contact_params(c);
     std::size_t k = 0;
@@ -499,7 +521,8 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
     const fs::path jp = out / "lul.json";
     using detail::Json, detail::number_or_null;
     Json j = Json::object();
-    j["program"] = "hdisim lul";
+    result.provenance.finish();
+    j["program"] = result.provenance.program;
     j["case"] = case_path;
     j["status"] = to_string(result.status);
     j["stop_reason"] = result.stop_reason;
@@ -531,6 +554,7 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
                        {"coupling_iterations", result.statistics.coupling_iterations},
                        {"not_converged", result.statistics.not_converged},
                        {"solver_seconds", number_or_null(result.statistics.seconds)}};
+    j["provenance"] = detail::provenance_json(result.provenance, false);
     detail::write_json_file(jp, j);
     result.written.push_back(jp.string());
     const fs::path cp = out / "lul_summary.csv";
@@ -544,6 +568,10 @@ LulJobResult run_lul_job(const LulJobOptions& opt) {
                      S.min_clearance_time, S.min_clearance_x, S.min_clearance_y, S.contact ? 1 : 0,
                      S.tab_left_ramp ? 1 : 0, S.tab_leave_time);
     result.written.push_back(cp.string());
+    // provenance.json: the record with every file written (the 421.40 files have no room for it)
+    result.provenance.outputs = result.written;
+    result.provenance.outputs.push_back((out / "provenance.json").string());
+    result.written.push_back(write_provenance(out, result.provenance));
   }
   if (!stopped.empty()) throw core::Interrupted(stop_signal, stopped);
   return result;

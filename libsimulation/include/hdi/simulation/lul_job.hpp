@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hdi/simulation/dynamic_job.hpp"
+#include "hdi/simulation/provenance.hpp"
 
 namespace hdi::simulation {
 
@@ -40,6 +41,8 @@ struct LulJobOptions {
   int max_retries = 4;          ///< a failed step is retried at a quarter of its step this many times, >= 0
   int output_every = 1;         ///< a row every this many steps (and the last, and at every state switch), >= 1
   int threads = 0;              ///< Reynolds solve threads (0: OpenMP's default)
+  /// The process's command line, argv[0] first, for the provenance of the result files (empty: a library call).
+  std::vector<std::string> command_line;
   std::function<void(const DynamicProgress&)> on_progress;
   std::function<void(const std::string&)> on_warning;
   std::vector<std::string> validate() const;
@@ -77,6 +80,7 @@ struct LulJobResult {
   bool has_steady = false;
   LulSummary summary;
   DynamicStatistics statistics;
+  Provenance provenance;        ///< where the results came from, as lul.json and provenance.json record it
   std::vector<std::string> written, warnings;
   bool ok() const { return status == Status::Completed; }
   std::string report() const;
