@@ -1,4 +1,5 @@
-add_executable(hdi main.cpp cmd_geometry.cpp cmd_fly.cpp cmd_convert.cpp cmd_dynamic.cpp cmd_plot.cpp cmd_shock.cpp)
+add_executable(hdi main.cpp cmd_geometry.cpp cmd_fly.cpp cmd_convert.cpp cmd_dynamic.cpp cmd_plot.cpp cmd_shock.cpp
+               cmd_lul.cpp)
 target_link_libraries(hdi PRIVATE hdi::simulation CLI11::CLI11 fmt::fmt hdi_warnings)
 # hdi plot runs the Python package's plot scripts with the interpreter CMake found (Debian's python3 first)
 if(Python_EXECUTABLE)
