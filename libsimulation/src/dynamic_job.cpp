@@ -497,7 +497,13 @@ DynamicJobResult run_dynamic_job(const DynamicJobOptions& opt) {
                        {"output_every", opt.output_every},
                        {"checkpoint_every", opt.checkpoint_every},
                        {"restarted_from_step", result.first_step}};
+    // What the run modelled beyond the file (docs/design.md "Dynamic flying"): the drag in the moment balance is our
+    // consistent one (the reference dynamic simulator's was not measured), the walls follow the reference's rules
+    // (rail.dat's meaning).
     j["models"] = {{"suspension", "spring-damper (isusp 0)"},
+                   {"drag", "consistent"},
+                   {"wall_corners", "reference"},
+                   {"wall_visibility", "reference"},
                    {"slip", to_string(flow.model())},
                    {"convection_scheme", to_string(scheme)},
                    {"film_time_scheme", "BDF2 (first step backward Euler)"},
