@@ -19,6 +19,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(SuiteSparseUmfpack REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # threads of the Reynolds solver (GCC's libgomp)
+find_package(nlohmann_json 3 REQUIRED)       # sweep rows and tables (JSON)
 
 include(HdiHelpers)
 

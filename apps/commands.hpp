@@ -11,6 +11,7 @@ Action add_geometry_command(CLI::App& app);
 Action add_fly_command(CLI::App& app);
 Action add_convert_command(CLI::App& app);
 Action add_dynamic_command(CLI::App& app);
+Action add_sweep_command(CLI::App& app);
 
 /// The check of a numeric option value: the whole text is a number for which `ok` holds, or the option is refused
 /// with "expected <expected>, found '<text>'" (a usage error: exit status 2). `name` is the help's short form.

@@ -14,7 +14,8 @@
 int main(int argc, char** argv) {
   // OpenMP threads sleep at barriers, robust when cores are shared (only `hdi fly` and `hdi dynamic` solve; the re-execution is
   // skipped for the other commands)
-  if (argc > 1 && (std::string_view(argv[1]) == "fly" || std::string_view(argv[1]) == "dynamic")) hdi::core::prefer_passive_openmp_wait(argv);
+  if (argc > 1 && (std::string_view(argv[1]) == "fly" || std::string_view(argv[1]) == "dynamic" ||
+                   std::string_view(argv[1]) == "sweep")) hdi::core::prefer_passive_openmp_wait(argv);
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   CLI::App app{
       "hdi - head-disk interface simulation (hdisim 0.1.0)\n"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   auto fly = hdi::app::add_fly_command(app);
   auto convert = hdi::app::add_convert_command(app);
   auto dynamic = hdi::app::add_dynamic_command(app);
+  auto sweep = hdi::app::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("fly")) return fly();
     if (app.got_subcommand("convert")) return convert();
     if (app.got_subcommand("dynamic")) return dynamic();
+    if (app.got_subcommand("sweep")) return sweep();
   } catch (const hdi::core::Interrupted& e) {  // a requested stop (Ctrl-C): the job said where, in its files too
     fmt::print(stderr, "hdi: {}\n", e.what());
     hdi::core::end_by_signal(e.signal());  // killed by the signal, as a shell expects (a script's loop stops too)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages hdisim needs, if any is missing (uses sudo when not root).
 set -euo pipefail
-pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev catch2 libfmt-dev libcli11-dev libtomlplusplus-dev)
+pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev catch2 libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+      libopenmpi-dev openmpi-bin slurm-wlm munge)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
