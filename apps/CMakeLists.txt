@@ -11,6 +11,7 @@ if(HDI_WITH_MPI AND MPI_CXX_FOUND)
   target_sources(hdi PRIVATE sweep_mpi.cpp)
   target_link_libraries(hdi PRIVATE MPI::MPI_CXX)
   target_compile_definitions(hdi PRIVATE HDI_HAVE_MPI=1)
+  set_property(GLOBAL PROPERTY HDI_SWEEP_MPI ON)  # the tests start mpirun
   message(STATUS "hdi sweep: MPI executor on (${MPI_CXX_LIBRARIES})")
 else()
   message(STATUS "hdi sweep: MPI executor off (no MPI found, or HDI_WITH_MPI=OFF)")

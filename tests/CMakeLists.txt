@@ -107,3 +107,30 @@ add_test(NAME "layering: a sibling library's header does not compile without the
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/sibling_include.cpp COMMAND_EXPAND_LISTS)
 set_tests_properties("layering: a sibling library's header does not compile without the dependency" PROPERTIES
   PASS_REGULAR_EXPRESSION "hdi/disk/version.hpp: No such file or directory")
+
+# hdi sweep: the executors give one table; a killed sweep resumes (tests/sweep/tfc3-36.toml: 36 runs at 49 x 49).
+if(TARGET hdi)
+  get_property(hdi_sweep_mpi GLOBAL PROPERTY HDI_SWEEP_MPI)
+  if(hdi_sweep_mpi)
+    set(hdi_sweep_mpi 1)
+  else()
+    set(hdi_sweep_mpi 0)
+  endif()
+  foreach(mode mpi slurm)
+    if(mode STREQUAL "mpi")
+      set(name "app: hdi sweep gives the same table with the local executor and with mpirun -n 2")
+    else()
+      set(name "app: hdi sweep gives the same table with the local executor and with a one-node Slurm job array")
+    endif()
+    add_test(NAME "${name}"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_executors.sh $<TARGET_FILE:hdi>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/tfc3-36.toml ${CMAKE_CURRENT_BINARY_DIR} ${mode} ${hdi_sweep_mpi})
+    set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+      PASS_REGULAR_EXPRESSION "PASS: local and" FAIL_REGULAR_EXPRESSION "FAIL:" RUN_SERIAL TRUE)
+  endforeach()
+  add_test(NAME "app: hdi sweep killed half-way resumes and finishes with every run exactly once"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:hdi>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/sweep/tfc3-36.toml ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties("app: hdi sweep killed half-way resumes and finishes with every run exactly once" PROPERTIES
+    TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS: killed after" FAIL_REGULAR_EXPRESSION "FAIL:")
+endif()

@@ -3,7 +3,7 @@ hdi_add_catch_test(test_simulation PREFIX "simulation: "
           test_dynamics_file.cpp
           test_mutation.cpp
           test_dynamic_solver.cpp test_dynamic_job.cpp
-          test_tfc3_attitude.cpp
+          test_tfc3_attitude.cpp test_sweep.cpp
   LIBS hdi::simulation fmt::fmt)
 
 # Our legacy files against the reference's (gzip-compressed in data/tfc3_reference): zlib reads them.
