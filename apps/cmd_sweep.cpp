@@ -1,6 +1,7 @@
 // hdi sweep: plan, run (local pool, MPI, a Slurm array task), collect and slurm (docs/sweeps.md).
 #include <fmt/core.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,8 +41,9 @@ std::string row_line(const SweepRow& r, std::size_t runs) {
   std::string what = r.message;
   if (r.ok && r.cases.size() == 1) {
     const auto& c = r.cases[0];
-    what = fmt::format("hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad, min spacing {:.4f} nm", c.hm * 1e9,
-                       c.pitch * 1e6, c.roll * 1e6, c.min_spacing * 1e9);
+    what = fmt::format("hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad, ", c.hm * 1e9, c.pitch * 1e6, c.roll * 1e6) +
+           (std::isfinite(c.time) ? fmt::format("at {:.6g} s, smallest hm {:.4f} nm", c.time, c.hm_min * 1e9)
+                                  : fmt::format("min spacing {:.4f} nm", c.min_spacing * 1e9));
   }
   return fmt::format("run {} of {} done: {} ({:.2f} s)", r.run, runs, what, r.wall_seconds);
 }

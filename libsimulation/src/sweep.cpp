@@ -24,7 +24,10 @@
 #include "hdi/airbearing/rail_file.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/interrupt.hpp"
+#include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
+#include "hdi/simulation/dynamic_case_file.hpp"
+#include "hdi/simulation/dynamic_job.hpp"
 #include "hdi/simulation/fly_job.hpp"
 #include "toml_detail.hpp"
 
@@ -61,7 +64,7 @@ struct KeyPath {
   std::string geometry;            // crown | camber | twist
 };
 
-KeyPath resolve_key(const std::string& key) {
+KeyPath resolve_key(const std::string& key, bool dynamic) {
   KeyPath k;
   auto split = [](const std::string& s) {
     std::vector<std::string> parts;
@@ -76,17 +79,23 @@ KeyPath resolve_key(const std::string& key) {
     parts.push_back(cur);
     return parts;
   };
-  if (key == "radius" || key == "skew") {
+  if (key == "crown" || key == "camber" || key == "twist") {
+    k.target = Target::Geometry, k.geometry = key;
+  } else if (key == "load") {
+    k.parts = {"load", "load"};
+  } else if (dynamic && (key == "radius" || key == "rpm")) {  // a dynamic case flies one radius at one speed
+    k.parts = {"disk", key};
+  } else if (dynamic && key == "skew") {
+    k.parts = {"actuator", "skew"};
+  } else if (dynamic && key == "altitude") {
+    k.parts = {"air", "altitude"};
+  } else if (key == "radius" || key == "skew") {
     k.parts = {"runs", "positions", "0", key};
     k.truncate = "runs.positions";
   } else if (key == "rpm") {
     k.parts = {"runs", "rpms", "0"}, k.truncate = "runs.rpms";
   } else if (key == "altitude") {
     k.parts = {"runs", "altitudes", "0"}, k.truncate = "runs.altitudes";
-  } else if (key == "load") {
-    k.parts = {"load", "load"};
-  } else if (key == "crown" || key == "camber" || key == "twist") {
-    k.target = Target::Geometry, k.geometry = key;
   } else {
     k.parts = split(key);
   }
@@ -128,30 +137,51 @@ void assign(toml::table& root, const std::vector<std::string>& parts, const std:
 }
 
 // -------------------- the base case
+// The base case as the TOML text of its kind with every key written (so that any key can be varied) and its rail
+// file as an absolute path.
 struct BaseCase {
-  CaseFile file;
-  airbearing::RailFile rail;
+  bool dynamic = false;
+  std::string toml;
+  std::string rail_path;
 };
 
-CaseFile read_base(const std::string& base) {
-  fs::path p(base);
-  CaseFile c;
-  if (fs::is_directory(p)) {
-    if (!fs::exists(p / "run.dat"))
-      throw InputError(base, 0, "sweep.base", "the folder holds no run.dat (give a TOML case, a run.dat, or a folder "
-                                              "holding rail.dat and run.dat)");
-    c = read_case((p / "run.dat").string());
-  } else if (fs::exists(p)) {
-    c = read_case(base);
-  } else {
-    throw InputError(base, 0, "sweep.base", "no such case file or folder");
-  }
-  c.rail_file = fs::absolute(c.rail_path).lexically_normal().string();
-  c.rail_path = c.rail_file;
-  return c;
+bool is_dynamic_file(const fs::path& p) {
+  if (detail::lower(p.extension().string()) == ".def") return true;
+  if (!is_toml_name(p.string())) return false;
+  return looks_like_dynamic_toml(detail::slurp(p.string(), "case file"));
 }
 
-toml::table base_table(const CaseFile& c) { return toml::parse(format_case_toml(c)); }
+BaseCase read_base(const std::string& base) {
+  fs::path p(base);
+  if (fs::is_directory(p)) {
+    if (fs::exists(p / "run.dat")) {
+      p /= "run.dat";
+    } else if (fs::exists(p / "dynamics.def")) {
+      p /= "dynamics.def";
+    } else {
+      throw InputError(base, 0, "sweep.base", "the folder holds neither run.dat nor dynamics.def (give a case file, or "
+                                              "a folder holding rail.dat and run.dat or dynamics.def)");
+    }
+  } else if (!fs::exists(p)) {
+    throw InputError(base, 0, "sweep.base", "no such case file or folder");
+  }
+  BaseCase b;
+  if (is_dynamic_file(p)) {
+    const DynamicCaseFile d = read_dynamic_case(p.string());
+    b.dynamic = true;
+    b.rail_path = fs::absolute(d.rail_path).lexically_normal().string();
+    b.toml = format_dynamic_case_toml(d.dyn, b.rail_path);
+  } else {
+    CaseFile c = read_case(p.string());
+    c.rail_file = fs::absolute(c.rail_path).lexically_normal().string();
+    c.rail_path = c.rail_file;
+    b.rail_path = c.rail_path;
+    b.toml = format_case_toml(c);
+  }
+  return b;
+}
+
+toml::table base_table(const BaseCase& c) { return toml::parse(c.toml); }
 
 // -------------------- values
 // A quantity as written in the sweep: "20 nm" -> 20 and "nm"; a number -> itself and no unit.
@@ -314,8 +344,8 @@ std::vector<std::string> axis_values(const std::string& file, const std::string&
 }
 
 // Checks that a key addresses a value of the base case (or the rail's geometry); throws naming the sweep's line.
-void check_key(const std::string& file, int line, const std::string& key, toml::table& base) {
-  const KeyPath k = resolve_key(key);
+void check_key(const std::string& file, int line, const std::string& key, toml::table& base, bool dynamic) {
+  const KeyPath k = resolve_key(key, dynamic);
   if (k.target == Target::Geometry) return;
   const toml::node* n = find_node(base, k.parts);
   if (!n)
@@ -371,7 +401,9 @@ json to_json(const SweepRow& r) {
                      {"grid_nx", c.grid_nx},
                      {"grid_ny", c.grid_ny},
                      {"attitude_iterations", c.attitude_iterations},
-                     {"reynolds_solves", c.reynolds_solves}});
+                     {"reynolds_solves", c.reynolds_solves},
+                     {"time_s", number(c.time)},
+                     {"hm_min_m", number(c.hm_min)}});
   }
   j["cases"] = cases;
   return j;
@@ -401,6 +433,7 @@ SweepRow row_from_json(const json& j) {
     k.grid_nx = c.at("grid_nx").get<int>(), k.grid_ny = c.at("grid_ny").get<int>();
     k.attitude_iterations = c.at("attitude_iterations").get<int>();
     k.reynolds_solves = c.at("reynolds_solves").get<int>();
+    k.time = number(c.at("time_s")), k.hm_min = number(c.at("hm_min_m"));
     r.cases.push_back(k);
   }
   return r;
@@ -416,6 +449,41 @@ SweepCaseRow case_row(const FlyCaseResult& c) {
   k.err_hm = c.err_hm, k.err_pitch = c.err_pitch, k.err_roll = c.err_roll;
   k.grid_nx = static_cast<int>(c.grid_nx), k.grid_ny = static_cast<int>(c.grid_ny);
   k.attitude_iterations = c.attitude_iterations, k.reynolds_solves = c.reynolds_solves;
+  return k;
+}
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+// A dynamic run's row: the final state, and the smallest hm of its history (dynamic.csv, SI, hm_m its third column).
+SweepCaseRow dynamic_case_row(const DynamicJobResult& r, const std::string& case_path, const fs::path& history) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SweepCaseRow k;
+  k.case_no = 1, k.variant = "dynamic", k.ok = r.ok();
+  k.status = r.ok() ? std::string("completed") : one_line(fmt::format("{}: {}", to_string(r.status), r.message));
+  const DynamicCase c = read_dynamic_case(case_path).dyn;
+  k.radius = c.radius, k.skew_deg = c.skew / units::deg, k.rpm = c.disk_speed / units::rpm, k.altitude = c.altitude;
+  const auto& s = r.final_state;
+  k.hm = s.attitude.hm, k.pitch = s.attitude.pitch, k.roll = s.attitude.roll, k.force = s.loads.force;
+  k.min_spacing = k.min_x = k.min_y = k.contact_force = k.p_max = k.imbalance = nan;
+  k.err_hm = k.err_pitch = k.err_roll = nan;
+  k.grid_nx = static_cast<int>(r.nx), k.grid_ny = static_cast<int>(r.ny);
+  k.reynolds_solves = static_cast<int>(r.statistics.coupling_iterations);
+  k.time = s.time;
+  std::ifstream f(history);
+  std::string line;
+  std::getline(f, line);  // the header
+  while (std::getline(f, line)) {
+    std::istringstream in(line);
+    std::string cell;
+    for (int col = 0; col < 3 && std::getline(in, cell, ','); ++col)
+      if (col == 2) {
+        const double hm = std::strtod(cell.c_str(), nullptr);
+        if (!(hm >= k.hm_min)) k.hm_min = hm;  // NaN at first
+      }
+  }
   return k;
 }
 
@@ -470,10 +538,6 @@ std::string csv_field(const std::string& s) {
 }
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
 
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
 
 }  // namespace
 
@@ -508,7 +572,7 @@ SweepPlan parse_sweep(const std::string& name, const std::string& text) {
     }
   }
   if (plan.base.empty()) throw InputError(name, detail::line_of(sweep->source()), "sweep.base", "required key missing: the base case");
-  CaseFile base_case;
+  BaseCase base_case;
   try {
     base_case = read_base(plan.base);
   } catch (const InputError& e) {
@@ -516,13 +580,14 @@ SweepPlan parse_sweep(const std::string& name, const std::string& text) {
                      fmt::format("the base case cannot be read: {}", e.what()));
   }
   toml::table base = base_table(base_case);
+  plan.dynamic = base_case.dynamic;
 
   if (const toml::node* set = doc.get("set")) {
     const auto* t = set->as_table();
     if (!t) throw InputError(name, detail::line_of(set->source()), "set", "expected a table of key = value");
     for (const auto& [key, node] : in_file_order(*t)) {
       const int line = detail::line_of(node->source());
-      check_key(name, line, key, base);
+      check_key(name, line, key, base, plan.dynamic);
       plan.set.push_back({key, node_toml(name, *node, key), line});
     }
   }
@@ -554,7 +619,7 @@ SweepPlan parse_sweep(const std::string& name, const std::string& text) {
       for (const auto& [key, node] : in_file_order(at)) {
         if (key == "samples" || key == "seed") continue;
         const int line = detail::line_of(node->source());
-        check_key(name, line, key, base);
+        check_key(name, line, key, base, plan.dynamic);
         if (std::find(plan.keys.begin(), plan.keys.end(), key) != plan.keys.end())
           throw InputError(name, line, key, "varied twice (a key belongs to one [[vary]] table)");
         for (const auto& s : plan.set)
@@ -623,14 +688,16 @@ std::string format_plan(const SweepPlan& plan) {
 SweepCase make_sweep_case(const SweepPlan& plan, int index) {
   if (index < 1 || static_cast<std::size_t>(index) > plan.runs.size())
     throw ConfigError(fmt::format("sweep run {} out of range 1..{}", index, plan.runs.size()));
-  const CaseFile base = read_base(plan.base);
+  const BaseCase base = read_base(plan.base);
+  if (base.dynamic != plan.dynamic)
+    throw InputError(plan.base, 0, "sweep.base", "the base case changed its kind since the sweep was read");
   toml::table t = base_table(base);
   std::optional<airbearing::RailFile> rail;
   std::vector<SweepValue> values = plan.set;
   const auto& rv = plan.runs[static_cast<std::size_t>(index) - 1].values;
   values.insert(values.end(), rv.begin(), rv.end());
   for (const auto& v : values) {
-    const KeyPath k = resolve_key(v.key);
+    const KeyPath k = resolve_key(v.key, plan.dynamic);
     if (k.target == Target::Geometry) {
       if (!rail) rail = airbearing::read_rail_file(base.rail_path);
       // the rail's crown / camber / twist [m] from a length with its unit
@@ -658,7 +725,7 @@ SweepCase make_sweep_case(const SweepPlan& plan, int index) {
       continue;
     }
     if (!k.truncate.empty()) {
-      if (auto* a = find_node(t, resolve_key(k.truncate).parts); a && a->as_array())
+      if (auto* a = find_node(t, resolve_key(k.truncate, false).parts); a && a->as_array())
         while (a->as_array()->size() > 1) a->as_array()->pop_back();
     }
     assign(t, k.parts, v.toml);
@@ -752,18 +819,30 @@ std::pair<std::optional<SweepRow>, bool> run_sweep_run(const SweepPlan& plan, co
       const SweepCase c = make_sweep_case(plan, index);
       write_file(scratch / "case.toml", c.toml);
       if (!c.rail_text.empty()) write_file(scratch / "rail.dat", c.rail_text);
-      FlyJobOptions o;
-      o.folder = (scratch / "case.toml").string();
-      o.output_dir = (plan.keep_outputs ? scratch : scratch / "fly").string();
-      o.solver.threads = plan.threads_per_run;
-      const FlyJobResult r = run_fly_job(o);
-      row.ok = !r.cases.empty();
-      row.message = r.cases.empty() ? "no run in the case" : "converged";
-      for (const auto& fc : r.cases) {
-        row.cases.push_back(case_row(fc));
-        if (!fc.ok && row.ok) row.ok = false, row.message = one_line(fc.status);
+      const fs::path job_out = plan.keep_outputs ? scratch : scratch / "job";
+      if (plan.dynamic) {
+        DynamicJobOptions o;
+        o.case_path = (scratch / "case.toml").string();
+        o.output_dir = job_out.string();
+        o.threads = plan.threads_per_run;
+        const DynamicJobResult r = run_dynamic_job(o);
+        row.cases.push_back(dynamic_case_row(r, o.case_path, job_out / "dynamic.csv"));
+        row.ok = r.ok();
+        row.message = row.cases.back().status;
+      } else {
+        FlyJobOptions o;
+        o.folder = (scratch / "case.toml").string();
+        o.output_dir = job_out.string();
+        o.solver.threads = plan.threads_per_run;
+        const FlyJobResult r = run_fly_job(o);
+        row.ok = !r.cases.empty();
+        row.message = r.cases.empty() ? "no run in the case" : "converged";
+        for (const auto& fc : r.cases) {
+          row.cases.push_back(case_row(fc));
+          if (!fc.ok && row.ok) row.ok = false, row.message = one_line(fc.status);
+        }
       }
-      if (!plan.keep_outputs) fs::remove_all(scratch / "fly");
+      if (!plan.keep_outputs) fs::remove_all(job_out);
     } catch (const Error& e) {
       row.ok = false, row.message = one_line(fmt::format("failed: {}", e.what()));
     } catch (const std::bad_alloc&) {
@@ -851,7 +930,7 @@ const char* kCaseColumns[] = {"case",          "variant",         "radius_m",  "
                               "altitude_m",    "hm_m",            "pitch_rad", "roll_rad",     "min_spacing_m",
                               "min_x_m",       "min_y_m",         "force_N",   "contact_force_N", "p_max_Pa",
                               "imbalance",     "err_hm_m",        "err_pitch_rad", "err_roll_rad", "grid_nx",
-                              "grid_ny",       "attitude_iterations", "reynolds_solves"};
+                              "grid_ny",       "attitude_iterations", "reynolds_solves", "time_s", "hm_min_m"};
 }
 
 std::string SweepTable::csv(bool with_wall_time) const {
@@ -880,6 +959,7 @@ std::string SweepTable::csv(bool with_wall_time) const {
                        c.min_y, c.force, c.contact_force, c.p_max, c.imbalance, c.err_hm, c.err_pitch, c.err_roll})
         line += "," + csv_number(v);
       line += fmt::format(",{},{},{},{}", c.grid_nx, c.grid_ny, c.attitude_iterations, c.reynolds_solves);
+      line += "," + csv_number(c.time) + "," + csv_number(c.hm_min);
       tail(line);
     }
   }

@@ -239,3 +239,40 @@ radius = ["20 mm"]
     CHECK_FALSE(fs::exists(run / "fly"));
   }
 }
+
+TEST_CASE("A dynamic base case sweeps with its own keys, and the slider launched faster away from the disk ends higher",
+          "[simulation][sweep]") {
+  const auto dir = hdi::test::temp_folder("sweep_dynamic");
+  const std::string text = "[sweep]\nbase = \"" + std::string(HDI_SOURCE_DIR) +
+                           "/examples/tfc3-dynamic/dynamic.toml\"\n" + R"(
+[set]
+"grid.nx" = 33
+"grid.ny" = 33
+"grid.adaptive" = false
+"time.end" = "2 us"
+radius = "25 mm"
+[[vary]]
+"initial.vz" = ["0.5 mm/s", "2 mm/s"]
+)";
+  const auto p = parse_sweep((dir / "sweep.toml").string(), text);
+  CHECK(p.dynamic);
+  REQUIRE(p.runs.size() == 2);
+  SweepRunOptions o;
+  o.out = (dir / "out").string();
+  o.workers = 1;
+  CHECK(run_sweep(p, o).ran == 2);
+  const auto t = collect_sweep(p, o.out);
+  REQUIRE(t.rows.size() == 2);
+  for (const auto& r : t.rows) {
+    REQUIRE(r.ok);
+    REQUIRE(r.cases.size() == 1);
+    const auto& c = r.cases[0];
+    CHECK(c.radius == 0.025);  // the alias radius is the dynamic case's disk.radius, "25 mm" exactly
+    CHECK(c.time == Approx(2e-6).epsilon(1e-12));  // 20 steps of 0.1 us: rounding of the sum only
+    CHECK(c.grid_nx == 33);
+    CHECK(c.hm_min <= 6.8718e-9);  // the history starts at the case's initial hm
+  }
+  // both start at the same attitude; vz is + away from the disk (dynamic_case.hpp): the faster launch is higher
+  // after 2 us (the film's stiffness takes longer than that to turn it round)
+  CHECK(t.rows[1].cases[0].hm > t.rows[0].cases[0].hm);
+}

@@ -6,6 +6,7 @@
 /// merges the per-run rows into one table.
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -32,7 +33,9 @@ struct SweepRun {
 /// A sweep as read from its TOML file (docs/sweeps.md, "Sweep files").
 struct SweepPlan {
   std::string path;                 ///< the sweep file
-  std::string base;                 ///< the base case: a TOML case, a run.dat, or a folder with rail.dat + run.dat
+  std::string base;                 ///< the base case: a TOML case, a run.dat, or a folder with rail.dat + run.dat;
+                                    ///< or a dynamic case (a TOML dynamic case, a dynamics.def, or their folder)
+  bool dynamic = false;             ///< the runs are dynamic jobs (`hdi dynamic`), else fly jobs (`hdi fly`)
   int threads_per_run = 1;          ///< Reynolds threads of each run, the same under every executor
   bool keep_outputs = false;        ///< true: each run's folder keeps the fly job's files (result.dat, x.dat, ...)
   std::vector<SweepValue> set;      ///< values every run takes ([set])
@@ -57,8 +60,8 @@ struct SweepCase {
 /// Builds run `index` (1-based). Throws InputError for a value the case cannot take (named by the sweep's key).
 SweepCase make_sweep_case(const SweepPlan& plan, int index);
 
-/// The headline results of one fly-job run of a sweep run, SI units (a sweep run's case may hold several
-/// radii, speeds, altitudes or sensitivity cases; usually one).
+/// The headline results of one run of a sweep run's job, SI units (a fly case may hold several radii, speeds,
+/// altitudes or sensitivity cases, usually one; a dynamic case is one run).
 struct SweepCaseRow {
   int case_no = 0;         ///< 1.. within the run
   std::string variant;     ///< "base" or the sensitivity case
@@ -70,6 +73,9 @@ struct SweepCaseRow {
   double imbalance = 0;
   double err_hm = 0, err_pitch = 0, err_roll = 0;           ///< discretization error estimates (NaN: none)
   int grid_nx = 0, grid_ny = 0, attitude_iterations = 0, reynolds_solves = 0;
+  /// Dynamic runs: the simulated time reached [s] and the smallest hm of the history [m] (NaN for fly runs;
+  /// hm, pitch, roll, force are then the final state's, the spacing and error columns NaN).
+  double time = std::numeric_limits<double>::quiet_NaN(), hm_min = std::numeric_limits<double>::quiet_NaN();
   bool ok = false;
 };
 
