@@ -128,6 +128,10 @@ if(TARGET hdi)
     set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
       PASS_REGULAR_EXPRESSION "PASS: local and" FAIL_REGULAR_EXPRESSION "FAIL:" RUN_SERIAL TRUE)
   endforeach()
+  add_test(NAME "app: hdi sweep plan lists the 17 radius/skew runs of the example sweep"
+           COMMAND hdi sweep plan ${PROJECT_SOURCE_DIR}/examples/sweeps/tfc3-radius.toml)
+  set_tests_properties("app: hdi sweep plan lists the 17 radius/skew runs of the example sweep" PROPERTIES
+    PASS_REGULAR_EXPRESSION "17 run\\(s\\).*\n +1 +15 mm +-7.6 deg\n.*\n +17 +31 mm +9.9 deg\n")
   add_test(NAME "app: hdi sweep killed half-way resumes and finishes with every run exactly once"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:hdi>
                    ${CMAKE_CURRENT_SOURCE_DIR}/sweep/tfc3-36.toml ${CMAKE_CURRENT_BINARY_DIR})

@@ -45,7 +45,11 @@ def main(argv):
             print(f"plot_sweep.py: {path} has no column '{col}' (columns: {', '.join(rows[0])})"); return 1
     ok = [r for r in rows if r["status"] == "ok"]
     failed = len(rows) - len(ok)
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        print("plot_sweep.py: needs matplotlib (Debian: apt-get install python3-matplotlib, then /usr/bin/python3)")
+        return 1
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     sx, xlabel = SCALE.get(x, (1.0, x))

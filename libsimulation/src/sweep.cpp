@@ -1019,9 +1019,15 @@ std::string format_slurm_script(const SweepPlan& plan, const SlurmScriptOptions&
   s += fmt::format("#SBATCH --output={}/slurm/task-%a.out\n", o.out);
   for (const auto& l : o.sbatch_lines) s += fmt::format("#SBATCH {}\n", l);
   s += "set -eu\n";
-  s += fmt::format("exec '{}' sweep run '{}' --out '{}' --executor local --task \"$SLURM_ARRAY_TASK_ID\" --tasks {} "
+  auto quoted = [](const std::string& p) {  // a shell word: single quotes, a ' inside as '\''
+    std::string q = "'";
+    for (char c : p) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  s += fmt::format("exec {} sweep run {} --out {} --executor local --task \"$SLURM_ARRAY_TASK_ID\" --tasks {} "
                    "--workers {}\n",
-                   o.hdi, o.sweep, o.out, o.tasks, std::max(1, o.cpus_per_task / plan.threads_per_run));
+                   quoted(o.hdi), quoted(o.sweep), quoted(o.out), o.tasks,
+                   std::max(1, o.cpus_per_task / plan.threads_per_run));
   return s;
 }
 
