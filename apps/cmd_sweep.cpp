@@ -140,8 +140,10 @@ Action add_sweep_command(CLI::App& app) {
     simulation::SweepRunOptions ro;
     ro.out = out;
     ro.workers = o->workers, ro.task = o->task, ro.tasks = o->tasks;
-    if (ro.task >= ro.tasks)
-      throw InputError("command line", 0, "--task", fmt::format("expected a task below --tasks {}", ro.tasks));
+    if (ro.task >= ro.tasks) {  // a command-line error: exit status 2, as CLI11's own checks
+      fmt::print(stderr, "hdi: error: --task {}: expected a task below --tasks {}\n", ro.task, ro.tasks);
+      return 2;
+    }
     const bool mpi = o->executor == "mpi" || (o->executor == "auto" && launched_by_mpi());
     core::install_interrupt_handlers();  // Ctrl-C stops the runs between V-cycles; finished runs stay
 #if defined(HDI_HAVE_MPI)

@@ -625,6 +625,10 @@ SweepPlan parse_sweep(const std::string& name, const std::string& text) {
         for (const auto& s : plan.set)
           if (s.key == key) throw InputError(name, line, key, fmt::format("also in [set] (line {})", s.line));
         auto values = axis_values(name, key, *node, samples, rng ? &*rng : nullptr);
+        if (samples && values.size() != static_cast<std::size_t>(*samples))
+          throw InputError(name, line, key,
+                           fmt::format("{} values in a [[vary]] table of samples = {} (its keys are zipped)",
+                                       values.size(), *samples));
         if (positions.empty()) {
           positions.resize(values.size());
           first_key = key;
