@@ -50,6 +50,7 @@ std::string row_line(const SweepRow& r, std::size_t runs) {
 
 int collect_and_report(const SweepPlan& plan, const std::string& out, bool with_wall_time) {
   const auto table = simulation::collect_sweep(plan, out);
+  for (const auto& w : table.warnings) fmt::print(stderr, "hdi: warning: {}\n", w);
   const auto files = simulation::write_sweep_table(table, out, with_wall_time);
   int failed = 0;
   for (const auto& r : table.rows) failed += r.ok ? 0 : 1;

@@ -114,6 +114,7 @@ int run_sweep_mpi(const SweepPlan& plan, const simulation::SweepRunOptions& opti
                  counts[kBusy]);
       if (collect) {
         const auto table = simulation::collect_sweep(plan, options.out);
+        for (const auto& w : table.warnings) fmt::print(stderr, "hdi: warning: {}\n", w);
         for (const auto& f : simulation::write_sweep_table(table, options.out, with_wall_time))
           fmt::print("wrote {}\n", f);
         int failed = 0;

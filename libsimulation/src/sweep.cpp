@@ -14,6 +14,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include <thread>
 
 #include "hdi/airbearing/rail_file.hpp"
+#include "hdi/core/build_info.hpp"
 #include "hdi/core/error.hpp"
 #include "hdi/core/interrupt.hpp"
 #include "hdi/core/units.hpp"
@@ -406,6 +408,8 @@ json to_json(const SweepRow& r) {
                      {"hm_min_m", number(c.hm_min)}});
   }
   j["cases"] = cases;
+  j["program"] = core::program_name();
+  j["commit"] = r.commit;
   return j;
 }
 
@@ -416,6 +420,7 @@ SweepRow row_from_json(const json& j) {
   r.ok = j.at("ok").get<bool>();
   r.message = j.at("message").get<std::string>();
   r.wall_seconds = j.at("wall_s").get<double>();
+  r.commit = j.value("commit", std::string());
   for (const auto& c : j.at("cases")) {
     SweepCaseRow k;
     k.case_no = c.at("case").get<int>();
@@ -817,6 +822,7 @@ std::pair<std::optional<SweepRow>, bool> run_sweep_run(const SweepPlan& plan, co
   SweepRow row;
   row.run = index;
   row.values = plan.runs[static_cast<std::size_t>(index) - 1].values;
+  row.commit = core::program_commit();
   const auto start = std::chrono::steady_clock::now();
   try {
     try {
@@ -926,6 +932,17 @@ SweepTable collect_sweep(const SweepPlan& plan, const std::string& out) {
     else
       ++t.missing;
   }
+  std::map<std::string, std::vector<int>> others;  // commit -> runs
+  for (const auto& r : t.rows)
+    if (r.commit != core::program_commit()) others[r.commit.empty() ? "unknown" : r.commit].push_back(r.run);
+  for (const auto& [commit, runs] : others) {
+    std::string list;
+    for (std::size_t i = 0; i < runs.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(runs[i]);
+    if (runs.size() > 10) list += fmt::format(" and {} more", runs.size() - 10);
+    t.warnings.push_back(fmt::format("run(s) {} were run by another build (commit {}, this is {}): builds may differ "
+                                     "in the last digits",
+                                     list, commit, core::program_commit()));
+  }
   return t;
 }
 
@@ -986,7 +1003,9 @@ std::string SweepTable::json(bool with_wall_time) const {
     }
     for (const auto& c : r.cases) {
       auto j = base;
-      auto full = to_json(SweepRow{0, {}, false, {}, 0, {c}})["cases"][0];
+      SweepRow one;
+      one.cases = {c};
+      auto full = to_json(one)["cases"][0];
       j["status"] = c.ok ? "ok" : "failed";
       j["message"] = c.status;
       for (auto it = full.begin(); it != full.end(); ++it)
@@ -995,6 +1014,9 @@ std::string SweepTable::json(bool with_wall_time) const {
     }
   }
   nlohmann::json doc;
+  doc["program"] = core::program_name();
+  doc["commit"] = core::program_commit();
+  doc["warnings"] = warnings;
   doc["keys"] = keys;
   doc["runs_finished"] = rows.size();
   doc["runs_missing"] = missing;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -207,6 +208,24 @@ load = ["2.5 g", "-1 g"]
   sum = run_sweep(p, o);
   CHECK(sum.ran == 0);
   CHECK(sum.skipped == 2);
+  CHECK(t.warnings.empty());
+
+  // a row of another build (as if an executor of another commit had run it): collect names that run
+  const auto row_file = out / "runs" / "0002" / "row.json";
+  std::string text;
+  {
+    std::ifstream f(row_file);
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  const std::string key = "\"commit\": \"";
+  const auto at = text.find(key);
+  REQUIRE(at != std::string::npos);
+  const auto end = text.find('"', at + key.size());  // the value's closing quote
+  text.replace(at + key.size(), end - at - key.size(), "0123456789ab");
+  std::ofstream(row_file) << text;
+  const auto mixed = collect_sweep(p, o.out);
+  REQUIRE(mixed.warnings.size() == 1);
+  CHECK_THAT(mixed.warnings[0], Catch::Contains("run(s) 2 ") && Catch::Contains("0123456789ab"));
 
   auto changed = body;
   changed.replace(changed.find("-1 g"), 4, "3 g");

@@ -87,6 +87,7 @@ struct SweepRow {
   std::string message;      ///< "converged", or the first failure (a run that could not start has no cases)
   double wall_seconds = 0;  ///< the run's wall time
   std::vector<SweepCaseRow> cases;
+  std::string commit;       ///< the build that ran it (core::program_commit()); not a table column
 };
 
 /// Where a sweep's files go. `out` holds runs/NNNN/ (case.toml, row.json, the legacy outputs when kept),
@@ -125,6 +126,9 @@ struct SweepTable {
   std::vector<std::string> keys;  ///< the varied keys
   std::vector<SweepRow> rows;     ///< in run order
   int missing = 0;                ///< runs of the plan without a row
+  /// Rows run by another build than this one (their commit differs): executors of different builds need not give
+  /// the same numbers, so collect says which runs they are.
+  std::vector<std::string> warnings;
   std::string csv(bool with_wall_time = true) const;
   std::string json(bool with_wall_time = true) const;
 };
