@@ -9,6 +9,10 @@ set -u
 hdi=$1 sweep=$2 mode=$4 has_mpi=$5 work=$3/sweep_$4
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "FAIL: $*"; exit 1; }
+# shellcheck source=slurm_local.sh
+source "$here/slurm_local.sh"
+# daemons of an earlier run of this test that was killed before it could stop them: stopped by their pid files
+[ -d "$work/cluster" ] && SLURM_DIR=$work/cluster slurm_stop
 rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
 
 # the other executor's tools first: a skip costs nothing
@@ -16,8 +20,6 @@ if [ "$mode" = mpi ]; then
   [ "$has_mpi" = 1 ] || { echo "SKIP: hdi was built without MPI (install libopenmpi-dev openmpi-bin: bash tools/deps.sh)"; exit 77; }
   command -v mpirun > /dev/null || { echo "SKIP: no mpirun (install openmpi-bin: bash tools/deps.sh)"; exit 77; }
 else
-  # shellcheck source=slurm_local.sh
-  source "$here/slurm_local.sh"
   missing=$(slurm_missing)
   [ -z "$missing" ] || { echo "SKIP: no $missing (install slurm-wlm and munge: bash tools/deps.sh)"; exit 77; }
 fi
