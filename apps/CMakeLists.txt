@@ -1,5 +1,13 @@
-add_executable(hdi main.cpp cmd_geometry.cpp cmd_fly.cpp cmd_convert.cpp cmd_dynamic.cpp cmd_sweep.cpp)
+add_executable(hdi main.cpp cmd_geometry.cpp cmd_fly.cpp cmd_convert.cpp cmd_dynamic.cpp cmd_plot.cpp cmd_shock.cpp
+                   cmd_sweep.cpp)
 target_link_libraries(hdi PRIVATE hdi::simulation CLI11::CLI11 fmt::fmt hdi_warnings)
+# hdi plot runs the Python package's plot scripts with the interpreter CMake found (Debian's python3 first)
+if(Python_EXECUTABLE)
+  target_compile_definitions(hdi PRIVATE HDI_PYTHON_EXECUTABLE="${Python_EXECUTABLE}")
+endif()
+if(HDI_PYTHON_INSTALL_DIR)
+  target_compile_definitions(hdi PRIVATE HDI_PYTHON_INSTALL_DIR="${HDI_PYTHON_INSTALL_DIR}")
+endif()
 
 # `mpirun -n N hdi sweep run ...` hands the runs out over MPI when MPI is found (optional: without it, hdi sweep run
 # has the local and Slurm executors only).

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages hdisim needs, if any is missing (uses sudo when not root).
 set -euo pipefail
+# zlib/libpng/OpenSSL/nlohmann-json for pictures, digests and JSON; the Python module, its tests and plots:
+# pybind11 and Debian's python3 packages
 pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev catch2 libfmt-dev libcli11-dev libtomlplusplus-dev
       zlib1g-dev libpng-dev libssl-dev nlohmann-json3-dev git python3
+      pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-vtk9
       libopenmpi-dev openmpi-bin slurm-wlm munge)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -16,6 +16,7 @@
 #include "hdi/core/units.hpp"
 #include "hdi/simulation/case_file.hpp"
 #include "hdi/simulation/result_writers.hpp"
+#include "hdi/simulation/vtk_files.hpp"
 
 namespace hdi::simulation {
 namespace fs = std::filesystem;
@@ -72,6 +73,52 @@ void write_run_fields(const detail::FlyCase& fc, const detail::SliderRuns& runs,
   } catch (const Error& e) {
     res.warnings.push_back(fmt::format("run {}: mass flow / shear files not written: {}", c.index, one_line(e.what())));
   }
+}
+
+// The fields of a solved run in SI (FlyJobOptions::on_fields, the VTK files).
+FlyRunFields run_fields(const detail::SliderRuns& runs, const FlyCaseResult& c, const detail::RunOutput& o) {
+  FlyRunFields f;
+  const auto& grid = *o.grid;
+  const std::size_t nx = grid.nx(), ny = grid.ny();
+  f.x = grid.x.nodes(), f.y = grid.y.nodes();
+  f.ambient_pressure = o.gas.pressure;
+  f.pressure.resize(nx * ny);
+  for (std::size_t k = 0; k < f.pressure.size(); ++k) f.pressure[k] = o.pressure[k] * o.gas.pressure;
+  f.spacing.resize(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) f.spacing[i + nx * j] = runs.surface().spacing(c.attitude, f.x[i], f.y[j]);
+  f.surface_offset = sample_offset(runs.surface(), grid).values();
+  f.contact_pressure.assign(nx * ny, 0.0), f.imf_pressure.assign(nx * ny, 0.0);
+  if (o.contact) {
+    if (o.contact->contact_pressure.values().size() == nx * ny) f.contact_pressure = o.contact->contact_pressure.values();
+    if (o.contact->imf_pressure.values().size() == nx * ny) f.imf_pressure = o.contact->imf_pressure.values();
+  }
+  if (o.shear) {
+    f.couette_x = o.shear->couette_x, f.poiseuille_x = o.shear->poiseuille_x;
+    f.couette_y = o.shear->couette_y, f.poiseuille_y = o.shear->poiseuille_y;
+  }
+  return f;
+}
+
+// fieldsNN.vtr of a run: the fields at the nodes, SI names.
+void write_run_vtk(const fs::path& out, const FlyCaseResult& c, const FlyRunFields& f, std::vector<std::string>& written) {
+  std::vector<double> gauge(f.pressure);
+  for (double& p : gauge) p -= f.ambient_pressure;
+  std::vector<VtkField> fields{{"pressure_Pa", &f.pressure},
+                               {"gauge_pressure_Pa", &gauge},
+                               {"spacing_m", &f.spacing},
+                               {"surface_offset_m", &f.surface_offset},
+                               {"contact_pressure_Pa", &f.contact_pressure},
+                               {"imf_pressure_Pa", &f.imf_pressure}};
+  std::vector<double> sx, sy;
+  if (!f.couette_x.empty()) {
+    sx = f.node_shear_x(), sy = f.node_shear_y();
+    fields.push_back({"shear_x_Pa", &sx});
+    fields.push_back({"shear_y_Pa", &sy});
+  }
+  const auto name = (out / fmt::format("fields{:02d}.vtr", c.index)).string();
+  write_vtr(name, f.x, f.y, fields, static_cast<double>(c.index));
+  written.push_back(name);
 }
 
 // result.dat's signed identifier of a sensitivity case (its header lists them).
@@ -152,6 +199,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started, Provenance& proven
   core::Grid2D last_grid = fc.initial;
   const SliderGeometry* last_slider = &fc.slider;
   std::unique_ptr<SurfaceModel> last_surface;
+  std::vector<std::pair<double, std::string>> vtk_runs;  // fields.pvd: run number -> fieldsNN.vtr
   for (const auto& variant : fc.variants) {
     detail::SliderRuns runs(fc, variant);
     const SliderGeometry& g = variant.slider;
@@ -169,6 +217,18 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started, Provenance& proven
             detail::RunOutput o;
             if (runs.solve(c, res.warnings, o)) {
               write_run_fields(fc, runs, c, o, res);
+              if (fc.keep_fields) {
+                const FlyRunFields f = run_fields(runs, c, o);
+                if (opt.vtk) {
+                  write_run_vtk(out, c, f, res.written);
+                  vtk_runs.emplace_back(static_cast<double>(c.index), fs::path(res.written.back()).filename().string());
+                  write_pvd((out / "fields.pvd").string(), vtk_runs);
+                }
+                if (opt.on_fields) try {
+                    opt.on_fields(c, f);
+                  } catch (const std::exception&) {  // the observer's trouble is not the job's
+                  }
+              }
               last_grid = *o.grid;
             }
             res.cases.push_back(c);
@@ -217,6 +277,7 @@ FlyJobResult fly_job(const FlyJobOptions& opt, bool& started, Provenance& proven
   reporter.finish(res);
   detail::write_grid_files(out, *last_surface, last_grid, last_slider->length, res.written);
   for (const auto& f : files) res.written.push_back(f);
+  if (!vtk_runs.empty()) res.written.push_back((out / "fields.pvd").string());
   finish_provenance(out, res);
   return res;
 }
@@ -237,6 +298,38 @@ FlyJobResult run_fly_job(const FlyJobOptions& opt) {
   }
 }
 
+namespace {
+// A face field of (nx - 1) x ny (along = true: faces between nodes i and i + 1 of a row) or nx x (ny - 1) averaged to
+// the nodes; an edge node takes its one face.
+std::vector<double> faces_to_nodes(const std::vector<double>& a, const std::vector<double>& b, std::size_t nx,
+                                   std::size_t ny, bool along_x) {
+  std::vector<double> n(nx * ny, 0.0);
+  if (a.empty() || nx < 2 || ny < 2) return n;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      double sum = 0;
+      int count = 0;
+      auto add = [&](std::size_t k) { sum += a[k] + b[k], ++count; };
+      if (along_x) {
+        if (i > 0) add(i - 1 + (nx - 1) * j);
+        if (i + 1 < nx) add(i + (nx - 1) * j);
+      } else {
+        if (j > 0) add(i + nx * (j - 1));
+        if (j + 1 < ny) add(i + nx * j);
+      }
+      n[i + nx * j] = sum / count;
+    }
+  return n;
+}
+}  // namespace
+
+std::vector<double> FlyRunFields::node_shear_x() const {
+  return faces_to_nodes(couette_x, poiseuille_x, x.size(), y.size(), true);
+}
+std::vector<double> FlyRunFields::node_shear_y() const {
+  return faces_to_nodes(couette_y, poiseuille_y, x.size(), y.size(), false);
+}
+
 std::string FlyJobResult::report() const {
   std::string s;
   for (const auto& w : warnings) s += fmt::format("warning: {}\n", w);
@@ -247,8 +340,9 @@ std::string FlyJobResult::report() const {
     s += fmt::format("  attitude hm {:.4f} nm, pitch {:.3f} urad, roll {:.3f} urad: {}\n", c.attitude.hm * 1e9,
                      c.attitude.pitch * 1e6, c.attitude.roll * 1e6, c.status);
     if (!c.ok) continue;
+    const double gram = c.models.gravity * 1e-3;  // N per g: the case's gravity, as result.dat
     s += fmt::format("  air bearing force {:.5f} g (positive {:.5f} g, suction {:.5f} g), centre ({:.4f}, {:.4f}) mm\n",
-                     c.force / units::gram_force, c.force_pos / units::gram_force, c.force_neg / units::gram_force,
+                     c.force / gram, c.force_pos / gram, c.force_neg / gram,
                      c.xc * 1e3, c.yc * 1e3);
     s += fmt::format("  torques about the load point: pitch {:.5f} uN m, roll {:.5f} uN m; peak pressure {:.3f} atm\n",
                      c.pitch_torque / units::uNm, c.roll_torque / units::uNm, c.p_max / 101325.0);
@@ -259,15 +353,15 @@ std::string FlyJobResult::report() const {
     if (c.has_contact)
       s += fmt::format("  asperity contact force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m), friction {:.5f} g, "
                        "real area {:.4f} um2, peak contact pressure {:.4g} atm\n",
-                       c.contact_force / units::gram_force, c.contact_pitch_torque / units::uNm,
-                       c.contact_roll_torque / units::uNm, c.friction_force / units::gram_force,
+                       c.contact_force / gram, c.contact_pitch_torque / units::uNm,
+                       c.contact_roll_torque / units::uNm, c.friction_force / gram,
                        c.real_contact_area * 1e12, c.contact_p_max / 101325.0);
     if (c.has_imf)
       s += fmt::format("  intermolecular force {:.5f} g (torques pitch {:.5f}, roll {:.5f} uN m)\n",
-                       c.imf_force / units::gram_force, c.imf_pitch_torque / units::uNm,
+                       c.imf_force / gram, c.imf_pitch_torque / units::uNm,
                        c.imf_roll_torque / units::uNm);
     if (c.has_contact || c.has_imf)
-      s += fmt::format("  total force (air + contact + intermolecular) {:.5f} g\n", c.total_force() / units::gram_force);
+      s += fmt::format("  total force (air + contact + intermolecular) {:.5f} g\n", c.total_force() / gram);
     s += "  fly height at the points of interest:";
     for (double h : c.poi_fh) s += fmt::format(" {:.3f}", h * 1e9);
     s += fmt::format(" nm; minimum {:.3f} nm at ({:.4f}, {:.4f}) mm\n", c.min_fh * 1e9, c.min_x * 1e3, c.min_y * 1e3);
