@@ -13,11 +13,12 @@
 #include "hdi/core/memory.hpp"
 
 int main(int argc, char** argv) {
-  // OpenMP threads sleep at barriers, robust when cores are shared (only `hdi fly` and `hdi dynamic` solve; the re-execution is
+  // OpenMP threads sleep at barriers, robust when cores are shared (only `hdi fly`, `hdi dynamic` and `hdi lul` solve; the re-execution is
   // skipped for the other commands)
   if (argc > 1 && (std::string_view(argv[1]) == "fly" || std::string_view(argv[1]) == "dynamic" ||
-                    std::string_view(argv[1]) == "shock" ||
-                   std::string_view(argv[1]) == "sweep")) hdi::core::prefer_passive_openmp_wait(argv);
+                   std::string_view(argv[1]) == "shock" || std::string_view(argv[1]) == "lul" ||
+                   std::string_view(argv[1]) == "sweep"))
+    hdi::core::prefer_passive_openmp_wait(argv);
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   hdi::app::command_line().assign(argv, argv + argc);
   CLI::App app{fmt::format("hdi - head-disk interface simulation ({})\n"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   auto sweep = hdi::app::add_sweep_command(app);
   auto plot = hdi::app::add_plot_command(app);
   auto shock = hdi::app::add_shock_command(app);
+  auto lul = hdi::app::add_lul_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sweep")) return sweep();
     if (app.got_subcommand("plot")) return plot();
     if (app.got_subcommand("shock")) return shock();
+    if (app.got_subcommand("lul")) return lul();
   } catch (const hdi::core::Interrupted& e) {  // a requested stop (Ctrl-C): the job said where, in its files too
     fmt::print(stderr, "hdi: {}\n", e.what());
     hdi::core::end_by_signal(e.signal());  // killed by the signal, as a shell expects (a script's loop stops too)
