@@ -17,6 +17,7 @@ Action add_geometry_command(CLI::App& app);
 Action add_fly_command(CLI::App& app);
 Action add_convert_command(CLI::App& app);
 Action add_dynamic_command(CLI::App& app);
+Action add_sweep_command(CLI::App& app);
 Action add_plot_command(CLI::App& app);
 Action add_shock_command(CLI::App& app);
 Action add_lul_command(CLI::App& app);

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   // OpenMP threads sleep at barriers, robust when cores are shared (only `hdi fly`, `hdi dynamic` and `hdi lul` solve; the re-execution is
   // skipped for the other commands)
   if (argc > 1 && (std::string_view(argv[1]) == "fly" || std::string_view(argv[1]) == "dynamic" ||
-                   std::string_view(argv[1]) == "shock" || std::string_view(argv[1]) == "lul"))
+                   std::string_view(argv[1]) == "shock" || std::string_view(argv[1]) == "lul" ||
+                   std::string_view(argv[1]) == "sweep"))
     hdi::core::prefer_passive_openmp_wait(argv);
   hdi::core::reuse_freed_memory();  // grid-sized arrays come and go at every attitude update
   hdi::app::command_line().assign(argv, argv + argc);
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   auto fly = hdi::app::add_fly_command(app);
   auto convert = hdi::app::add_convert_command(app);
   auto dynamic = hdi::app::add_dynamic_command(app);
+  auto sweep = hdi::app::add_sweep_command(app);
   auto plot = hdi::app::add_plot_command(app);
   auto shock = hdi::app::add_shock_command(app);
   auto lul = hdi::app::add_lul_command(app);
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("fly")) return fly();
     if (app.got_subcommand("convert")) return convert();
     if (app.got_subcommand("dynamic")) return dynamic();
+    if (app.got_subcommand("sweep")) return sweep();
     if (app.got_subcommand("plot")) return plot();
     if (app.got_subcommand("shock")) return shock();
     if (app.got_subcommand("lul")) return lul();
