@@ -162,6 +162,23 @@ std::vector<double> line_weights(const core::Grid2D& grid, const std::vector<dou
   return w;
 }
 
+// An edge a -> b parallel to the axis (0: an edge parallel to y, at x = c; 1: parallel to x, at y = c) within
+// 1e-6 rad, and visible somewhere: the owning rail differs on its two sides at one of 8 points along it.
+bool visible_axis_edge(const SurfaceModel& surface, Point2 a, Point2 b, int axis, double eps, double& c) {
+  const double along = axis == 0 ? std::abs(b.y - a.y) : std::abs(b.x - a.x);
+  const double across = axis == 0 ? std::abs(b.x - a.x) : std::abs(b.y - a.y);
+  if (!(along > 0) || across > 1e-6 * along) return false;
+  c = axis == 0 ? 0.5 * (a.x + b.x) : 0.5 * (a.y + b.y);
+  for (int t = 0; t < 8; ++t) {
+    const double f = (t + 0.5) / 8.0;
+    const double px = a.x + f * (b.x - a.x), py = a.y + f * (b.y - a.y);
+    if (axis == 0 ? surface.owner(c - eps, py) != surface.owner(c + eps, py)
+                  : surface.owner(px, c - eps) != surface.owner(px, c + eps))
+      return true;
+  }
+  return false;
+}
+
 // Trapezoid integral of a density linear between the sample points.
 double integral(const std::vector<double>& s, const std::vector<double>& w) {
   double a = 0;
@@ -484,20 +501,8 @@ std::vector<double> rail_edge_coordinates(const SliderGeometry& slider, int axis
     const std::size_t nv = rail.vertices.size();
     for (std::size_t k = 0; k < nv; ++k) {
       const Point2 a = rail.vertices[k], b = rail.vertices[(k + 1) % nv];
-      const double along = axis == 0 ? std::abs(b.y - a.y) : std::abs(b.x - a.x);
-      const double across = axis == 0 ? std::abs(b.x - a.x) : std::abs(b.y - a.y);
-      if (!(along > 0) || across > 1e-6 * along) continue;
-      const double c = axis == 0 ? 0.5 * (a.x + b.x) : 0.5 * (a.y + b.y);
-      if (!(c > tol && c < size - tol)) continue;
-      // Keep the edge only if it is visible somewhere: the owning rail differs on its two sides.
-      bool visible = false;
-      for (int t = 0; t < 8 && !visible; ++t) {
-        const double f = (t + 0.5) / 8.0;
-        const double px = a.x + f * (b.x - a.x), py = a.y + f * (b.y - a.y);
-        visible = axis == 0 ? surface.owner(c - eps, py) != surface.owner(c + eps, py)
-                            : surface.owner(px, c - eps) != surface.owner(px, c + eps);
-      }
-      if (visible) out.push_back(c);
+      double c = 0;
+      if (visible_axis_edge(surface, a, b, axis, eps, c) && c > tol && c < size - tol) out.push_back(c);
     }
   }
   if (axis == 0 && slider.taper_length > tol && slider.taper_length < size - tol && slider.taper_angle != 0)
@@ -551,18 +556,9 @@ std::vector<WallZone> wall_segments(const SliderGeometry& slider, int axis, doub
       if (w <= 0 || static_cast<std::size_t>(w) > slider.wall_profiles.size()) continue;
       const WallProfile& prof = slider.wall_profiles[static_cast<std::size_t>(w - 1)];
       const Point2 a = rail.vertices[k], b = rail.vertices[(k + 1) % nv];
+      double c = 0;
+      if (!visible_axis_edge(surface, a, b, axis, eps, c)) continue;
       const double along = axis == 0 ? std::abs(b.y - a.y) : std::abs(b.x - a.x);
-      const double across = axis == 0 ? std::abs(b.x - a.x) : std::abs(b.y - a.y);
-      if (!(along > 0) || across > 1e-6 * along) continue;
-      const double c = axis == 0 ? 0.5 * (a.x + b.x) : 0.5 * (a.y + b.y);
-      bool visible = false;  // as rail_edge_coordinates: the owning rail differs on the two sides somewhere
-      for (int t = 0; t < 8 && !visible; ++t) {
-        const double f = (t + 0.5) / 8.0;
-        const double px = a.x + f * (b.x - a.x), py = a.y + f * (b.y - a.y);
-        visible = axis == 0 ? surface.owner(c - eps, py) != surface.owner(c + eps, py)
-                            : surface.owner(px, c - eps) != surface.owner(px, c + eps);
-      }
-      if (!visible) continue;
       // Outward normal of a counter-clockwise polygon's edge a -> b: (dy, -dx).
       const double normal = axis == 0 ? (b.y - a.y) : -(b.x - a.x);
       const double out = normal * area2 > 0 ? 1.0 : -1.0;
