@@ -533,11 +533,8 @@ std::vector<int> raised_sides(const SliderGeometry& slider, int axis, const std:
   return out;
 }
 
-namespace {
-// wall_zones; with proud_only false, every sloped segment of every wall (4 cells across), for the edges that get a
-// node instead of a face.
-std::vector<WallZone> wall_segments(const SliderGeometry& slider, int axis, double fraction, const Attitude* attitude,
-                                    bool proud_only, double reference_cell = 0) {
+std::vector<WallZone> wall_zones(const SliderGeometry& slider, int axis, double fraction, const Attitude* attitude,
+                                 double reference_cell) {
   if (axis != 0 && axis != 1) throw ConfigError(fmt::format("wall zones: axis must be 0 (x) or 1 (y), got {}", axis));
   if (!(fraction > 0)) return {};
   const SurfaceModel surface(slider);
@@ -571,10 +568,10 @@ std::vector<WallZone> wall_segments(const SliderGeometry& slider, int axis, doub
       for (std::size_t i = 0; i + 1 < prof.distance.size(); ++i) {
         const double d0 = prof.distance[i], d1 = prof.distance[i + 1], dr = prof.recess[i + 1] - prof.recess[i];
         if (!(d1 > d0) || dr == 0) continue;
-        if (proud_only && !(std::min(prof.recess[i], prof.recess[i + 1]) < top - 1e-3 * std::abs(dr))) continue;
+        if (!(std::min(prof.recess[i], prof.recess[i + 1]) < top - 1e-3 * std::abs(dr))) continue;
         const double slope = std::abs(dr) / (d1 - d0);
         double cap = (d1 - d0) / 4;
-        if (attitude && proud_only) {
+        if (attitude) {
           // Films at the segment's ends (just inside it) and on the rail's top just inside the edge, the smallest
           // of three points along the edge each (away from the corners, where another edge's wall may stand).
           auto film_at = [&](double d) {
@@ -611,12 +608,6 @@ std::vector<WallZone> wall_segments(const SliderGeometry& slider, int axis, doub
   }
   std::sort(zones.begin(), zones.end(), [](const WallZone& p, const WallZone& q) { return p.lower < q.lower; });
   return zones;
-}
-}  // namespace
-
-std::vector<WallZone> wall_zones(const SliderGeometry& slider, int axis, double fraction, const Attitude* attitude,
-                                 double reference_cell) {
-  return wall_segments(slider, axis, fraction, attitude, true, reference_cell);
 }
 
 std::string WallResolution::note() const {
@@ -724,7 +715,6 @@ core::Grid2D adapt_grid(const core::Grid2D& grid, const std::vector<double>& P, 
   };
   const auto ax = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 0) : std::vector<double>{};
   const auto ay = options.snap_to_rail_edges ? rail_edge_coordinates(slider, 1) : std::vector<double>{};
-  const auto sx = wall_segments(slider, 0, 1.0, nullptr, false), sy_all = wall_segments(slider, 1, 1.0, nullptr, false);
   const auto ex = split(ax, zx, false), ey = split(ay, zy, false);
   const auto wx_edges = split(ax, zx, true), wy_edges = split(ay, zy, true);
   // x edges: the face upstream (below); y edges: the face on the raised side.
